@@ -1,0 +1,173 @@
+/**
+ * @file BubbleSolver.h
+ * @brief 2D soap bubbles as closed curves: the hyperbolic geometric flow of
+ * Ishida et al. 2017 (surface tension plus exact area preservation), steered by
+ * a driver field (Fattal & Lischinski 2004 and the remedies of METHOD.md).
+ *
+ * VTK-free. Each bubble is a closed counter-clockwise loop of vertices with
+ * velocities. One Step() is (METHOD.md section 1):
+ *   0. remesh so every edge length lies in [0.5, 1.5] x EdgeLength;
+ *   1. v* = v + dt (sigma kappa N + a_drive), with the tension part treated
+ *      semi-implicitly (a cyclic tridiagonal solve per loop), so any time step
+ *      is stable at any resolution;
+ *   2. x* = x + dt v*;
+ *   3. exact area correction along unit vertex normals (quadratic in the
+ *      offset), toward the loop's absolute target area;
+ *   4. v = exp(-Attenuation dt) (x_new - x) / dt.
+ * Units: lengths in world units, time in simulation time units, line density 1.
+ */
+#ifndef bubbleflow_BubbleSolver_h
+#define bubbleflow_BubbleSolver_h
+
+#include "Grid2D.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace bubbleflow
+{
+
+/// How the driver field accelerates the curve.
+enum class ForceModel : int
+{
+  /// a = V_f grad(rho): the source paper's force on the blurred outline band.
+  Gradient = 0,
+  /// a = V_f grad(rho) / (rho + eps): Fattal's log-gradient form.
+  LogGradient = 1,
+  /// a = -V_f phi grad(phi): signed-distance feedback (Shi & Yu 2005).
+  SignedDistance = 2,
+  /// a = -V_f w tanh(phi / w) n: region force along the curve normal,
+  /// pushing out where the curve is inside the target and in where outside.
+  Region = 3,
+};
+
+/// Non-owning view of a driver field (arrays in Grid2D order, may be null).
+struct DriverFieldView
+{
+  Grid2D Grid;
+  const float* Field{ nullptr };          ///< blurred band, max 1
+  const float* GradientX{ nullptr };      ///< d Field / dx
+  const float* GradientY{ nullptr };      ///< d Field / dy
+  const float* SignedDistance{ nullptr }; ///< world units, < 0 inside
+
+  struct Sample
+  {
+    double Rho{ 0.0 };
+    Vec2 Gradient;
+    double Phi{ 0.0 };
+    Vec2 PhiGradient;
+  };
+  /// Bilinear sample at world point p; false (and no force) outside the grid.
+  bool SampleAt(Vec2 p, Sample& s) const;
+};
+
+struct SolverParameters
+{
+  double SurfaceTension{ 1.0 };  ///< sigma, force per unit length / line density
+  double DrivingStrength{ 1.0 }; ///< V_f (units depend on ForceModel)
+  double Attenuation{ 0.0 };     ///< gamma, 1/time: velocity decays as exp(-gamma t)
+  double TimeStep{ 0.05 };       ///< dt, time units
+  double EdgeLength{ 0.0 };      ///< target edge length; <= 0: mean initial edge length
+  ForceModel Model{ ForceModel::Region };
+  bool NormalForceOnly{ true };  ///< keep only the normal part of the drive
+  bool Remesh{ true };
+  /// Width w of the linear zone of the Region force, world units.
+  double RegionWidth{ 4.0 };
+  /// Fattal's epsilon for LogGradient, relative to max rho (= 1).
+  double LogEpsilon{ 1e-8 };
+  /// Time over which each loop's target area ramps from its start value.
+  double AreaRampTime{ 2.0 };
+};
+
+struct BubbleLoop
+{
+  std::vector<Vec2> X;
+  std::vector<Vec2> V;
+  double TargetArea{ 0.0 };     ///< absolute target A_0 (reached after the ramp)
+  double StartArea{ 0.0 };      ///< area when the loop was added
+  /// Per-vertex outputs of the last step.
+  std::vector<double> Curvature;
+  std::vector<Vec2> Drive;
+  double LastCorrection{ 0.0 }; ///< area-correction offset d of the last step
+};
+
+enum class LoopStatus : int
+{
+  Ok = 0,
+  TooFewPoints,
+  NonFinitePoint,
+  ZeroArea,
+};
+
+/// Human-readable reason for a LoopStatus.
+const char* LoopStatusMessage(LoopStatus s);
+
+/**
+ * Cleans a raw loop: drops a repeated closing point and consecutive duplicate
+ * points (closer than `tolerance`), reorients clockwise loops, and checks it
+ * still has at least 3 points, finite coordinates and nonzero area.
+ */
+LoopStatus CleanLoop(std::vector<Vec2>& points, double tolerance);
+
+double SignedArea(const std::vector<Vec2>& x);
+double Perimeter(const std::vector<Vec2>& x);
+Vec2 AreaCentroid(const std::vector<Vec2>& x);
+
+class BubbleSolver
+{
+public:
+  enum class Status : int
+  {
+    Ok = 0,
+    NonFinite,   ///< a NaN or infinity appeared
+    Runaway,     ///< a loop grew beyond any sensible size
+    BadParameters,
+  };
+
+  /// Checks the parameters; false with a message a user can act on.
+  static bool ValidateParameters(const SolverParameters& p, std::string& error);
+
+  void SetParameters(const SolverParameters& p) { this->Params = p; }
+  const SolverParameters& GetParameters() const { return this->Params; }
+
+  /// The field must outlive the solver's use of it; nullptr: tension only.
+  void SetField(const DriverFieldView* field) { this->Field = field; }
+
+  /// Adds a cleaned CCW loop at rest. targetArea <= 0 keeps its own area.
+  void AddLoop(const std::vector<Vec2>& points, double targetArea);
+  void Clear();
+
+  /// Advances one time step. On failure LastError() says why.
+  Status Step();
+
+  double Time() const { return this->CurrentTime; }
+  long long StepCount() const { return this->Steps; }
+  const std::vector<BubbleLoop>& Loops() const { return this->LoopsData; }
+  std::vector<BubbleLoop>& Loops() { return this->LoopsData; }
+  const std::string& LastError() const { return this->Error; }
+  /// Target area of loop k at the current time (after the ramp: TargetArea).
+  double CurrentTargetArea(std::size_t k) const;
+  /// The edge length used for remeshing (resolved from the first loops).
+  double ResolvedEdgeLength() const { return this->EdgeLength; }
+
+private:
+  void RemeshLoop(BubbleLoop& loop) const;
+  void ComputeDrive(BubbleLoop& loop) const;
+  Status StepLoop(std::size_t k);
+
+  SolverParameters Params;
+  const DriverFieldView* Field{ nullptr };
+  std::vector<BubbleLoop> LoopsData;
+  double CurrentTime{ 0.0 };
+  long long Steps{ 0 };
+  double EdgeLength{ 0.0 };
+  double InitialScale{ 0.0 };
+  std::string Error;
+  // scratch buffers reused across steps
+  std::vector<double> ScratchA, ScratchB, ScratchC, ScratchR, ScratchS, ScratchT;
+};
+
+} // namespace bubbleflow
+
+#endif

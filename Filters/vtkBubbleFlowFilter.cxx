@@ -1,0 +1,3 @@
+#include "vtkBubbleFlowFilter.h"
+#include "vtkObjectFactory.h"
+vtkStandardNewMacro(vtkBubbleFlowFilter);

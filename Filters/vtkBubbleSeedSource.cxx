@@ -1,0 +1,3 @@
+#include "vtkBubbleSeedSource.h"
+#include "vtkObjectFactory.h"
+vtkStandardNewMacro(vtkBubbleSeedSource);

@@ -1,0 +1,3 @@
+#include "vtkImageToDriverField.h"
+#include "vtkObjectFactory.h"
+vtkStandardNewMacro(vtkImageToDriverField);

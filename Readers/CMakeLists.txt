@@ -1,0 +1,6 @@
+set(classes
+  vtkTargetImageReader)
+
+vtk_module_add_module(BubbleFlow::Readers
+  CLASSES ${classes})
+vtk_module_link(BubbleFlow::Readers PRIVATE BubbleFlow::ReadersCore)

@@ -1,0 +1,3 @@
+#include "vtkTargetImageReader.h"
+#include "vtkObjectFactory.h"
+vtkStandardNewMacro(vtkTargetImageReader);
