@@ -148,6 +148,8 @@ public:
   const std::string& LastError() const { return this->Error; }
   /// Target area of loop k at the current time (after the ramp: TargetArea).
   double CurrentTargetArea(std::size_t k) const;
+  /// Target area of loop k at time t (smooth ramp from StartArea over AreaRampTime).
+  double TargetAreaAt(std::size_t k, double t) const;
   /// The edge length used for remeshing (resolved from the first loops).
   double ResolvedEdgeLength() const { return this->EdgeLength; }
 
@@ -166,6 +168,8 @@ private:
   std::string Error;
   // scratch buffers reused across steps
   std::vector<double> ScratchA, ScratchB, ScratchC, ScratchR, ScratchS, ScratchT;
+  std::vector<double> ScratchBB, ScratchU, ScratchCP;
+  std::vector<Vec2> ScratchXs, ScratchN;
 };
 
 } // namespace bubbleflow
