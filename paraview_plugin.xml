@@ -8,60 +8,86 @@
   <ProxyGroup name="sources">
     <!-- ============================================================ -->
     <SourceProxy name="TargetImageReader" class="vtkTargetImageReader" label="Target Image Reader">
-      <Documentation short_help="Reads a target shape image (PNG, JPEG, BMP, TIFF, PGM, PBM)."
+      <Documentation short_help="Reads a target shape image (PNG, JPEG, BMP, TIFF, PGM, PPM, PBM)."
                      long_help="Reads the picture of the shape a bubble should take.">
         Reads a target image with OpenCV into vtkImageData: one point per pixel,
         z = 0, origin (0,0,0), spacing PixelSize, y up so the picture is upright.
-        Point arrays: TargetMask (unsigned char, 1 inside the shape) and
-        Intensity (float luminance in [0,1]). Field data TargetArea is the
-        shape's area (inside pixels times pixel area). The shape is the dark
-        part on a light background unless InvertMask is on; transparent
-        pixels are background; 16-bit images are scaled; colour images use
-        luminance. Files over MaximumPixels are refused before decoding.
+        Point arrays: TargetMask (unsigned char, 1 inside the shape, the active
+        scalars) and Intensity (float luminance in [0,1]). Field data
+        TargetArea is the shape's area in world units squared (inside pixels
+        times PixelSize squared). The shape is the dark part on a light
+        background unless InvertMask is on; pixels with alpha below 0.5 are
+        background; 16-bit images are scaled to [0,1], not truncated; colour
+        images use Rec. 601 luminance (0.299 R + 0.587 G + 0.114 B). The
+        format is recognised by the file's content, not its extension; only
+        the first page of a multi-page TIFF is read. Files over MaximumPixels
+        are refused from their header, before decoding. Every rank of a
+        parallel run reads the whole image.
       </Documentation>
       <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1" animateable="0" panel_visibility="never">
         <FileListDomain name="files"/>
-        <Documentation>The target image file.</Documentation>
+        <Documentation>The target image file: PNG, JPEG, BMP, TIFF (first page), PGM, PPM or PBM, recognised by content. An all-white image gives an empty mask (TargetArea 0).</Documentation>
       </StringVectorProperty>
       <DoubleVectorProperty name="PixelSize" command="SetPixelSize" number_of_elements="1" default_values="1.0">
         <DoubleRangeDomain name="range" min="1e-9"/>
-        <Documentation>Size of one pixel in world units (output spacing). Default 1: world units are pixels.</Documentation>
+        <Documentation>Size of one pixel in world units (the output spacing in x and y), greater than 0 (at least 1e-9). Default 1: world units are pixels.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="Threshold" command="SetThreshold" number_of_elements="1" default_values="0.5">
         <DoubleRangeDomain name="range" min="0" max="1"/>
-        <Documentation>Intensity in [0,1] below which a pixel belongs to the shape (above it with InvertMask).</Documentation>
+        <Documentation>Intensity (luminance, dimensionless, range [0,1]) below which a pixel belongs to the shape; with InvertMask, at or above which. Default 0.5.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="InvertMask" command="SetInvertMask" number_of_elements="1" default_values="0">
         <BooleanDomain name="bool"/>
-        <Documentation>Off: the shape is dark on a light background. On: the shape is light on a dark background.</Documentation>
+        <Documentation>Off (default): the shape is dark on a light background. On: the shape is light on a dark background. Transparent pixels are background either way.</Documentation>
       </IntVectorProperty>
       <IdTypeVectorProperty name="MaximumPixels" command="SetMaximumPixels" number_of_elements="1" default_values="67108864" panel_visibility="advanced">
         <IntRangeDomain name="range" min="1"/>
-        <Documentation>Images with more pixels than this (default 64 Mpixel) are refused before decoding, protecting the session's memory.</Documentation>
+        <Documentation>Largest accepted image, in pixels (width times height), at least 1; default 67108864 (64 Mpixel). Larger images are refused from their header before decoding, protecting the session's memory; downscale the image or raise this if the machine has the memory.</Documentation>
       </IdTypeVectorProperty>
       <Hints>
-        <ReaderFactory extensions="png jpg jpeg bmp tif tiff pgm pbm" file_description="BubbleFlow Target Image"/>
+        <ReaderFactory extensions="png jpg jpeg bmp tif tiff pgm ppm pbm" file_description="BubbleFlow Target Image"/>
       </Hints>
     </SourceProxy>
 
     <!-- ============================================================ -->
     <SourceProxy name="BubbleSeed" class="vtkBubbleSeedSource" label="Bubble Seed">
       <Documentation short_help="One circular bubble: a closed counter-clockwise loop."
-                     long_help="Creates the starting bubble for Bubble Flow.">
-        One closed circular loop (a polygon), counter-clockwise, z = 0, with
-        Resolution points at Center with Radius (world units).
+                     long_help="Creates the starting bubble for Bubble Flow, placed on a target or by hand.">
+        One closed circular loop (a polygon), counter-clockwise, z = 0. With a
+        Target (the Target Image Reader or Image To Driver Field output) and
+        PlaceOnTarget on, the circle gets the target's area and sits at the
+        target's centroid when that lies inside the shape, otherwise at the
+        inside point farthest from the outline; Center and Radius are then
+        ignored. Resolution 0 picks one point per 0.75 pixel along the circle.
       </Documentation>
+      <InputProperty name="Target" port_index="0" command="SetInputConnection" panel_widget="input_selector">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData"/>
+        </DataTypeDomain>
+        <Hints>
+          <Optional/>
+        </Hints>
+        <Documentation>Optional target image with a TargetMask point array; the seed is placed and sized from it.</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="PlaceOnTarget" command="SetPlaceOnTarget" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>With a Target: place and size the circle from the target (Center and Radius ignored). Default on.</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="Center" command="SetCenter" number_of_elements="3" default_values="128 128 0">
         <DoubleRangeDomain name="range"/>
-        <Documentation>Centre of the circle, world units (z is ignored: the bubble lies in z = 0).</Documentation>
+        <Documentation>Centre of the circle, world units (z is ignored: the bubble lies in z = 0). Used without a Target or with PlaceOnTarget off.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="Radius" command="SetRadius" number_of_elements="1" default_values="40">
         <DoubleRangeDomain name="range" min="1e-6"/>
-        <Documentation>Radius of the circle, world units (&gt; 0).</Documentation>
+        <Documentation>Radius of the circle, world units (&gt; 0). Used without a Target or with PlaceOnTarget off.</Documentation>
       </DoubleVectorProperty>
-      <IntVectorProperty name="Resolution" command="SetResolution" number_of_elements="1" default_values="256">
-        <IntRangeDomain name="range" min="3" max="1000000"/>
-        <Documentation>Number of points on the circle (at least 3).</Documentation>
+      <IntVectorProperty name="Resolution" command="SetResolution" number_of_elements="1" default_values="0">
+        <IntRangeDomain name="range" min="0" max="10000000"/>
+        <Documentation>Number of points on the circle (at least 3), or 0 (default) for one point per 0.75 pixel of the target (0.75 world units without a target). The flow remeshes to the resulting edge length unless its EdgeLength is set.</Documentation>
       </IntVectorProperty>
       <Hints>
         <ShowInMenu category="BubbleFlow"/>
@@ -74,13 +100,19 @@
     <SourceProxy name="ImageToDriverField" class="vtkImageToDriverField" label="Image To Driver Field">
       <Documentation short_help="Turns a target mask into the blurred outline band that drives a bubble."
                      long_help="Computes the driver field of a target shape.">
-        Input: vtkImageData with a mask point array (a value above 0.5 is inside).
+        Input: a single-slice vtkImageData with square pixels and a one-component
+        mask point array (a value above 0.5 is inside; NaN is outside).
         Output: the same geometry with point arrays DriverField (the band of
-        width BandWidth along the outline, blurred with a Gaussian of standard
-        deviation BlurSigma, maximum 1), DriverGradient (its gradient per world
-        unit, z = 0), SignedDistance (distance to the outline in world units,
-        negative inside), the mask passed through, and field data TargetArea.
-        The whole image is requested, so any number of MPI ranks give the same field.
+        full width BandWidth along the outline, blurred with a Gaussian of
+        standard deviation BlurSigma, maximum 1; active scalars),
+        DriverGradient (its gradient per world unit, z = 0; active vectors),
+        SignedDistance (distance to the outline in world units, negative
+        inside, zero half-way between inside and outside pixel centres), the
+        mask passed through, and field data TargetArea (inside pixels times
+        pixel area, world units squared). An image with no outside pixel uses
+        the image border as its outline. The whole image is always requested
+        and the field computed on it, so any number of MPI ranks give the same
+        values (each rank's output is cropped to its requested extent).
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -91,31 +123,206 @@
           <DataType value="vtkImageData"/>
         </DataTypeDomain>
         <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1"/>
-        <Documentation>A target image, typically from Target Image Reader.</Documentation>
+        <Documentation>A single-slice target image, typically from Target Image Reader.</Documentation>
       </InputProperty>
-      <StringVectorProperty name="MaskArray" command="SetInputArrayToProcess" number_of_elements="5" element_types="0 0 0 0 2" default_values="0 0 0 0 TargetMask" animateable="0">
+      <StringVectorProperty name="MaskArray" command="SetInputArrayToProcess" number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
         <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
           <RequiredProperties>
             <Property name="Input" function="Input"/>
           </RequiredProperties>
         </ArrayListDomain>
-        <Documentation>Point array holding the target mask; a value above 0.5 is inside the shape. Default TargetMask.</Documentation>
+        <Documentation>One-component point array holding the target mask, any numeric type; a value above 0.5 is inside the shape, anything else (NaN included) outside. Default TargetMask.</Documentation>
       </StringVectorProperty>
       <DoubleVectorProperty name="BandWidth" command="SetBandWidth" number_of_elements="1" default_values="4.0">
         <DoubleRangeDomain name="range" min="1e-6" max="1000"/>
-        <Documentation>Full width of the band along the target outline, world units (pixels at PixelSize 1). Default 4.</Documentation>
+        <Documentation>Full width of the band along the target outline, world units (pixels at PixelSize 1), greater than 0. Default 4. A width under one pixel still keeps the pixels touching the outline; a band wider than the image makes the field flat (1 everywhere, no pull).</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="BlurSigma" command="SetBlurSigma" number_of_elements="1" default_values="3.0">
         <DoubleRangeDomain name="range" min="1e-6" max="1000"/>
-        <Documentation>Standard deviation of the Gaussian blur of the band, world units. Larger captures from farther away but rounds corners by about 0.7 x BlurSigma. Default 3.</Documentation>
+        <Documentation>Standard deviation of the Gaussian blur of the band, world units, greater than 0 and at most the image's larger side. Default 3. Larger captures a bubble from farther away (about 6 x BlurSigma) but rounds corners by about 0.7 x BlurSigma and fills notches narrower than about 2 x BlurSigma; the cost grows with it.</Documentation>
       </DoubleVectorProperty>
+      <PropertyGroup label="Field">
+        <Property name="MaskArray"/>
+        <Property name="BandWidth"/>
+        <Property name="BlurSigma"/>
+      </PropertyGroup>
       <Hints>
         <ShowInMenu category="BubbleFlow"/>
       </Hints>
     </SourceProxy>
 
-    <!-- BUBBLEFLOW_FLOW_PROXY -->
+    <!-- ============================================================ -->
+    <SourceProxy name="BubbleFlow" class="vtkBubbleFlowFilter" label="Bubble Flow">
+      <Documentation short_help="Simulates soap bubbles (closed loops) in time, steered toward a target shape."
+                     long_help="Advances 2D soap bubbles by surface tension with exact area, driven by a target's driver field.">
+        Each closed loop of the input (polygons, or polylines whose last point
+        repeats the first) is one bubble. The optional DriverField input (the
+        output of Image To Driver Field) steers the bubbles toward the target
+        shape; without it they relax by surface tension alone. Frame k is at
+        time k x StepsPerFrame x TimeStep: press Play to run the simulation.
+        Output: one closed polyline per bubble with point arrays Velocity,
+        Curvature and DrivingForce, cell arrays BubbleId, Area and TargetArea,
+        and field data SimulationTime and StepCount. Vertices outside the
+        driver field feel no driving force.
+      </Documentation>
+      <InputProperty name="Input" port_index="0" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData"/>
+        </DataTypeDomain>
+        <Documentation>The starting bubbles: closed loops in the z = 0 plane, for example from Bubble Seed.</Documentation>
+      </InputProperty>
+      <InputProperty name="DriverField" port_index="1" command="SetInputConnection" panel_widget="input_selector">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData"/>
+        </DataTypeDomain>
+        <Hints>
+          <Optional/>
+        </Hints>
+        <Documentation>Optional: the output of Image To Driver Field for the target shape.</Documentation>
+      </InputProperty>
 
-    <!-- BUBBLEFLOW_METRICS_PROXY -->
+      <DoubleVectorProperty name="SurfaceTension" command="SetSurfaceTension" number_of_elements="1" default_values="0.5">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
+        <Documentation>Surface tension sigma (length^3/time^2 at unit line density), &gt;= 0. Pulls the bubble round; larger values round the target's corners more. Default 0.5.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Attenuation" command="SetAttenuation" number_of_elements="1" default_values="2.0">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
+        <Documentation>Momentum attenuation gamma in 1/time, &gt;= 0: velocities decay as exp(-gamma t). 0 keeps the film oscillating; about 2 x sqrt(DrivingStrength) stops the up-and-down jitter near the target fastest. Default 2.</Documentation>
+      </DoubleVectorProperty>
+
+      <IntVectorProperty name="ForceModel" command="SetForceModel" number_of_elements="1" default_values="3">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Gradient (source paper)"/>
+          <Entry value="1" text="Log-gradient (Fattal)"/>
+          <Entry value="2" text="Signed distance (Shi and Yu)"/>
+          <Entry value="3" text="Region"/>
+        </EnumerationDomain>
+        <Documentation>How the target steers the bubble. Gradient: DrivingStrength x grad(DriverField), the source paper's force (rounds corners, can stall in concavities). Log-gradient: Fattal's grad(DriverField)/(DriverField+eps), stronger far away. Signed distance: -DrivingStrength x phi x grad(phi) toward the outline. Region (default): pushes the curve outward where it lies inside the target and inward where outside, proportional to the signed distance near the outline; keeps corners and fills concavities.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="DrivingStrength" command="SetDrivingStrength" number_of_elements="1" default_values="1.0">
+        <DoubleRangeDomain name="range" min="0" max="1000"/>
+        <Documentation>Strength of the driving force, &gt;= 0. For Region and Signed distance a stiffness in 1/time^2 (the bubble settles in about 3/sqrt(DrivingStrength) time units); for the gradient models an acceleration scale in length^2/time^2. Default 1.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="RegionWidth" command="SetRegionWidth" number_of_elements="1" default_values="8.0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="1e-6" max="10000"/>
+        <Documentation>Region model: distance from the outline, world units, over which the force grows linearly before it saturates at DrivingStrength x RegionWidth. Default 8.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="NormalForceOnly" command="SetNormalForceOnly" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Keep only the component of the driving force normal to the curve (the tangential part does not change the shape and bunches vertices). Default on.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="AreaMode" command="SetAreaMode" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Target"/>
+          <Entry value="1" text="Input"/>
+        </EnumerationDomain>
+        <Documentation>The area each bubble keeps exactly. Target: the driver field's TargetArea (the shape's area), reached by a smooth ramp over AreaRampTime. Input: each bubble's own starting area. Without a driver field the input area is kept.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="AreaRampTime" command="SetAreaRampTime" number_of_elements="1" default_values="2.0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="10000"/>
+        <Documentation>Time units over which a bubble's area moves smoothly from its start value to its target. 0 jumps at once. Default 2.</Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="TimeStep" command="SetTimeStep" number_of_elements="1" default_values="0.1">
+        <DoubleRangeDomain name="range" min="1e-9" max="10"/>
+        <Documentation>Time step in time units, &gt; 0. Tension is treated semi-implicitly, so any value is stable against the tension; keep TimeStep x sqrt(DrivingStrength) below about 0.5 for an accurate drive. Default 0.1.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="StepsPerFrame" command="SetStepsPerFrame" number_of_elements="1" default_values="10">
+        <IntRangeDomain name="range" min="1" max="100000"/>
+        <Documentation>Time steps between output frames, &gt;= 1. Default 10.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="NumberOfFrames" command="SetNumberOfFrames" number_of_elements="1" default_values="60">
+        <IntRangeDomain name="range" min="0" max="1000000"/>
+        <Documentation>Number of frames after the initial one; the animation runs from 0 to NumberOfFrames x StepsPerFrame x TimeStep. Default 60.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="TimestepValues" information_only="1" repeatable="1">
+        <TimeStepsInformationHelper/>
+        <Documentation>The simulation times of the output frames.</Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="EdgeLength" command="SetEdgeLength" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="10000"/>
+        <Documentation>Target edge length of the curve in world units: every step edges longer than 1.5x are split and shorter than 0.5x collapsed. 0 (default) uses the mean edge length of the input loops. Smaller resolves sharper corners at a higher cost.</Documentation>
+      </DoubleVectorProperty>
+
+      <PropertyGroup label="Physics">
+        <Property name="SurfaceTension"/>
+        <Property name="Attenuation"/>
+      </PropertyGroup>
+      <PropertyGroup label="Control">
+        <Property name="ForceModel"/>
+        <Property name="DrivingStrength"/>
+        <Property name="RegionWidth"/>
+        <Property name="NormalForceOnly"/>
+        <Property name="AreaMode"/>
+        <Property name="AreaRampTime"/>
+      </PropertyGroup>
+      <PropertyGroup label="Time">
+        <Property name="TimeStep"/>
+        <Property name="StepsPerFrame"/>
+        <Property name="NumberOfFrames"/>
+      </PropertyGroup>
+      <PropertyGroup label="Remeshing">
+        <Property name="EdgeLength"/>
+      </PropertyGroup>
+      <Hints>
+        <ShowInMenu category="BubbleFlow"/>
+      </Hints>
+    </SourceProxy>
+
+    <!-- ============================================================ -->
+    <SourceProxy name="BubbleShapeMetrics" class="vtkBubbleShapeMetrics" label="Bubble Shape Metrics">
+      <Documentation short_help="Measures how well a bubble matches its target shape: one table row."
+                     long_help="Compares bubble loops with a target mask: overlap, distances, area and corner gaps.">
+        Input: the bubble (closed loops in z = 0: polygons or polylines, e.g.
+        the output of Bubble Flow). Target: a 2D image with a mask point
+        array (a value above 0.5 is inside), e.g. Target Image Reader or
+        Image To Driver Field. Output: a table with one row: IoU
+        (intersection over union of the bubble interior and the mask, by
+        pixel centres), HausdorffDistance and MeanDistance (symmetric, between
+        the bubble curve and the target outline, in pixels), AreaError
+        (|A - A_target| / A_target), MaxCornerGap (largest distance from a
+        convex target corner to the curve, pixels), CornerCount (convex target
+        corners) and SimulationTime when the bubble carries it. Apply it to
+        Bubble Flow and play the animation to follow convergence; Plot Data
+        Over Time charts the metrics against time.
+      </Documentation>
+      <InputProperty name="Input" port_index="0" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData"/>
+        </DataTypeDomain>
+        <Documentation>The bubble: closed loops in the z = 0 plane, for example the output of Bubble Flow.</Documentation>
+      </InputProperty>
+      <InputProperty name="Target" port_index="1" command="SetInputConnection" panel_widget="input_selector">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData"/>
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1"/>
+        <Documentation>The target: a 2D image with a mask point array, for example Target Image Reader or Image To Driver Field.</Documentation>
+      </InputProperty>
+      <DoubleVectorProperty name="CornerAngle" command="SetCornerAngle" number_of_elements="1" default_values="45.0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="1" max="179"/>
+        <Documentation>Degrees the target outline must turn within about 4 pixels on either side of a point for it to count as a corner (CornerCount, MaxCornerGap). Default 45: round parts with a radius above about 5 pixels are not corners.</Documentation>
+      </DoubleVectorProperty>
+      <Hints>
+        <ShowInMenu category="BubbleFlow"/>
+      </Hints>
+    </SourceProxy>
   </ProxyGroup>
 </ServerManagerConfiguration>

@@ -1,9 +1,17 @@
 set(classes
   vtkBubbleFlowFilter
   vtkBubbleSeedSource
+  vtkBubbleShapeMetrics
   vtkImageToDriverField
 )
 
+# The OpenCV <-> vtkImageData bridge exposes cv::Mat in its header: private, never wrapped.
+set(private_classes
+  vtkOpenCVImageBridge
+)
+
 vtk_module_add_module(BubbleFlow::Filters
-  CLASSES ${classes})
+  CLASSES ${classes}
+  PRIVATE_CLASSES ${private_classes})
 vtk_module_link(BubbleFlow::Filters PRIVATE BubbleFlow::FiltersCore)
+vtk_module_link(BubbleFlow::Filters PRIVATE opencv_core)

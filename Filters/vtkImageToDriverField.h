@@ -1,18 +1,94 @@
-// stub: being written
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkImageToDriverField
+ * @brief   Turns a target mask image into the driver field a bubble follows.
+ *
+ * Input: a single-slice vtkImageData (z extent of one point) with a numeric,
+ * one-component mask point array chosen with SetInputArrayToProcess(0, ...)
+ * (default: point array "TargetMask"). A value > 0.5 is inside the target;
+ * anything else, NaN included, is outside. Square pixels only.
+ *
+ * Output: the input geometry (extent, origin, spacing, direction) with point
+ * arrays
+ *  - "DriverField" (float, active scalars): the band of full width BandWidth
+ *    along the target outline, Gaussian-blurred with standard deviation
+ *    BlurSigma, normalised to a maximum of 1 (dimensionless);
+ *  - "DriverGradient" (float 3-vector, active vectors): (d/dx, d/dy, 0) of
+ *    DriverField per world unit;
+ *  - "SignedDistance" (float): distance to the outline in world units,
+ *    negative inside, positive outside;
+ *  - the mask array, passed through unchanged;
+ * and field data "TargetArea" (double, world units squared): inside pixels
+ * times pixel area, replacing any TargetArea of the input. Other input field
+ * data is passed through. Definitions, border handling and scaling are in
+ * Filters/Core/DriverField.h (bubbleflow::ComputeDriverField does the work).
+ *
+ * Lengths (BandWidth, BlurSigma) are world units: pixels times spacing.
+ * The defaults (4 and 3) suit a target of a few hundred pixels at spacing 1.
+ *
+ * Pieces and ranks: the filter always asks its input for the WHOLE_EXTENT,
+ * computes the field of the whole image (a blur computed per slab would have
+ * seams), then crops its output to the requested UPDATE_EXTENT. Every MPI
+ * rank therefore gets the same values; a consumer that needs the whole field
+ * (the bubble flow) must request the whole extent from this filter.
+ *
+ * OpenCV's thread pool is left as the application configured it (under
+ * mpiexec, cv::setNumThreads is the application's decision).
+ *
+ * Errors (vtkErrorMacro, RequestData returns 0): no input, missing or
+ * multi-component mask array, a 3D image, a mask without inside pixels,
+ * non-square pixels, non-positive or NaN BandWidth/BlurSigma. An image with
+ * no points (an empty piece) gives an empty output without error.
+ */
 #ifndef vtkImageToDriverField_h
 #define vtkImageToDriverField_h
+
 #include "BubbleFlowFiltersModule.h"
 #include "vtkImageAlgorithm.h"
+
 class BUBBLEFLOWFILTERS_EXPORT vtkImageToDriverField : public vtkImageAlgorithm
 {
 public:
   static vtkImageToDriverField* New();
   vtkTypeMacro(vtkImageToDriverField, vtkImageAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /**
+   * Full width of the band along the target outline, world units (> 0).
+   * Default 4. A width under one pixel still keeps the pixels touching the
+   * outline; a width larger than the image makes the field flat.
+   */
+  vtkSetClampMacro(BandWidth, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(BandWidth, double);
+  ///@}
+
+  ///@{
+  /**
+   * Standard deviation of the Gaussian blur of the band, world units (> 0,
+   * at most the image's larger side). Default 3. Larger captures a bubble
+   * from farther away but rounds corners by about 0.7 x BlurSigma.
+   */
+  vtkSetClampMacro(BlurSigma, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(BlurSigma, double);
+  ///@}
+
 protected:
-  vtkImageToDriverField() = default;
+  vtkImageToDriverField();
   ~vtkImageToDriverField() override = default;
+
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  double BandWidth = 4.0;
+  double BlurSigma = 3.0;
+
 private:
+  int Execute(vtkInformationVector** inputVector, vtkInformationVector* outputVector);
+
   vtkImageToDriverField(const vtkImageToDriverField&) = delete;
   void operator=(const vtkImageToDriverField&) = delete;
 };
+
 #endif

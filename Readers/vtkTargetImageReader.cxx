@@ -1,3 +1,262 @@
+// SPDX-FileCopyrightText: Copyright (c) BubbleFlow contributors
+// SPDX-License-Identifier: BSD-3-Clause
 #include "vtkTargetImageReader.h"
+
+#include "TargetImageDecoder.h"
+
+#include "vtkAlgorithm.h"
+#include "vtkDataObject.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <exception>
+#include <limits>
+#include <new>
+
 vtkStandardNewMacro(vtkTargetImageReader);
+
+namespace
+{
+/// Default spacing: one world unit per pixel.
+constexpr double DefaultPixelSize = 1.0;
+
+bubbleflow::TargetImageOptions MakeOptions(double threshold, bool invert, vtkIdType maxPixels)
+{
+  bubbleflow::TargetImageOptions options;
+  options.Threshold = threshold;
+  options.InvertMask = invert;
+  options.MaxPixels = maxPixels > 0 ? static_cast<std::uint64_t>(maxPixels) : 0;
+  return options;
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+vtkTargetImageReader::vtkTargetImageReader()
+{
+  const bubbleflow::TargetImageOptions defaults;
+  this->PixelSize = DefaultPixelSize;
+  this->Threshold = defaults.Threshold;
+  this->InvertMask = defaults.InvertMask ? 1 : 0;
+  this->MaximumPixels = static_cast<vtkIdType>(
+    std::min<std::uint64_t>(defaults.MaxPixels, static_cast<std::uint64_t>(VTK_ID_MAX)));
+  // A source: no input port.
+  this->SetNumberOfInputPorts(0);
+}
+
+//------------------------------------------------------------------------------
+vtkTargetImageReader::~vtkTargetImageReader()
+{
+  this->SetFileName(nullptr);
+}
+
+//------------------------------------------------------------------------------
+void vtkTargetImageReader::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
+  os << indent << "PixelSize: " << this->PixelSize << "\n";
+  os << indent << "Threshold: " << this->Threshold << "\n";
+  os << indent << "InvertMask: " << (this->InvertMask ? "On" : "Off") << "\n";
+  os << indent << "MaximumPixels: " << this->MaximumPixels << "\n";
+}
+
+//------------------------------------------------------------------------------
+void vtkTargetImageReader::Fail(vtkInformationVector* outputVector, const std::string& message)
+{
+  vtkErrorMacro(<< message);
+  if (vtkInformation* outInfo = outputVector->GetInformationObject(0))
+  {
+    // An empty whole extent: nothing to produce, and no second complaint from
+    // the executive about a missing extent.
+    const int empty[6] = { 0, -1, 0, -1, 0, -1 };
+    outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
+    if (vtkDataObject* output = outInfo->Get(vtkDataObject::DATA_OBJECT()))
+    {
+      output->Initialize();
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkTargetImageReader::CheckProperties()
+{
+  // The clamp macros cannot stop NaN.
+  if (!(this->PixelSize > 0.0) || !std::isfinite(this->PixelSize))
+  {
+    vtkErrorMacro(<< "PixelSize is " << this->PixelSize
+                  << "; it must be a positive number of world units per pixel (default 1).");
+    return false;
+  }
+  if (!(this->Threshold >= 0.0 && this->Threshold <= 1.0))
+  {
+    vtkErrorMacro(<< "Threshold is " << this->Threshold << "; set it in [0,1] (default 0.5).");
+    return false;
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+int vtkTargetImageReader::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  if (!this->FileName || !*this->FileName)
+  {
+    this->Fail(outputVector,
+      "No FileName was set; set FileName to a PNG, JPEG, BMP, TIFF or PGM/PBM target image.");
+    return 0;
+  }
+  if (!this->CheckProperties())
+  {
+    this->Fail(outputVector, "Invalid properties for '" + std::string(this->FileName) + "'.");
+    return 0;
+  }
+  try
+  {
+    // Header only: cheap, and refuses oversized images before any decoding.
+    bubbleflow::TargetImageHeader header;
+    std::string error;
+    if (!bubbleflow::ReadTargetImageHeader(this->FileName,
+          MakeOptions(this->Threshold, this->InvertMask != 0, this->MaximumPixels), header, error))
+    {
+      this->Fail(outputVector, "Cannot read target image " + error);
+      return 0;
+    }
+    const int extent[6] = { 0, header.Width - 1, 0, header.Height - 1, 0, 0 };
+    const double origin[3] = { 0.0, 0.0, 0.0 };
+    const double spacing[3] = { this->PixelSize, this->PixelSize, 1.0 };
+    outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+    outInfo->Set(vtkDataObject::ORIGIN(), origin, 3);
+    outInfo->Set(vtkDataObject::SPACING(), spacing, 3);
+    vtkDataObject::SetPointDataActiveScalarInfo(outInfo, VTK_UNSIGNED_CHAR, 1);
+    // Every rank reads the whole (small) image: accept any piece request,
+    // never split into sub-extents.
+    outInfo->Set(vtkAlgorithm::CAN_HANDLE_PIECE_REQUEST(), 1);
+    outInfo->Remove(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT());
+  }
+  catch (const std::exception& e)
+  {
+    this->Fail(outputVector,
+      "Cannot read target image '" + std::string(this->FileName) + "': " + e.what());
+    return 0;
+  }
+  catch (...)
+  {
+    this->Fail(outputVector,
+      "Cannot read target image '" + std::string(this->FileName) + "': unknown error.");
+    return 0;
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkTargetImageReader::RequestData(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  vtkImageData* output = vtkImageData::GetData(outInfo);
+  if (!output)
+  {
+    vtkErrorMacro(<< "The output is not a vtkImageData; this is a pipeline set-up error.");
+    return 0;
+  }
+  output->Initialize();
+  if (!this->FileName || !*this->FileName)
+  {
+    this->Fail(outputVector,
+      "No FileName was set; set FileName to a PNG, JPEG, BMP, TIFF or PGM/PBM target image.");
+    return 0;
+  }
+  if (!this->CheckProperties())
+  {
+    this->Fail(outputVector, "Invalid properties for '" + std::string(this->FileName) + "'.");
+    return 0;
+  }
+  const std::string fileName = this->FileName;
+  try
+  {
+    this->UpdateProgress(0.0);
+    bubbleflow::TargetImage image;
+    std::string error;
+    if (!bubbleflow::DecodeTargetImage(fileName,
+          MakeOptions(this->Threshold, this->InvertMask != 0, this->MaximumPixels), image, error))
+    {
+      this->Fail(outputVector, "Cannot read target image " + error);
+      return 0;
+    }
+    this->UpdateProgress(0.7);
+
+    int whole[6];
+    outInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+    if (whole[1] - whole[0] + 1 != image.Width || whole[3] - whole[2] + 1 != image.Height)
+    {
+      this->Fail(outputVector,
+        "Target image '" + fileName +
+          "' changed size between reading its header and its pixels (was it rewritten "
+          "meanwhile?); update the pipeline again.");
+      return 0;
+    }
+
+    // Always the whole extent, whatever piece was requested.
+    output->SetExtent(whole);
+    output->SetOrigin(0.0, 0.0, 0.0);
+    output->SetSpacing(this->PixelSize, this->PixelSize, 1.0);
+
+    const vtkIdType count = static_cast<vtkIdType>(image.Width) * image.Height;
+    vtkNew<vtkUnsignedCharArray> mask;
+    mask->SetName("TargetMask");
+    mask->SetNumberOfComponents(1);
+    mask->SetNumberOfTuples(count);
+    std::memcpy(mask->GetPointer(0), image.Mask.data(), static_cast<std::size_t>(count));
+
+    vtkNew<vtkFloatArray> intensity;
+    intensity->SetName("Intensity");
+    intensity->SetNumberOfComponents(1);
+    intensity->SetNumberOfTuples(count);
+    std::memcpy(intensity->GetPointer(0), image.Intensity.data(),
+      static_cast<std::size_t>(count) * sizeof(float));
+
+    output->GetPointData()->SetScalars(mask);
+    output->GetPointData()->AddArray(intensity);
+
+    vtkNew<vtkDoubleArray> area;
+    area->SetName("TargetArea");
+    area->SetNumberOfComponents(1);
+    area->SetNumberOfTuples(1);
+    area->SetValue(
+      0, static_cast<double>(image.InsideCount) * this->PixelSize * this->PixelSize);
+    output->GetFieldData()->AddArray(area);
+    this->UpdateProgress(1.0);
+  }
+  catch (const std::bad_alloc&)
+  {
+    this->Fail(outputVector,
+      "Not enough memory for target image '" + fileName +
+        "'; downscale the image or lower MaximumPixels.");
+    return 0;
+  }
+  catch (const std::exception& e)
+  {
+    this->Fail(outputVector, "Cannot read target image '" + fileName + "': " + e.what());
+    return 0;
+  }
+  catch (...)
+  {
+    this->Fail(outputVector, "Cannot read target image '" + fileName + "': unknown error.");
+    return 0;
+  }
+  return 1;
+}

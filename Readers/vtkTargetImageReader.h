@@ -1,18 +1,115 @@
-// stub: being written
+// SPDX-FileCopyrightText: Copyright (c) BubbleFlow contributors
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class vtkTargetImageReader
+ * @brief Reads the picture of a target shape (PNG, JPEG, BMP, TIFF, PGM/PPM/PBM)
+ * into a mask and an intensity image.
+ *
+ * Input: none (a source); the file named by FileName. The format is
+ * recognised by its content (magic bytes), not by its extension. Images with
+ * more than MaximumPixels pixels are refused from their header, before any
+ * decoding. Decoding is done by bubbleflow::DecodeTargetImage (OpenCV), see
+ * TargetImageDecoder.h for the depth, colour, alpha and TIFF policies.
+ *
+ * Output: vtkImageData, one point per pixel, extent (0..w-1, 0..h-1, 0..0),
+ * origin (0,0,0), spacing (PixelSize, PixelSize, 1) in world units. Row 0 is
+ * the bottom of the picture (y up), so the picture is upright in a render
+ * view. Point arrays:
+ * - `TargetMask` (vtkUnsignedCharArray, active scalars): 1 inside the shape,
+ *   0 outside. Inside means intensity < Threshold (>= Threshold with
+ *   InvertMask); transparent pixels (alpha < 0.5) are always outside.
+ * - `Intensity` (vtkFloatArray): luminance in [0,1] (Rec. 601 weights for
+ *   colour images; 16-bit samples divided by 65535).
+ * Field data `TargetArea` (vtkDoubleArray, 1 tuple): number of inside pixels
+ * times PixelSize^2, in world units squared. An all-white image gives an
+ * empty mask and TargetArea 0; that is not an error here.
+ *
+ * Parallel: the image is small and every rank needs all of it, so the reader
+ * accepts any piece request and always produces the whole extent on every
+ * rank (it does not advertise CAN_PRODUCE_SUB_EXTENT).
+ *
+ * Errors: any failure (missing, empty, truncated, corrupt, unsupported or
+ * oversized file) is reported with vtkErrorMacro naming the file and what to
+ * do; the request returns 0 and the output is left empty. No exception
+ * escapes.
+ */
 #ifndef vtkTargetImageReader_h
 #define vtkTargetImageReader_h
+
 #include "BubbleFlowReadersModule.h"
 #include "vtkImageAlgorithm.h"
+
+#include <string> // for std::string
+
 class BUBBLEFLOWREADERS_EXPORT vtkTargetImageReader : public vtkImageAlgorithm
 {
 public:
   static vtkTargetImageReader* New();
   vtkTypeMacro(vtkTargetImageReader, vtkImageAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Smallest accepted PixelSize (world units); PixelSize must be positive.
+  static constexpr double MinimumPixelSize = 1e-9;
+
+  ///@{
+  /// The image file to read.
+  vtkSetStringMacro(FileName);
+  vtkGetStringMacro(FileName);
+  ///@}
+
+  ///@{
+  /// Size of one pixel in world units (the output spacing in x and y).
+  /// Default 1 (world units are pixels); clamped to [MinimumPixelSize, max double].
+  vtkSetClampMacro(PixelSize, double, MinimumPixelSize, VTK_DOUBLE_MAX);
+  vtkGetMacro(PixelSize, double);
+  ///@}
+
+  ///@{
+  /// Intensity in [0,1] separating shape from background. Default 0.5.
+  vtkSetClampMacro(Threshold, double, 0.0, 1.0);
+  vtkGetMacro(Threshold, double);
+  ///@}
+
+  ///@{
+  /// Off (default): the shape is dark on a light background (intensity <
+  /// Threshold is inside). On: the shape is light on a dark background
+  /// (intensity >= Threshold is inside).
+  vtkSetMacro(InvertMask, vtkTypeBool);
+  vtkGetMacro(InvertMask, vtkTypeBool);
+  vtkBooleanMacro(InvertMask, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// Images with more pixels than this are refused before decoding.
+  /// Default 64 Mpixel (64*1024*1024); at least 1.
+  vtkSetClampMacro(MaximumPixels, vtkIdType, 1, VTK_ID_MAX);
+  vtkGetMacro(MaximumPixels, vtkIdType);
+  ///@}
+
 protected:
-  vtkTargetImageReader() = default;
-  ~vtkTargetImageReader() override = default;
+  vtkTargetImageReader();
+  ~vtkTargetImageReader() override;
+
+  int RequestInformation(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+  int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+
+  // Defaults are set in the constructor from the decoder's options (one home).
+  char* FileName = nullptr;
+  double PixelSize;
+  double Threshold;
+  vtkTypeBool InvertMask;
+  vtkIdType MaximumPixels;
+
 private:
   vtkTargetImageReader(const vtkTargetImageReader&) = delete;
   void operator=(const vtkTargetImageReader&) = delete;
+
+  /// Checks FileName and the numeric properties; false after reporting an error.
+  bool CheckProperties();
+  /// Empties the output and reports the message.
+  void Fail(vtkInformationVector* outputVector, const std::string& message);
 };
+
 #endif

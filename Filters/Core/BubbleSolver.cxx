@@ -461,6 +461,14 @@ void BubbleSolver::ComputeDrive(BubbleLoop& loop) const
   }
 }
 
+void BubbleSolver::UpdateDiagnostics()
+{
+  for (BubbleLoop& loop : this->LoopsData)
+  {
+    this->ComputeDrive(loop);
+  }
+}
+
 BubbleSolver::Status BubbleSolver::Step()
 {
   std::string err;

@@ -138,6 +138,9 @@ public:
   void AddLoop(const std::vector<Vec2>& points, double targetArea);
   void Clear();
 
+  /// Recomputes each loop's Curvature and Drive at its current positions.
+  void UpdateDiagnostics();
+
   /// Advances one time step. On failure LastError() says why.
   Status Step();
 

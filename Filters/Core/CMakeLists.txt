@@ -3,6 +3,7 @@
 add_library(BubbleFlowCore STATIC
   BubbleSolver.cxx
   DriverField.cxx
+  SeedPlacement.cxx
   ShapeMetrics.cxx)
 add_library(BubbleFlow::FiltersCore ALIAS BubbleFlowCore)
 target_include_directories(BubbleFlowCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -11,6 +11,40 @@
  *    positive outside, zero half-way between an inside and an outside pixel
  *    centre), used by the distance and region force models.
  * All lengths are world units (pixel spacing included).
+ *
+ * Definitions (pixel units, h = spacing):
+ *  - The outline lies half-way between the centres of an inside and an
+ *    outside pixel. For an outside pixel, d = (distance to the nearest inside
+ *    pixel centre) - 0.5; for an inside pixel, d = -((distance to the nearest
+ *    outside pixel centre) - 0.5). SignedDistance = d * h. Distances are exact
+ *    Euclidean (cv::distanceTransform, DIST_L2, DIST_MASK_PRECISE).
+ *  - Pixels outside the image do not exist for the distances (a shape cut by
+ *    the image border has no outline along the border), except when the mask
+ *    has no outside pixel at all: then the ring just beyond the image border
+ *    counts as outside, so an all-inside image still has an outline.
+ *  - Band: |d| <= max(BandWidth / 2, h / 2), so the band always holds the
+ *    pixels touching the outline even for a BandWidth under one pixel. A band
+ *    wider than the image is allowed: the band then covers the image, the
+ *    field is 1 everywhere and the gradient 0 (valid, but it drives nothing).
+ *  - Blur: Gaussian with sigma = BlurSigma / h pixels, kernel size
+ *    2 * ceil(3 sigma) + 1, BORDER_REPLICATE (the world beyond the image looks
+ *    like its edge, matching a sampler that clamps to the border). A sigma
+ *    under kMinimumBlurSigmaPixels is no blur. A sigma larger than the image's
+ *    larger dimension is refused (the field would be flat).
+ *  - Gradient: Sobel ksize 3 with BORDER_REPLICATE. The 3x3 Sobel kernel
+ *    ([1 2 1] smoothing times [-1 0 1] difference) returns 8 times the
+ *    derivative per pixel, so it is scaled by 1 / (8 h) to give d/dx and d/dy
+ *    per world unit. Row j increases with y (Grid2D order), so GradientY is
+ *    d/dy with y up; no flip anywhere.
+ *  - Only square pixels are supported: distances in pixel units need one
+ *    spacing. Non-square spacing is refused with an error telling the user to
+ *    resample.
+ *  - With ComputeSignedDistance false the band comes from an exact
+ *    morphological test (dilate/erode with the disk of the band radius) when
+ *    the band radius is small (kMaximumMorphologyRadiusPixels), which skips
+ *    the two distance transforms (the most expensive part). Field and
+ *    gradients are identical either way; SignedDistance is then left empty.
+ *  - OpenCV's own thread pool is used as configured by the caller.
  */
 #ifndef bubbleflow_DriverField_h
 #define bubbleflow_DriverField_h
@@ -18,11 +52,19 @@
 #include "Grid2D.h"
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace bubbleflow
 {
+
+/// Blur sigmas below this many pixels are treated as no blur.
+constexpr double kMinimumBlurSigmaPixels = 0.05;
+/// Band radii (pixels) up to this use dilate/erode instead of distance transforms.
+constexpr double kMaximumMorphologyRadiusPixels = 5.0;
+/// Relative tolerance below which two spacings count as square pixels.
+constexpr double kSquarePixelTolerance = 1e-6;
 
 struct DriverFieldParameters
 {
@@ -30,22 +72,32 @@ struct DriverFieldParameters
   double BandWidth{ 4.0 };
   /// Standard deviation of the Gaussian blur of the band, world units (> 0).
   double BlurSigma{ 3.0 };
+  /// Fill DriverFieldResult::SignedDistance (costs two distance transforms).
+  bool ComputeSignedDistance{ true };
 };
+
+/// Internal working images (defined in DriverField.cxx).
+struct DriverFieldScratch;
 
 struct DriverFieldResult
 {
   std::vector<float> Field;          ///< blurred band, max 1
   std::vector<float> GradientX;      ///< d Field / dx per world unit
   std::vector<float> GradientY;      ///< d Field / dy per world unit
-  std::vector<float> SignedDistance; ///< world units, < 0 inside
+  std::vector<float> SignedDistance; ///< world units, < 0 inside (empty if not computed)
   std::size_t InsideCount{ 0 };      ///< mask pixels inside
   double TargetArea{ 0.0 };          ///< InsideCount * pixel area
+  /// Working images kept for the next call with this result (repeated calls
+  /// at one size then allocate nothing); reset() it to free the memory.
+  std::shared_ptr<DriverFieldScratch> Scratch;
 };
 
 /**
  * Computes the driver field of `mask` (Grid2D order, nonzero = inside).
  * Returns false and sets `error` to a message a user can act on when the
  * input cannot give a field (empty grid, no inside pixel, bad parameters).
+ * Never throws (OpenCV and allocation failures are returned as errors).
+ * `result` vectors are reused when they already have the right size.
  */
 bool ComputeDriverField(const Grid2D& grid, const std::uint8_t* mask,
   const DriverFieldParameters& params, DriverFieldResult& result, std::string& error);

@@ -1,1 +1,14 @@
-# benchmarks
+# Google Benchmark programs: built, never added as ctest tests (timings are
+# machine-dependent). Run by hand, e.g.
+#   bin/BenchDriverField --benchmark_min_time=0.2
+find_package(benchmark REQUIRED)
+
+add_executable(BenchDriverField BenchDriverField.cxx)
+target_link_libraries(BenchDriverField PRIVATE
+  BubbleFlow::FiltersCore
+  VTK::CommonCore VTK::CommonDataModel VTK::ImagingCore VTK::ImagingGeneral
+  opencv_core opencv_imgproc
+  benchmark::benchmark)
+
+add_executable(BenchBubbleFlow BenchBubbleFlow.cxx)
+target_link_libraries(BenchBubbleFlow PRIVATE BubbleFlow::FiltersCore benchmark::benchmark)

@@ -1,1 +1,36 @@
-# pvpython tests
+# pvpython / pvbatch tests of the built plugin. They load it through
+# scripts/bubbleflow_pipeline.py, exactly as the demo and user scripts do.
+set(py_env
+  "BUBBLEFLOW_PLUGIN=${BUBBLEFLOW_PLUGIN_FILE}"
+  "BUBBLEFLOW_TEST_TEMP_DIR=${BUBBLEFLOW_TEST_TEMP_DIR}"
+  "PYTHONPATH=${PROJECT_SOURCE_DIR}/scripts"
+  "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+  "OMPI_MCA_rmaps_base_oversubscribe=1")
+
+function (bubbleflow_add_python_test name script)
+  add_test(NAME Python.${name}
+    COMMAND ${PVPYTHON_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/${script}" ${ARGN})
+  set_tests_properties(Python.${name} PROPERTIES ENVIRONMENT "${py_env}" TIMEOUT 600)
+endfunction ()
+
+bubbleflow_add_python_test(PluginPipeline test_plugin_pipeline.py)
+
+if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
+  set(mpi_dir "${BUBBLEFLOW_TEST_TEMP_DIR}/mpi")
+  foreach (ranks 1 2 3)
+    if (ranks EQUAL 1)
+      set(cmd ${PVBATCH_EXECUTABLE})
+    else ()
+      set(cmd ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n ${ranks} ${PVBATCH_EXECUTABLE})
+    endif ()
+    add_test(NAME Python.MpiPipeline${ranks}
+      COMMAND ${cmd} "${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_pipeline.py"
+        --out "${mpi_dir}/ranks${ranks}.json" --reference "${mpi_dir}/ranks1.json")
+    set_tests_properties(Python.MpiPipeline${ranks} PROPERTIES ENVIRONMENT "${py_env}" TIMEOUT 600)
+    if (ranks EQUAL 1)
+      set_tests_properties(Python.MpiPipeline1 PROPERTIES FIXTURES_SETUP mpi_reference)
+    else ()
+      set_tests_properties(Python.MpiPipeline${ranks} PROPERTIES FIXTURES_REQUIRED mpi_reference)
+    endif ()
+  endforeach ()
+endif ()

@@ -1,0 +1,246 @@
+// SPDX-FileCopyrightText: Copyright (c) BubbleFlow contributors
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkBubbleShapeMetrics.h"
+
+#include "ShapeMetrics.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellArrayIterator.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkMatrix3x3.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkTable.h"
+
+#include <exception>
+#include <string>
+#include <vector>
+
+vtkStandardNewMacro(vtkBubbleShapeMetrics);
+
+namespace
+{
+const char* const DefaultMaskArray = "TargetMask";
+
+/// Closed loops (x, y) of every polygon and polyline cell with >= 3 points.
+std::vector<std::vector<bubbleflow::Vec2>> ExtractLoops(vtkPolyData* poly)
+{
+  std::vector<std::vector<bubbleflow::Vec2>> loops;
+  vtkPoints* points = poly->GetPoints();
+  if (!points)
+  {
+    return loops;
+  }
+  for (vtkCellArray* cells : { poly->GetPolys(), poly->GetLines() })
+  {
+    if (!cells)
+    {
+      continue;
+    }
+    auto it = vtk::TakeSmartPointer(cells->NewIterator());
+    for (it->GoToFirstCell(); !it->IsDoneWithTraversal(); it->GoToNextCell())
+    {
+      vtkIdType n = 0;
+      const vtkIdType* ids = nullptr;
+      it->GetCurrentCell(n, ids);
+      if (n > 1 && ids[0] == ids[n - 1])
+      {
+        --n; // explicitly closed polyline
+      }
+      std::vector<bubbleflow::Vec2> loop;
+      loop.reserve(static_cast<std::size_t>(n));
+      for (vtkIdType k = 0; k < n; ++k)
+      {
+        double p[3];
+        points->GetPoint(ids[k], p);
+        loop.push_back({ p[0], p[1] });
+      }
+      if (loop.size() >= 3)
+      {
+        loops.push_back(std::move(loop));
+      }
+    }
+  }
+  return loops;
+}
+
+void AddColumn(vtkTable* table, const char* name, double value)
+{
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->InsertNextValue(value);
+  table->AddColumn(a);
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+vtkBubbleShapeMetrics::vtkBubbleShapeMetrics()
+{
+  this->SetNumberOfInputPorts(2);
+  this->SetNumberOfOutputPorts(1);
+  this->SetInputArrayToProcess(0, 1, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, DefaultMaskArray);
+}
+
+//------------------------------------------------------------------------------
+void vtkBubbleShapeMetrics::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "CornerAngle: " << this->CornerAngle << " degrees\n";
+}
+
+//------------------------------------------------------------------------------
+int vtkBubbleShapeMetrics::FillInputPortInformation(int port, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port == 0 ? "vtkPolyData" : "vtkImageData");
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkBubbleShapeMetrics::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  // The metrics compare against the whole target, whatever piece is asked for.
+  vtkInformation* imageInfo = inputVector[1]->GetInformationObject(0);
+  if (imageInfo && imageInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    imageInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
+      imageInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkBubbleShapeMetrics::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkPolyData* poly = vtkPolyData::GetData(inputVector[0], 0);
+  vtkImageData* image = vtkImageData::GetData(inputVector[1], 0);
+  vtkTable* output = vtkTable::GetData(outputVector, 0);
+  if (!poly || !image || !output)
+  {
+    vtkErrorMacro("Needs a bubble vtkPolyData on port 0 and a target vtkImageData on port 1.");
+    return 0;
+  }
+
+  int extent[6];
+  image->GetExtent(extent);
+  const int nx = extent[1] - extent[0] + 1;
+  const int ny = extent[3] - extent[2] + 1;
+  if (extent[5] != extent[4])
+  {
+    vtkErrorMacro("The target image has " << (extent[5] - extent[4] + 1)
+                                          << " z slices; shape metrics need a 2D image (one slice).");
+    return 0;
+  }
+  if (nx <= 0 || ny <= 0)
+  {
+    vtkErrorMacro("The target image is empty.");
+    return 0;
+  }
+  if (!image->GetDirectionMatrix()->IsIdentity())
+  {
+    vtkErrorMacro("The target image is oriented (non-identity direction matrix); only "
+                  "axis-aligned images are supported.");
+    return 0;
+  }
+
+  // The array name comes from SetInputArrayToProcess; it is always looked up
+  // in the target image's point data.
+  std::string name = DefaultMaskArray;
+  if (vtkInformation* arrayInfo = this->GetInputArrayInformation(0))
+  {
+    // An empty name (ParaView before its array domain has filled the
+    // property in) means the default.
+    if (arrayInfo->Has(vtkDataObject::FIELD_NAME()) && arrayInfo->Get(vtkDataObject::FIELD_NAME()) &&
+      *arrayInfo->Get(vtkDataObject::FIELD_NAME()) != '\0')
+    {
+      name = arrayInfo->Get(vtkDataObject::FIELD_NAME());
+    }
+  }
+  vtkDataArray* maskArray = image->GetPointData()->GetArray(name.c_str());
+  if (!maskArray)
+  {
+    vtkErrorMacro("The target image has no point array '"
+      << name << "'. Choose the mask array (MaskArray), e.g. TargetMask from Target Image Reader.");
+    return 0;
+  }
+  const vtkIdType count = static_cast<vtkIdType>(nx) * ny;
+  if (maskArray->GetNumberOfComponents() != 1 || maskArray->GetNumberOfTuples() != count)
+  {
+    vtkErrorMacro("Mask array '" << name << "' must have one component and one value per pixel ("
+                                 << maskArray->GetNumberOfComponents() << " components, "
+                                 << maskArray->GetNumberOfTuples() << " values for " << count
+                                 << " pixels).");
+    return 0;
+  }
+
+  try
+  {
+    const auto loops = ExtractLoops(poly);
+    if (loops.empty())
+    {
+      vtkErrorMacro("The bubble polydata holds no closed loop (polygon or polyline of at least 3 points).");
+      return 0;
+    }
+
+    bubbleflow::Grid2D grid;
+    grid.nx = nx;
+    grid.ny = ny;
+    double origin[3], spacing[3];
+    image->GetOrigin(origin);
+    image->GetSpacing(spacing);
+    grid.spacing[0] = spacing[0];
+    grid.spacing[1] = spacing[1];
+    grid.origin[0] = origin[0] + extent[0] * spacing[0];
+    grid.origin[1] = origin[1] + extent[2] * spacing[1];
+    if (!(spacing[0] > 0.0) || !(spacing[1] > 0.0))
+    {
+      vtkErrorMacro("The target image spacing must be positive along x and y.");
+      return 0;
+    }
+
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(count));
+    for (vtkIdType k = 0; k < count; ++k)
+    {
+      mask[static_cast<std::size_t>(k)] = maskArray->GetComponent(k, 0) > 0.5 ? 1 : 0;
+    }
+
+    const bubbleflow::ShapeMetricsResult r =
+      bubbleflow::ComputeShapeMetrics(grid, mask.data(), loops, this->CornerAngle);
+
+    vtkNew<vtkTable> table;
+    AddColumn(table, "IoU", r.IoU);
+    AddColumn(table, "HausdorffDistance", r.Hausdorff);
+    AddColumn(table, "MeanDistance", r.MeanDistance);
+    AddColumn(table, "AreaError", r.AreaError);
+    AddColumn(table, "MaxCornerGap", r.MaxCornerGap);
+    vtkNew<vtkIntArray> corners;
+    corners->SetName("CornerCount");
+    corners->InsertNextValue(r.CornerCount);
+    table->AddColumn(corners);
+    vtkFieldData* fd = poly->GetFieldData();
+    vtkDataArray* time = fd ? fd->GetArray("SimulationTime") : nullptr;
+    if (time && time->GetNumberOfTuples() > 0 && time->GetNumberOfComponents() > 0)
+    {
+      AddColumn(table, "SimulationTime", time->GetComponent(0, 0));
+    }
+    output->ShallowCopy(table);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Shape metrics failed: " << e.what());
+    return 0;
+  }
+  return 1;
+}

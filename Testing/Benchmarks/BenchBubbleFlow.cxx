@@ -1,0 +1,141 @@
+// Throughput of the bubble solver (vertex-steps per second) and the wall time
+// to reach a fixed simulated time as the resolution grows. Not a test: run
+//   build/bin/BenchBubbleFlow --benchmark_counters_tabular=true
+#include "BubbleSolver.h"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <vector>
+
+using namespace bubbleflow;
+
+namespace
+{
+constexpr double Pi = 3.14159265358979323846;
+constexpr int FieldSize = 2048;
+constexpr double CircleRadius = 800.0; // pixels, inside the 2048^2 field
+
+/// Analytic signed distance of a disk slightly smaller than the bubble, so
+/// every vertex samples the field and feels a force.
+struct DiskField
+{
+  std::vector<float> Rho, Gx, Gy, Phi;
+  DriverFieldView View;
+  DiskField()
+  {
+    const std::size_t n = static_cast<std::size_t>(FieldSize) * FieldSize;
+    Rho.assign(n, 0.0f);
+    Gx.assign(n, 0.0f);
+    Gy.assign(n, 0.0f);
+    Phi.resize(n);
+    const double c = 0.5 * FieldSize;
+    for (int j = 0; j < FieldSize; ++j)
+    {
+      for (int i = 0; i < FieldSize; ++i)
+      {
+        const double r = std::hypot(i - c, j - c);
+        const std::size_t k = static_cast<std::size_t>(j) * FieldSize + i;
+        Phi[k] = static_cast<float>(r - 0.97 * CircleRadius);
+        const double g = std::exp(-0.5 * std::pow((r - 0.97 * CircleRadius) / 3.0, 2));
+        Rho[k] = static_cast<float>(g);
+        Gx[k] = static_cast<float>(-g * (r - 0.97 * CircleRadius) / 9.0 * (i - c) / std::max(r, 1.0));
+        Gy[k] = static_cast<float>(-g * (r - 0.97 * CircleRadius) / 9.0 * (j - c) / std::max(r, 1.0));
+      }
+    }
+    View.Grid.nx = FieldSize;
+    View.Grid.ny = FieldSize;
+    View.Field = Rho.data();
+    View.GradientX = Gx.data();
+    View.GradientY = Gy.data();
+    View.SignedDistance = Phi.data();
+  }
+};
+
+const DiskField& Field()
+{
+  static const DiskField field;
+  return field;
+}
+
+BubbleSolver MakeSolver(int n, bool withField)
+{
+  std::vector<Vec2> x(static_cast<std::size_t>(n));
+  const double c = 0.5 * FieldSize;
+  for (int i = 0; i < n; ++i)
+  {
+    const double t = 2.0 * Pi * i / n;
+    // a small mode-3 wobble so the flow does real work
+    const double r = CircleRadius * (1.0 + 0.01 * std::cos(3.0 * t));
+    x[static_cast<std::size_t>(i)] = { c + r * std::cos(t), c + r * std::sin(t) };
+  }
+  SolverParameters p; // the filter's defaults
+  p.SurfaceTension = 0.5;
+  p.DrivingStrength = 1.0;
+  p.Attenuation = 2.0;
+  p.TimeStep = 0.1;
+  BubbleSolver solver;
+  solver.SetParameters(p);
+  if (withField)
+  {
+    solver.SetField(&Field().View);
+  }
+  solver.AddLoop(x, 0.0);
+  return solver;
+}
+
+void BM_Step(benchmark::State& state, bool withField)
+{
+  const int n = static_cast<int>(state.range(0));
+  BubbleSolver solver = MakeSolver(n, withField);
+  for (auto _ : state)
+  {
+    if (solver.Step() != BubbleSolver::Status::Ok)
+    {
+      state.SkipWithError(solver.LastError().c_str());
+      break;
+    }
+  }
+  state.counters["vertex_steps/s"] = benchmark::Counter(
+    static_cast<double>(n) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["N"] = n;
+}
+
+void BM_StepNoField(benchmark::State& state)
+{
+  BM_Step(state, false);
+}
+void BM_StepWithField(benchmark::State& state)
+{
+  BM_Step(state, true);
+}
+
+/// Wall time to simulate 2 time units. The semi-implicit tension keeps the
+/// default TimeStep stable at every resolution, so the step count is fixed
+/// and the time grows as N (an explicit code's dt ~ h makes it N^2).
+void BM_TimeToFixedSimulatedTime(benchmark::State& state)
+{
+  const int n = static_cast<int>(state.range(0));
+  for (auto _ : state)
+  {
+    state.PauseTiming();
+    BubbleSolver solver = MakeSolver(n, true);
+    state.ResumeTiming();
+    while (solver.Time() < 2.0 - 1e-12)
+    {
+      if (solver.Step() != BubbleSolver::Status::Ok)
+      {
+        state.SkipWithError(solver.LastError().c_str());
+        return;
+      }
+    }
+  }
+  state.counters["N"] = n;
+}
+} // namespace
+
+BENCHMARK(BM_StepNoField)->RangeMultiplier(4)->Range(256, 1 << 20)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepWithField)->RangeMultiplier(4)->Range(256, 1 << 20)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TimeToFixedSimulatedTime)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+BENCHMARK_MAIN();

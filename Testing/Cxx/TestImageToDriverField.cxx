@@ -1,0 +1,346 @@
+// Pipeline tests of vtkImageToDriverField.
+#include "vtkImageToDriverField.h"
+
+#include "vtkCallbackCommand.h"
+#include "vtkCommand.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkSmartPointer.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkTrivialProducer.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace
+{
+constexpr double kPi = 3.14159265358979323846;
+constexpr int N = 256;
+constexpr double C = 128.0;
+constexpr double R = 40.0;
+
+// N x N disk target (spacing h, origin 0), mask array of the given VTK type.
+vtkSmartPointer<vtkImageData> MakeDisk(int type = VTK_UNSIGNED_CHAR, const char* name = "TargetMask",
+  double h = 1.0, int nz = 1)
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(N, N, nz);
+  image->SetSpacing(h, h, h);
+  vtkSmartPointer<vtkDataArray> mask;
+  mask.TakeReference(vtkDataArray::CreateDataArray(type));
+  mask->SetName(name);
+  mask->SetNumberOfTuples(static_cast<vtkIdType>(N) * N * nz);
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < N; ++i)
+      {
+        const bool inside = (i - C) * (i - C) + (j - C) * (j - C) <= R * R;
+        mask->SetTuple1((static_cast<vtkIdType>(k) * N + j) * N + i, inside ? 1.0 : 0.0);
+      }
+  image->GetPointData()->AddArray(mask);
+  auto oldArea = vtkSmartPointer<vtkDoubleArray>::New();
+  oldArea->SetName("TargetArea");
+  oldArea->InsertNextValue(-1.0);
+  image->GetFieldData()->AddArray(oldArea);
+  return image;
+}
+
+struct ErrorCatcher
+{
+  int Count = 0;
+  std::string Last;
+  vtkNew<vtkCallbackCommand> Command;
+  explicit ErrorCatcher(vtkObject* observed)
+  {
+    this->Command->SetClientData(this);
+    this->Command->SetCallback([](vtkObject*, unsigned long, void* client, void* call) {
+      auto* self = static_cast<ErrorCatcher*>(client);
+      ++self->Count;
+      self->Last = call ? static_cast<const char*>(call) : "";
+    });
+    observed->AddObserver(vtkCommand::ErrorEvent, this->Command);
+  }
+};
+
+double Value(vtkDataArray* a, int i, int j, int c = 0)
+{
+  return a->GetComponent(static_cast<vtkIdType>(j) * N + i, c);
+}
+
+TEST(ImageToDriverField, DefaultsAndPrintSelf)
+{
+  vtkNew<vtkImageToDriverField> filter;
+  EXPECT_DOUBLE_EQ(filter->GetBandWidth(), 4.0);
+  EXPECT_DOUBLE_EQ(filter->GetBlurSigma(), 3.0);
+  std::ostringstream os;
+  filter->Print(os);
+  EXPECT_NE(os.str().find("BandWidth: 4"), std::string::npos);
+  EXPECT_NE(os.str().find("BlurSigma: 3"), std::string::npos);
+}
+
+TEST(ImageToDriverField, DiskThroughThePipeline)
+{
+  vtkNew<vtkImageToDriverField> filter;
+  filter->SetInputData(MakeDisk());
+  ErrorCatcher errors(filter);
+  filter->Update();
+  ASSERT_EQ(errors.Count, 0) << errors.Last;
+  vtkImageData* out = filter->GetOutput();
+  int ext[6];
+  out->GetExtent(ext);
+  EXPECT_EQ(ext[1], N - 1);
+  EXPECT_EQ(ext[3], N - 1);
+  EXPECT_EQ(ext[5], 0);
+
+  vtkPointData* pd = out->GetPointData();
+  auto* field = vtkFloatArray::SafeDownCast(pd->GetArray("DriverField"));
+  auto* gradient = vtkFloatArray::SafeDownCast(pd->GetArray("DriverGradient"));
+  auto* distance = vtkFloatArray::SafeDownCast(pd->GetArray("SignedDistance"));
+  ASSERT_TRUE(field && gradient && distance);
+  EXPECT_EQ(field->GetNumberOfComponents(), 1);
+  EXPECT_EQ(gradient->GetNumberOfComponents(), 3);
+  EXPECT_EQ(distance->GetNumberOfComponents(), 1);
+  EXPECT_EQ(pd->GetScalars(), field);
+  EXPECT_EQ(pd->GetVectors(), gradient);
+  ASSERT_NE(pd->GetArray("TargetMask"), nullptr);
+  EXPECT_TRUE(vtkUnsignedCharArray::SafeDownCast(pd->GetArray("TargetMask")));
+  EXPECT_DOUBLE_EQ(field->GetRange()[1], 1.0);
+  EXPECT_DOUBLE_EQ(gradient->GetRange(2)[0], 0.0);
+  EXPECT_DOUBLE_EQ(gradient->GetRange(2)[1], 0.0);
+
+  auto* area = vtkDoubleArray::SafeDownCast(out->GetFieldData()->GetArray("TargetArea"));
+  ASSERT_NE(area, nullptr);
+  EXPECT_EQ(area->GetNumberOfTuples(), 1);
+  EXPECT_NEAR(area->GetValue(0), kPi * R * R, 0.01 * kPi * R * R);
+
+  for (int k = 0; k < 32; ++k)
+  {
+    const double a = 2.0 * kPi * k / 32.0;
+    // Ridge: the largest value on the ray (pixel steps) lies within 1 px of R.
+    double best = -1.0;
+    double bestRadius = 0.0;
+    for (double rho = R - 12.0; rho <= R + 12.0; rho += 0.25)
+    {
+      const int i = static_cast<int>(std::lround(C + rho * std::cos(a)));
+      const int j = static_cast<int>(std::lround(C + rho * std::sin(a)));
+      const double v = Value(field, i, j);
+      if (v > best)
+      {
+        best = v;
+        bestRadius = std::hypot(i - C, j - C);
+      }
+    }
+    EXPECT_NEAR(bestRadius, R, 1.0) << "angle " << a;
+    // Gradient toward the outline from both sides.
+    for (double rho : { R - 6.0, R + 6.0 })
+    {
+      const int i = static_cast<int>(std::lround(C + rho * std::cos(a)));
+      const int j = static_cast<int>(std::lround(C + rho * std::sin(a)));
+      const double radial =
+        (Value(gradient, i, j, 0) * (i - C) + Value(gradient, i, j, 1) * (j - C)) / std::hypot(i - C, j - C);
+      if (rho < R)
+        EXPECT_GT(radial, 0.0) << "inside, angle " << a;
+      else
+        EXPECT_LT(radial, 0.0) << "outside, angle " << a;
+    }
+  }
+  double worst = 0.0;
+  for (int j = 0; j < N; ++j)
+    for (int i = 0; i < N; ++i)
+      worst = std::max(worst, std::abs(Value(distance, i, j) - (std::hypot(i - C, j - C) - R)));
+  EXPECT_LT(worst, 0.75);
+}
+
+TEST(ImageToDriverField, ChosenMaskArrayOfAnyTypeAndNaNIsOutside)
+{
+  auto image = MakeDisk(VTK_DOUBLE, "Shape");
+  // NaN everywhere outside the disk, and a NaN in it.
+  vtkDataArray* mask = image->GetPointData()->GetArray("Shape");
+  for (vtkIdType p = 0; p < mask->GetNumberOfTuples(); ++p)
+    if (mask->GetTuple1(p) == 0.0)
+      mask->SetTuple1(p, std::numeric_limits<double>::quiet_NaN());
+  mask->SetTuple1(static_cast<vtkIdType>(128) * N + 128, std::numeric_limits<double>::quiet_NaN());
+
+  vtkNew<vtkImageToDriverField> filter;
+  filter->SetInputData(image);
+  filter->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "Shape");
+  ErrorCatcher errors(filter);
+  filter->Update();
+  ASSERT_EQ(errors.Count, 0) << errors.Last;
+  vtkImageData* out = filter->GetOutput();
+  ASSERT_NE(out->GetPointData()->GetArray("Shape"), nullptr);
+  auto* area = vtkDoubleArray::SafeDownCast(out->GetFieldData()->GetArray("TargetArea"));
+  auto reference = vtkSmartPointer<vtkImageToDriverField>::New();
+  reference->SetInputData(MakeDisk());
+  reference->Update();
+  const double refArea =
+    vtkDoubleArray::SafeDownCast(reference->GetOutput()->GetFieldData()->GetArray("TargetArea"))->GetValue(0);
+  EXPECT_DOUBLE_EQ(area->GetValue(0), refArea - 1.0); // the NaN pixel is outside
+  // A one-pixel hole: half a pixel from the surrounding inside centres.
+  EXPECT_FLOAT_EQ(out->GetPointData()->GetArray("SignedDistance")->GetTuple1(128 * N + 128), 0.5);
+}
+
+TEST(ImageToDriverField, SpacingScalesTheGradientAndTheArea)
+{
+  const double h = 0.5;
+  vtkNew<vtkImageToDriverField> unit;
+  unit->SetInputData(MakeDisk());
+  unit->Update();
+  vtkNew<vtkImageToDriverField> scaled;
+  scaled->SetInputData(MakeDisk(VTK_UNSIGNED_CHAR, "TargetMask", h));
+  scaled->SetBandWidth(4.0 * h);
+  scaled->SetBlurSigma(3.0 * h);
+  scaled->Update();
+  vtkPointData* a = unit->GetOutput()->GetPointData();
+  vtkPointData* b = scaled->GetOutput()->GetPointData();
+  for (vtkIdType p = 0; p < static_cast<vtkIdType>(N) * N; p += 97)
+  {
+    ASSERT_EQ(a->GetArray("DriverField")->GetTuple1(p), b->GetArray("DriverField")->GetTuple1(p));
+    ASSERT_FLOAT_EQ(static_cast<float>(a->GetArray("DriverGradient")->GetComponent(p, 0)),
+      static_cast<float>(h * b->GetArray("DriverGradient")->GetComponent(p, 0)));
+  }
+  const double areaA =
+    vtkDoubleArray::SafeDownCast(unit->GetOutput()->GetFieldData()->GetArray("TargetArea"))->GetValue(0);
+  const double areaB =
+    vtkDoubleArray::SafeDownCast(scaled->GetOutput()->GetFieldData()->GetArray("TargetArea"))->GetValue(0);
+  EXPECT_DOUBLE_EQ(areaB, areaA * h * h);
+}
+
+TEST(ImageToDriverField, SubExtentRequestGivesTheWholeRunValues)
+{
+  auto image = MakeDisk();
+  vtkNew<vtkTrivialProducer> producer;
+  producer->SetOutput(image);
+
+  vtkNew<vtkImageToDriverField> full;
+  full->SetInputConnection(producer->GetOutputPort());
+  full->Update();
+  auto whole = vtkSmartPointer<vtkImageData>::New();
+  whole->DeepCopy(full->GetOutput());
+
+  vtkNew<vtkImageToDriverField> half;
+  half->SetInputConnection(producer->GetOutputPort());
+  ErrorCatcher errors(half);
+  half->UpdateInformation();
+  int halfExtent[6] = { 0, N - 1, N / 2, N - 1, 0, 0 }; // upper half (slab of rank 1 of 2)
+  ASSERT_TRUE(half->UpdateExtent(halfExtent));
+  ASSERT_EQ(errors.Count, 0) << errors.Last;
+
+  // The input was asked for the whole image.
+  int inputRequest[6];
+  producer->GetOutputInformation(0)->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), inputRequest);
+  EXPECT_EQ(inputRequest[2], 0);
+  EXPECT_EQ(inputRequest[3], N - 1);
+  int wholeOut[6];
+  half->GetOutputInformation(0)->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), wholeOut);
+  EXPECT_EQ(wholeOut[3], N - 1);
+
+  vtkImageData* out = half->GetOutput();
+  int ext[6];
+  out->GetExtent(ext);
+  for (int a = 0; a < 6; ++a)
+    EXPECT_EQ(ext[a], halfExtent[a]);
+  for (const char* name : { "DriverField", "DriverGradient", "SignedDistance", "TargetMask" })
+  {
+    vtkDataArray* part = out->GetPointData()->GetArray(name);
+    vtkDataArray* all = whole->GetPointData()->GetArray(name);
+    ASSERT_TRUE(part && all) << name;
+    for (int j = ext[2]; j <= ext[3]; ++j)
+      for (int i = ext[0]; i <= ext[1]; ++i)
+      {
+        int ijk[3] = { i, j, 0 };
+        const vtkIdType p = out->ComputePointId(ijk);
+        const vtkIdType q = whole->ComputePointId(ijk);
+        for (int c = 0; c < part->GetNumberOfComponents(); ++c)
+          ASSERT_EQ(part->GetComponent(p, c), all->GetComponent(q, c)) << name << " " << i << "," << j;
+      }
+  }
+  EXPECT_NE(out->GetFieldData()->GetArray("TargetArea"), nullptr);
+}
+
+TEST(ImageToDriverField, EmptyImageGivesAnEmptyOutputWithoutError)
+{
+  vtkNew<vtkImageData> empty;
+  vtkNew<vtkImageToDriverField> filter;
+  filter->SetInputData(empty);
+  ErrorCatcher errors(filter);
+  filter->Update();
+  EXPECT_EQ(errors.Count, 0) << errors.Last;
+  EXPECT_EQ(filter->GetOutput()->GetNumberOfPoints(), 0);
+}
+
+struct ErrorCase
+{
+  const char* Name;
+  vtkSmartPointer<vtkImageData> Input;
+  double BandWidth;
+  double BlurSigma;
+  const char* Expected;
+};
+
+TEST(ImageToDriverField, ErrorsAreReportedNotThrown)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto empty = MakeDisk();
+  for (vtkIdType p = 0; p < empty->GetNumberOfPoints(); ++p)
+    empty->GetPointData()->GetArray("TargetMask")->SetTuple1(p, 0.0);
+  auto nonSquare = MakeDisk();
+  nonSquare->SetSpacing(1.0, 2.0, 1.0);
+  auto vectorMask = vtkSmartPointer<vtkImageData>::New();
+  vectorMask->SetDimensions(8, 8, 1);
+  vtkNew<vtkFloatArray> v;
+  v->SetName("TargetMask");
+  v->SetNumberOfComponents(2);
+  v->SetNumberOfTuples(64);
+  v->Fill(1.0);
+  vectorMask->GetPointData()->AddArray(v);
+
+  const std::vector<ErrorCase> cases = {
+    { "missing array", MakeDisk(VTK_UNSIGNED_CHAR, "Other"), 4.0, 3.0,
+      "the input has no point array 'TargetMask'; choose the mask array in MaskArray" },
+    { "3D image", MakeDisk(VTK_UNSIGNED_CHAR, "TargetMask", 1.0, 3), 4.0, 3.0, "3D image" },
+    { "no inside pixel", empty, 4.0, 3.0,
+      "the target mask has no inside pixels; check Threshold/InvertMask" },
+    { "NaN BandWidth", MakeDisk(), nan, 3.0, "BandWidth" },
+    { "NaN BlurSigma", MakeDisk(), 4.0, nan, "BlurSigma" },
+    { "zero BandWidth", MakeDisk(), 0.0, 3.0, "BandWidth" },
+    { "negative BlurSigma (clamped to 0)", MakeDisk(), 4.0, -2.0, "BlurSigma" },
+    { "non-square pixels", nonSquare, 4.0, 3.0, "non-square" },
+    { "two-component mask", vectorMask, 4.0, 3.0, "components" },
+  };
+  for (const ErrorCase& c : cases)
+  {
+    vtkNew<vtkImageToDriverField> filter;
+    filter->SetInputData(c.Input);
+    filter->SetBandWidth(c.BandWidth);
+    filter->SetBlurSigma(c.BlurSigma);
+    ErrorCatcher errors(filter);
+    // The executive also reports the failure; silence it.
+    vtkNew<vtkCallbackCommand> quiet;
+    filter->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, quiet);
+    EXPECT_NO_THROW(filter->Update()) << c.Name;
+    EXPECT_EQ(errors.Count, 1) << c.Name;
+    EXPECT_NE(errors.Last.find(c.Expected), std::string::npos) << c.Name << ": " << errors.Last;
+    EXPECT_EQ(filter->GetOutput()->GetPointData()->GetArray("DriverField"), nullptr) << c.Name;
+  }
+  // No input at all.
+  vtkNew<vtkImageToDriverField> filter;
+  ErrorCatcher errors(filter);
+  vtkNew<vtkCallbackCommand> quiet;
+  filter->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, quiet);
+  // The executive refuses the missing connection before RequestData; nothing throws.
+  EXPECT_NO_THROW(filter->Update());
+}
+
+} // namespace

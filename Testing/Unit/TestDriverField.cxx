@@ -1,0 +1,385 @@
+// Unit tests of bubbleflow::ComputeDriverField (VTK-free core).
+#include "DriverField.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace
+{
+using bubbleflow::ComputeDriverField;
+using bubbleflow::DriverFieldParameters;
+using bubbleflow::DriverFieldResult;
+using bubbleflow::Grid2D;
+
+constexpr double kPi = 3.14159265358979323846;
+
+Grid2D MakeGrid(int nx, int ny, double spacing = 1.0)
+{
+  Grid2D grid;
+  grid.nx = nx;
+  grid.ny = ny;
+  grid.spacing[0] = spacing;
+  grid.spacing[1] = spacing;
+  return grid;
+}
+
+// Disk of radius r (pixels) centred at (cx, cy) (pixel index coordinates).
+std::vector<std::uint8_t> Disk(int nx, int ny, double cx, double cy, double r)
+{
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(nx) * ny, 0);
+  for (int j = 0; j < ny; ++j)
+  {
+    for (int i = 0; i < nx; ++i)
+    {
+      const double dx = i - cx;
+      const double dy = j - cy;
+      mask[static_cast<std::size_t>(j) * nx + i] = dx * dx + dy * dy <= r * r ? 1 : 0;
+    }
+  }
+  return mask;
+}
+
+// Bilinear sample at pixel index coordinates (x, y).
+double Sample(const std::vector<float>& v, int nx, double x, double y)
+{
+  const int i = static_cast<int>(std::floor(x));
+  const int j = static_cast<int>(std::floor(y));
+  const double fx = x - i;
+  const double fy = y - j;
+  auto at = [&](int a, int b) { return static_cast<double>(v[static_cast<std::size_t>(b) * nx + a]); };
+  return (1 - fx) * (1 - fy) * at(i, j) + fx * (1 - fy) * at(i + 1, j) +
+    (1 - fx) * fy * at(i, j + 1) + fx * fy * at(i + 1, j + 1);
+}
+
+class DriverFieldDisk : public ::testing::Test
+{
+protected:
+  static constexpr int N = 256;
+  static constexpr double C = 128.0;
+  static constexpr double R = 40.0;
+
+  void SetUp() override
+  {
+    this->Grid = MakeGrid(N, N);
+    this->Mask = Disk(N, N, C, C, R);
+    std::string error;
+    ASSERT_TRUE(ComputeDriverField(this->Grid, this->Mask.data(), {}, this->Result, error)) << error;
+  }
+
+  Grid2D Grid;
+  std::vector<std::uint8_t> Mask;
+  DriverFieldResult Result;
+};
+
+TEST_F(DriverFieldDisk, OutputsHaveGridSizeAndMaximumOne)
+{
+  const std::size_t n = this->Grid.Size();
+  ASSERT_EQ(this->Result.Field.size(), n);
+  ASSERT_EQ(this->Result.GradientX.size(), n);
+  ASSERT_EQ(this->Result.GradientY.size(), n);
+  ASSERT_EQ(this->Result.SignedDistance.size(), n);
+  EXPECT_FLOAT_EQ(*std::max_element(this->Result.Field.begin(), this->Result.Field.end()), 1.0f);
+  EXPECT_GE(*std::min_element(this->Result.Field.begin(), this->Result.Field.end()), 0.0f);
+}
+
+TEST_F(DriverFieldDisk, RidgeLiesOnTheOutline)
+{
+  for (int k = 0; k < 64; ++k)
+  {
+    const double a = 2.0 * kPi * k / 64.0;
+    double best = -1.0;
+    double bestRadius = 0.0;
+    for (double rho = R - 15.0; rho <= R + 15.0; rho += 0.05)
+    {
+      const double v = Sample(this->Result.Field, N, C + rho * std::cos(a), C + rho * std::sin(a));
+      if (v > best)
+      {
+        best = v;
+        bestRadius = rho;
+      }
+    }
+    EXPECT_NEAR(bestRadius, R, 1.0) << "ray angle " << a;
+  }
+}
+
+TEST_F(DriverFieldDisk, GradientPointsTowardTheOutline)
+{
+  for (int k = 0; k < 64; ++k)
+  {
+    const double a = 2.0 * kPi * k / 64.0;
+    const double ux = std::cos(a);
+    const double uy = std::sin(a);
+    for (double offset : { 4.0, 6.0, 9.0 })
+    {
+      const double rin = R - offset;
+      const double rout = R + offset;
+      const double radialIn = ux * Sample(this->Result.GradientX, N, C + rin * ux, C + rin * uy) +
+        uy * Sample(this->Result.GradientY, N, C + rin * ux, C + rin * uy);
+      const double radialOut =
+        ux * Sample(this->Result.GradientX, N, C + rout * ux, C + rout * uy) +
+        uy * Sample(this->Result.GradientY, N, C + rout * ux, C + rout * uy);
+      EXPECT_GT(radialIn, 1e-4) << "inside, angle " << a << " offset " << offset;
+      EXPECT_LT(radialOut, -1e-4) << "outside, angle " << a << " offset " << offset;
+    }
+  }
+}
+
+TEST_F(DriverFieldDisk, GradientIsTheDerivativePerWorldUnit)
+{
+  // Sobel is a smoothed central difference: compare with the plain one.
+  const auto& f = this->Result.Field;
+  double worst = 0.0;
+  double largest = 0.0;
+  for (int j = 1; j < N - 1; ++j)
+  {
+    for (int i = 1; i < N - 1; ++i)
+    {
+      const std::size_t p = static_cast<std::size_t>(j) * N + i;
+      const double cdx = 0.5 * (f[p + 1] - f[p - 1]);
+      const double cdy = 0.5 * (f[p + N] - f[p - N]);
+      worst = std::max({ worst, std::abs(this->Result.GradientX[p] - cdx),
+        std::abs(this->Result.GradientY[p] - cdy) });
+      largest = std::max({ largest, std::abs(cdx), std::abs(cdy) });
+    }
+  }
+  EXPECT_GT(largest, 0.05);
+  EXPECT_LT(worst, 0.05 * largest);
+}
+
+TEST_F(DriverFieldDisk, TargetAreaMatchesTheDisk)
+{
+  const double expected = kPi * R * R;
+  EXPECT_NEAR(this->Result.TargetArea, expected, 0.01 * expected);
+  EXPECT_DOUBLE_EQ(this->Result.TargetArea, static_cast<double>(this->Result.InsideCount));
+}
+
+TEST_F(DriverFieldDisk, SignedDistanceIsDistanceToTheCircle)
+{
+  double worst = 0.0;
+  for (int j = 0; j < N; ++j)
+  {
+    for (int i = 0; i < N; ++i)
+    {
+      const double exact = std::hypot(i - C, j - C) - R;
+      const std::size_t p = static_cast<std::size_t>(j) * N + i;
+      worst = std::max(worst, std::abs(this->Result.SignedDistance[p] - exact));
+      if (this->Mask[p])
+      {
+        ASSERT_LT(this->Result.SignedDistance[p], 0.0f);
+      }
+      else
+      {
+        ASSERT_GT(this->Result.SignedDistance[p], 0.0f);
+      }
+    }
+  }
+  EXPECT_LT(worst, 0.75);
+}
+
+TEST(DriverField, SignedDistanceIsZeroHalfWayBetweenPixelCentres)
+{
+  // Left half inside: the outline is at x = 31.5.
+  const int nx = 64, ny = 16;
+  std::vector<std::uint8_t> mask(nx * ny, 0);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < 32; ++i)
+      mask[j * nx + i] = 255; // any nonzero value is inside
+  DriverFieldResult result;
+  std::string error;
+  ASSERT_TRUE(ComputeDriverField(MakeGrid(nx, ny, 0.5), mask.data(), {}, result, error)) << error;
+  // World units: spacing 0.5.
+  EXPECT_FLOAT_EQ(result.SignedDistance[5 * nx + 31], -0.25f);
+  EXPECT_FLOAT_EQ(result.SignedDistance[5 * nx + 32], 0.25f);
+  // The image border is not an outline when outside pixels exist.
+  EXPECT_FLOAT_EQ(result.SignedDistance[5 * nx + 0], -15.75f);
+  EXPECT_FLOAT_EQ(result.SignedDistance[5 * nx + 63], 15.75f);
+  // Gradient points from both sides toward x = 31.5 and has no y part.
+  EXPECT_GT(result.GradientX[5 * nx + 26], 0.0f);
+  EXPECT_LT(result.GradientX[5 * nx + 37], 0.0f);
+  EXPECT_NEAR(result.GradientY[5 * nx + 26], 0.0f, 1e-6f);
+}
+
+TEST(DriverField, AllInsideTreatsTheImageBorderAsOutside)
+{
+  const int nx = 40, ny = 30;
+  std::vector<std::uint8_t> mask(nx * ny, 1);
+  for (bool sd : { true, false })
+  {
+    DriverFieldParameters params;
+    params.ComputeSignedDistance = sd;
+    DriverFieldResult result;
+    std::string error;
+    ASSERT_TRUE(ComputeDriverField(MakeGrid(nx, ny), mask.data(), params, result, error)) << error;
+    EXPECT_DOUBLE_EQ(result.TargetArea, nx * ny);
+    // The ridge runs along the border, not in the middle.
+    EXPECT_GT(result.Field[0], result.Field[15 * nx + 20]);
+    // Nearest border of pixel (8, 15) is the left one: the gradient points to -x.
+    EXPECT_LT(result.GradientX[15 * nx + 8], 0.0f);
+    EXPECT_GT(result.GradientX[15 * nx + 31], 0.0f);
+    if (sd)
+    {
+      // Pixel (i, j): nearest outside centre is at index -1 or n.
+      EXPECT_FLOAT_EQ(result.SignedDistance[0], -0.5f);
+      EXPECT_FLOAT_EQ(result.SignedDistance[15 * nx + 20], -(15.0f - 0.5f));
+      EXPECT_FLOAT_EQ(result.SignedDistance[15 * nx + 3], -(4.0f - 0.5f));
+    }
+  }
+}
+
+TEST(DriverField, BandWiderThanTheImageGivesAFlatField)
+{
+  const int n = 64;
+  auto mask = Disk(n, n, 32, 32, 10);
+  DriverFieldParameters params;
+  params.BandWidth = 1000.0;
+  DriverFieldResult result;
+  std::string error;
+  ASSERT_TRUE(ComputeDriverField(MakeGrid(n, n), mask.data(), params, result, error)) << error;
+  for (std::size_t p = 0; p < result.Field.size(); ++p)
+  {
+    ASSERT_FLOAT_EQ(result.Field[p], 1.0f);
+    ASSERT_NEAR(result.GradientX[p], 0.0f, 1e-6f);
+    ASSERT_NEAR(result.GradientY[p], 0.0f, 1e-6f);
+  }
+}
+
+TEST(DriverField, ThinBandKeepsThePixelsTouchingTheOutline)
+{
+  const int n = 64;
+  auto mask = Disk(n, n, 32, 32, 10);
+  DriverFieldParameters params;
+  params.BandWidth = 0.01;
+  params.BlurSigma = 1.0;
+  DriverFieldResult result;
+  std::string error;
+  ASSERT_TRUE(ComputeDriverField(MakeGrid(n, n), mask.data(), params, result, error)) << error;
+  EXPECT_FLOAT_EQ(*std::max_element(result.Field.begin(), result.Field.end()), 1.0f);
+  EXPECT_LT(result.Field[32 * n + 32], 1e-6f);
+}
+
+TEST(DriverField, SignedDistanceOptionDoesNotChangeTheField)
+{
+  const int n = 200;
+  auto mask = Disk(n, n, 90.3, 101.7, 55);
+  for (double bandWidth : { 0.5, 4.0, 7.0, 9.0, 12.0, 30.0 })
+  {
+    DriverFieldParameters with;
+    with.BandWidth = bandWidth;
+    DriverFieldParameters without = with;
+    without.ComputeSignedDistance = false;
+    DriverFieldResult a, b;
+    std::string error;
+    ASSERT_TRUE(ComputeDriverField(MakeGrid(n, n), mask.data(), with, a, error)) << error;
+    ASSERT_TRUE(ComputeDriverField(MakeGrid(n, n), mask.data(), without, b, error)) << error;
+    EXPECT_EQ(a.Field, b.Field) << "BandWidth " << bandWidth;
+    EXPECT_EQ(a.GradientX, b.GradientX);
+    EXPECT_EQ(a.GradientY, b.GradientY);
+    EXPECT_EQ(a.InsideCount, b.InsideCount);
+    EXPECT_TRUE(b.SignedDistance.empty());
+  }
+}
+
+TEST(DriverField, ScalingTheSpacingScalesOnlyTheGradient)
+{
+  const int n = 128;
+  auto mask = Disk(n, n, 60, 70, 30);
+  DriverFieldResult reference;
+  std::string error;
+  ASSERT_TRUE(ComputeDriverField(MakeGrid(n, n), mask.data(), {}, reference, error)) << error;
+  for (double s : { 0.25, 2.0, 0.1, 3.7 })
+  {
+    DriverFieldParameters params;
+    params.BandWidth = 4.0 * s;
+    params.BlurSigma = 3.0 * s;
+    DriverFieldResult scaled;
+    ASSERT_TRUE(ComputeDriverField(MakeGrid(n, n, s), mask.data(), params, scaled, error)) << error;
+    EXPECT_NEAR(scaled.TargetArea, reference.TargetArea * s * s, 1e-9 * reference.TargetArea * s * s);
+    for (std::size_t p = 0; p < reference.Field.size(); ++p)
+    {
+      // Bit-identical for powers of two; rounding of sigma / spacing otherwise.
+      ASSERT_NEAR(scaled.Field[p], reference.Field[p], 1e-5f) << "s " << s;
+      ASSERT_NEAR(scaled.GradientX[p] * s, reference.GradientX[p], 1e-5f) << "s " << s;
+      ASSERT_NEAR(scaled.GradientY[p] * s, reference.GradientY[p], 1e-5f) << "s " << s;
+      if (s == 0.25 || s == 2.0)
+      {
+        ASSERT_EQ(scaled.Field[p], reference.Field[p]) << "s " << s;
+      }
+      ASSERT_NEAR(scaled.SignedDistance[p] / s, reference.SignedDistance[p], 1e-4f) << "s " << s;
+    }
+  }
+}
+
+TEST(DriverField, ResultsAreReusedAcrossCalls)
+{
+  auto mask = Disk(64, 64, 32, 32, 12);
+  DriverFieldResult result;
+  std::string error;
+  ASSERT_TRUE(ComputeDriverField(MakeGrid(64, 64), mask.data(), {}, result, error));
+  const std::vector<float> first = result.Field;
+  ASSERT_TRUE(ComputeDriverField(MakeGrid(64, 64), mask.data(), {}, result, error));
+  EXPECT_EQ(first, result.Field);
+}
+
+// ---------------------------------------------------------------------------
+struct BadCase
+{
+  const char* name;
+  Grid2D grid;
+  DriverFieldParameters params;
+  bool nullMask;
+  bool emptyMask;
+  const char* expected; // substring of the error
+};
+
+TEST(DriverField, RefusesBadInput)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  auto params = [](double bw, double sigma) {
+    DriverFieldParameters p;
+    p.BandWidth = bw;
+    p.BlurSigma = sigma;
+    return p;
+  };
+  Grid2D nonSquare = MakeGrid(32, 32);
+  nonSquare.spacing[1] = 2.0;
+  Grid2D zeroSpacing = MakeGrid(32, 32, 0.0);
+  Grid2D nanSpacing = MakeGrid(32, 32, nan);
+  const std::vector<BadCase> cases = {
+    { "empty grid", MakeGrid(0, 32), {}, false, false, "empty" },
+    { "negative size", MakeGrid(-3, 32), {}, false, false, "empty" },
+    { "null mask", MakeGrid(32, 32), {}, true, false, "mask" },
+    { "no inside pixel", MakeGrid(32, 32), {}, false, true,
+      "the target mask has no inside pixels; check Threshold/InvertMask" },
+    { "zero band", MakeGrid(32, 32), params(0.0, 3.0), false, false, "BandWidth" },
+    { "negative band", MakeGrid(32, 32), params(-1.0, 3.0), false, false, "BandWidth" },
+    { "NaN band", MakeGrid(32, 32), params(nan, 3.0), false, false, "BandWidth" },
+    { "infinite band", MakeGrid(32, 32), params(inf, 3.0), false, false, "BandWidth" },
+    { "zero sigma", MakeGrid(32, 32), params(4.0, 0.0), false, false, "BlurSigma" },
+    { "NaN sigma", MakeGrid(32, 32), params(4.0, nan), false, false, "BlurSigma" },
+    { "sigma beyond the image", MakeGrid(32, 32), params(4.0, 33.0), false, false, "BlurSigma" },
+    { "zero spacing", zeroSpacing, {}, false, false, "spacing" },
+    { "NaN spacing", nanSpacing, {}, false, false, "spacing" },
+    { "non-square pixels", nonSquare, {}, false, false, "non-square" },
+  };
+  for (const BadCase& c : cases)
+  {
+    const int nx = std::max(c.grid.nx, 0);
+    const int ny = std::max(c.grid.ny, 0);
+    std::vector<std::uint8_t> mask = c.emptyMask
+      ? std::vector<std::uint8_t>(static_cast<std::size_t>(nx) * ny, 0)
+      : Disk(std::max(nx, 1), std::max(ny, 1), nx / 2.0, ny / 2.0, 8);
+    DriverFieldResult result;
+    std::string error;
+    EXPECT_FALSE(ComputeDriverField(c.grid, c.nullMask ? nullptr : mask.data(), c.params, result, error))
+      << c.name;
+    EXPECT_NE(error.find(c.expected), std::string::npos) << c.name << ": " << error;
+  }
+}
+
+} // namespace
