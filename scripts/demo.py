@@ -145,4 +145,10 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    rc = main(sys.argv[1:])
+    sys.stdout.flush()
+    sys.stderr.flush()
+    # pvpython's teardown of the Mesa/GLX contexts under Xvfb fails with
+    # "GLXBadContext" after SaveAnimation and would turn a good run into exit
+    # code 1; every file is written and closed by now, so leave directly.
+    os._exit(rc)
