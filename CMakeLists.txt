@@ -32,6 +32,24 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/lib")
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/lib")
 
+if (BUBBLEFLOW_FUZZ)
+  # Fuzz-only build (own build dir, CC=clang CXX=clang++): the VTK-free cores
+  # instrumented for libFuzzer + ASan + UBSan, and Testing/Fuzz. No VTK,
+  # ParaView, plugin or other tests. See Testing/Fuzz/CMakeLists.txt.
+  if (NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "BUBBLEFLOW_FUZZ needs clang (CC=clang CXX=clang++ in a fresh build dir).")
+  endif ()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+  enable_testing()
+  add_subdirectory(Filters/Core)
+  add_subdirectory(Readers/Core)
+  add_subdirectory(Testing/Fuzz)
+  return ()
+endif ()
+
 find_package(ParaView REQUIRED COMPONENTS RemotingCore RemotingServerManager)
 find_package(VTK REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMisc

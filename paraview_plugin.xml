@@ -193,9 +193,9 @@
         <DoubleRangeDomain name="range" min="0" max="100"/>
         <Documentation>Surface tension sigma (length^3/time^2 at unit line density), &gt;= 0. Pulls the bubble round; larger values round the target's corners more. Default 0.5.</Documentation>
       </DoubleVectorProperty>
-      <DoubleVectorProperty name="Attenuation" command="SetAttenuation" number_of_elements="1" default_values="2.0">
+      <DoubleVectorProperty name="Attenuation" command="SetAttenuation" number_of_elements="1" default_values="4.0">
         <DoubleRangeDomain name="range" min="0" max="100"/>
-        <Documentation>Momentum attenuation gamma in 1/time, &gt;= 0: velocities decay as exp(-gamma t). 0 keeps the film oscillating; about 2 x sqrt(DrivingStrength) stops the up-and-down jitter near the target fastest. Default 2.</Documentation>
+        <Documentation>Momentum attenuation gamma in 1/time, &gt;= 0: velocities decay as exp(-gamma t). 0 keeps the film oscillating; about 2 x sqrt(DrivingStrength) (critical damping) stops the up-and-down jitter near the target fastest. Default 4.</Documentation>
       </DoubleVectorProperty>
 
       <IntVectorProperty name="ForceModel" command="SetForceModel" number_of_elements="1" default_values="3">
@@ -207,13 +207,13 @@
         </EnumerationDomain>
         <Documentation>How the target steers the bubble. Gradient: DrivingStrength x grad(DriverField), the source paper's force (rounds corners, can stall in concavities). Log-gradient: Fattal's grad(DriverField)/(DriverField+eps), stronger far away. Signed distance: -DrivingStrength x phi x grad(phi) toward the outline. Region (default): pushes the curve outward where it lies inside the target and inward where outside, proportional to the signed distance near the outline; keeps corners and fills concavities.</Documentation>
       </IntVectorProperty>
-      <DoubleVectorProperty name="DrivingStrength" command="SetDrivingStrength" number_of_elements="1" default_values="1.0">
+      <DoubleVectorProperty name="DrivingStrength" command="SetDrivingStrength" number_of_elements="1" default_values="4.0">
         <DoubleRangeDomain name="range" min="0" max="1000"/>
-        <Documentation>Strength of the driving force, &gt;= 0. For Region and Signed distance a stiffness in 1/time^2 (the bubble settles in about 3/sqrt(DrivingStrength) time units); for the gradient models an acceleration scale in length^2/time^2. Default 1.</Documentation>
+        <Documentation>Strength of the driving force, &gt;= 0. For Region and Signed distance a stiffness in 1/time^2 (the bubble settles in about 3/sqrt(DrivingStrength) time units; larger holds sharper corners against SurfaceTension); for the gradient models an acceleration scale in length^2/time^2. Default 4.</Documentation>
       </DoubleVectorProperty>
-      <DoubleVectorProperty name="RegionWidth" command="SetRegionWidth" number_of_elements="1" default_values="8.0" panel_visibility="advanced">
+      <DoubleVectorProperty name="RegionWidth" command="SetRegionWidth" number_of_elements="1" default_values="4.0" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="1e-6" max="10000"/>
-        <Documentation>Region model: distance from the outline, world units, over which the force grows linearly before it saturates at DrivingStrength x RegionWidth. Default 8.</Documentation>
+        <Documentation>Region model: distance from the outline, world units, over which the force grows linearly before it saturates at DrivingStrength x RegionWidth. Default 4.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="NormalForceOnly" command="SetNormalForceOnly" number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool"/>
@@ -226,9 +226,9 @@
         </EnumerationDomain>
         <Documentation>The area each bubble keeps exactly. Target: the driver field's TargetArea (the shape's area), reached by a smooth ramp over AreaRampTime. Input: each bubble's own starting area. Without a driver field the input area is kept.</Documentation>
       </IntVectorProperty>
-      <DoubleVectorProperty name="AreaRampTime" command="SetAreaRampTime" number_of_elements="1" default_values="2.0" panel_visibility="advanced">
+      <DoubleVectorProperty name="AreaRampTime" command="SetAreaRampTime" number_of_elements="1" default_values="20.0" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0" max="10000"/>
-        <Documentation>Time units over which a bubble's area moves smoothly from its start value to its target. 0 jumps at once. Default 2.</Documentation>
+        <Documentation>Time units over which a bubble's area moves smoothly from its start value to its target. 0 jumps at once. Default 20: the seed starts inside the shape and needs time to grow into thin parts.</Documentation>
       </DoubleVectorProperty>
 
       <DoubleVectorProperty name="TimeStep" command="SetTimeStep" number_of_elements="1" default_values="0.1">

@@ -81,6 +81,17 @@ vtkBubbleFlowFilter::vtkBubbleFlowFilter()
   : Internal(new Internals)
 {
   this->SetNumberOfInputPorts(2);
+  // The defaults have one home: bubbleflow::SolverParameters.
+  const bubbleflow::SolverParameters defaults;
+  this->SurfaceTension = defaults.SurfaceTension;
+  this->DrivingStrength = defaults.DrivingStrength;
+  this->Attenuation = defaults.Attenuation;
+  this->TimeStep = defaults.TimeStep;
+  this->EdgeLength = defaults.EdgeLength;
+  this->ForceModel = static_cast<int>(defaults.Model);
+  this->RegionWidth = defaults.RegionWidth;
+  this->AreaRampTime = defaults.AreaRampTime;
+  this->NormalForceOnly = defaults.NormalForceOnly ? 1 : 0;
 }
 
 vtkBubbleFlowFilter::~vtkBubbleFlowFilter() = default;

@@ -77,14 +77,14 @@ public:
 
   ///@{
   /// Driving strength V_f: for Region and SignedDistance a stiffness in
-  /// 1/time^2; for Gradient and LogGradient an acceleration scale. Default 1.
+  /// 1/time^2; for Gradient and LogGradient an acceleration scale. Default 4.
   vtkSetClampMacro(DrivingStrength, double, 0.0, VTK_DOUBLE_MAX);
   vtkGetMacro(DrivingStrength, double);
   ///@}
 
   ///@{
   /// Momentum attenuation gamma, 1/time: velocities decay as exp(-gamma t).
-  /// Default 2 (critical damping of the Region well at DrivingStrength 1).
+  /// Default 4: critical damping 2 sqrt(DrivingStrength) of the Region well.
   vtkSetClampMacro(Attenuation, double, 0.0, VTK_DOUBLE_MAX);
   vtkGetMacro(Attenuation, double);
   ///@}
@@ -128,14 +128,15 @@ public:
   ///@}
 
   ///@{
-  /// Width of the linear zone of the Region force, world units. Default 8.
+  /// Width of the linear zone of the Region force, world units. Default 4.
   vtkSetClampMacro(RegionWidth, double, 1e-12, VTK_DOUBLE_MAX);
   vtkGetMacro(RegionWidth, double);
   ///@}
 
   ///@{
   /// Time over which a bubble's area ramps smoothly to its target, time
-  /// units. Default 2.
+  /// units. Default 20: long enough for the bubble to grow from a seed inside
+  /// the shape into thin parts (the strokes of a letter) without bulging out.
   vtkSetClampMacro(AreaRampTime, double, 0.0, VTK_DOUBLE_MAX);
   vtkGetMacro(AreaRampTime, double);
   ///@}
@@ -157,16 +158,16 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   double SurfaceTension = 0.5;
-  double DrivingStrength = 1.0;
-  double Attenuation = 2.0;
+  double DrivingStrength = 4.0;
+  double Attenuation = 4.0;
   double TimeStep = 0.1;
   int StepsPerFrame = 10;
   int NumberOfFrames = 60;
   double EdgeLength = 0.0;
   int ForceModel = REGION;
   int AreaMode = AREA_TARGET;
-  double RegionWidth = 8.0;
-  double AreaRampTime = 2.0;
+  double RegionWidth = 4.0;
+  double AreaRampTime = 20.0;
   vtkTypeBool NormalForceOnly = 1;
 
 private:

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace bubbleflow
 {
@@ -56,6 +57,11 @@ inline Vec2 CatmullRom(Vec2 p0, Vec2 p1, Vec2 p2, Vec2 p3, double u)
 /// Largest number of vertices a loop may reach before the run is called a
 /// runaway (protects the session's memory against a blow-up).
 constexpr std::size_t MaxLoopVertices = 20000000;
+/// A loop that remeshes to more than this many times its starting vertex
+/// count (and more than RunawayMinimumVertices) has wrinkled: the flow is
+/// unstable with these parameters, and going on would only eat memory.
+constexpr std::size_t RunawayGrowthFactor = 64;
+constexpr std::size_t RunawayMinimumVertices = 100000;
 } // namespace
 
 const char* LoopStatusMessage(LoopStatus s)
@@ -262,6 +268,7 @@ void BubbleSolver::AddLoop(const std::vector<Vec2>& points, double targetArea)
   loop.TargetArea = targetArea > 0.0 ? targetArea : loop.StartArea;
   loop.Curvature.assign(points.size(), 0.0);
   loop.Drive.assign(points.size(), Vec2{});
+  loop.InitialVertexCount = points.size();
   this->LoopsData.push_back(std::move(loop));
   this->EdgeLength = 0.0; // re-resolved at the next step
 }
@@ -530,6 +537,14 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
   std::vector<Vec2>& x = loop.X;
   std::vector<Vec2>& v = loop.V;
   const std::size_t n = x.size();
+  if (n > std::max(RunawayMinimumVertices, RunawayGrowthFactor * loop.InitialVertexCount))
+  {
+    this->Error = "bubble " + std::to_string(k) + " wrinkled into " + std::to_string(n) +
+      " vertices (from " + std::to_string(loop.InitialVertexCount) +
+      "): the flow is unstable with these parameters; raise Attenuation or SurfaceTension, or lower "
+      "DrivingStrength or TimeStep";
+    return Status::Runaway;
+  }
   if (n < 3)
   {
     this->Error = "a bubble lost all but fewer than 3 vertices";

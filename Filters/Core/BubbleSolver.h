@@ -62,12 +62,16 @@ struct DriverFieldView
   bool SampleAt(Vec2 p, Sample& s) const;
 };
 
+/// The solver's parameters. These defaults are the project's defaults: the
+/// filter (vtkBubbleFlowFilter) starts from them, and paraview_plugin.xml
+/// repeats them. Tuned on shapes in general (METHOD.md section 3): a stiff,
+/// critically damped region force with tension weak enough for sharp corners.
 struct SolverParameters
 {
-  double SurfaceTension{ 1.0 };  ///< sigma, force per unit length / line density
-  double DrivingStrength{ 1.0 }; ///< V_f (units depend on ForceModel)
-  double Attenuation{ 0.0 };     ///< gamma, 1/time: velocity decays as exp(-gamma t)
-  double TimeStep{ 0.05 };       ///< dt, time units
+  double SurfaceTension{ 0.5 };  ///< sigma, length^3/time^2 at unit line density
+  double DrivingStrength{ 4.0 }; ///< V_f: Region/SignedDistance stiffness, 1/time^2
+  double Attenuation{ 4.0 };     ///< gamma, 1/time: velocity decays as exp(-gamma t); 2 sqrt(V_f) is critical
+  double TimeStep{ 0.1 };        ///< dt, time units; keep dt sqrt(V_f) below about 0.5
   double EdgeLength{ 0.0 };      ///< target edge length; <= 0: mean initial edge length
   ForceModel Model{ ForceModel::Region };
   bool NormalForceOnly{ true };  ///< keep only the normal part of the drive
@@ -77,7 +81,7 @@ struct SolverParameters
   /// Fattal's epsilon for LogGradient, relative to max rho (= 1).
   double LogEpsilon{ 1e-8 };
   /// Time over which each loop's target area ramps from its start value.
-  double AreaRampTime{ 2.0 };
+  double AreaRampTime{ 20.0 };
 };
 
 struct BubbleLoop
@@ -90,6 +94,7 @@ struct BubbleLoop
   std::vector<double> Curvature;
   std::vector<Vec2> Drive;
   double LastCorrection{ 0.0 }; ///< area-correction offset d of the last step
+  std::size_t InitialVertexCount{ 0 };
 };
 
 enum class LoopStatus : int

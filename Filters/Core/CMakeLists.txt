@@ -3,6 +3,7 @@
 add_library(BubbleFlowCore STATIC
   BubbleSolver.cxx
   DriverField.cxx
+  LoopChecks.cxx
   SeedPlacement.cxx
   ShapeMetrics.cxx)
 add_library(BubbleFlow::FiltersCore ALIAS BubbleFlowCore)

@@ -33,6 +33,8 @@ constexpr double SampleSpacingPixels = 0.5;
 constexpr double SearchSpacingPixels = 0.25;
 /// Spacing of the outline resampling used to measure turning, pixels.
 constexpr double CornerSampleSpacing = 0.25;
+/// How far a corner may be moved from the outline toward where its sides meet.
+constexpr double MaxCornerExtrapolationPixels = 0.75;
 
 double Length(Vec2 a) { return std::sqrt(Dot(a, a)); }
 
@@ -450,7 +452,10 @@ void LoopCorners(const std::vector<Vec2>& loop, double minTurn, int sign, std::v
     }
     // Place the corner where the straight sides meet, if they are straight:
     // the outline cuts a pixel corner diagonally, so the peak sample sits
-    // about 0.35 px inside a sharp corner.
+    // about 0.35 px inside a sharp corner. Only within the pixel that holds
+    // the peak (0.75 px): a rasterised acute tip (a star's) is truncated by
+    // the pixels themselves, and the mask's corner is where its pixels end,
+    // not where the ideal sides would meet outside the mask.
     Vec2 corner = p[i];
     Vec2 c1, d1, c2, d2;
     const long long lo = k / 2;
@@ -462,7 +467,7 @@ void LoopCorners(const std::vector<Vec2>& loop, double minTurn, int sign, std::v
       {
         double t = Cross(c2 - c1, d2) / den;
         Vec2 q = c1 + t * d1;
-        if (Length(q - p[i]) < CornerChordPixels)
+        if (Length(q - p[i]) < MaxCornerExtrapolationPixels)
         {
           corner = q;
         }

@@ -69,11 +69,7 @@ BubbleSolver MakeSolver(int n, bool withField)
     const double r = CircleRadius * (1.0 + 0.01 * std::cos(3.0 * t));
     x[static_cast<std::size_t>(i)] = { c + r * std::cos(t), c + r * std::sin(t) };
   }
-  SolverParameters p; // the filter's defaults
-  p.SurfaceTension = 0.5;
-  p.DrivingStrength = 1.0;
-  p.Attenuation = 2.0;
-  p.TimeStep = 0.1;
+  const SolverParameters p; // the filter's defaults
   BubbleSolver solver;
   solver.SetParameters(p);
   if (withField)

@@ -351,8 +351,11 @@ TEST(ShapeMetrics, StarTipPointsUpAfterTheFlip)
     top = p.y > top.y ? p : top;
   }
   // Drawn at picture (128, 37.5), y down: pixel centre index (127.5, 255.5 - 37.5).
+  // The mask's corner is where its pixels end: a 36-degree tip loses up to
+  // 0.5 / tan(18 deg) = 1.5 px to rasterisation, so it lies up to 2.5 px below.
   EXPECT_NEAR(top.x, 127.5, 1.5);
-  EXPECT_NEAR(top.y, 218.0, 1.5);
+  EXPECT_GT(top.y, 218.0 - 2.5);
+  EXPECT_LT(top.y, 218.0 + 0.5);
 }
 
 } // namespace

@@ -1,0 +1,395 @@
+// Bad inputs not covered elsewhere (the full table with pointers to every
+// test is Testing/BadInputs.md): each case asserts a clear error (captured on
+// vtkCommand::ErrorEvent) or the documented behaviour, and finishes in well
+// under a few seconds.
+#include "vtkBubbleFlowFilter.h"
+#include "vtkImageToDriverField.h"
+
+#include "LoopChecks.h"
+
+#include "vtkCallbackCommand.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkCommand.h"
+#include "vtkDataArray.h"
+#include "vtkExecutive.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
+#include "vtkTrivialProducer.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace
+{
+constexpr double Pi = 3.14159265358979323846;
+using Points = std::vector<std::array<double, 2>>;
+
+/// Errors and warnings of one algorithm (and silences its executive's echo).
+struct Messages
+{
+  std::vector<std::string> Errors, Warnings;
+  vtkNew<vtkCallbackCommand> ErrorCb, WarningCb, Quiet;
+  explicit Messages(vtkAlgorithm* alg)
+  {
+    this->ErrorCb->SetClientData(&this->Errors);
+    this->ErrorCb->SetCallback(&Messages::Store);
+    this->WarningCb->SetClientData(&this->Warnings);
+    this->WarningCb->SetCallback(&Messages::Store);
+    alg->AddObserver(vtkCommand::ErrorEvent, this->ErrorCb);
+    alg->AddObserver(vtkCommand::WarningEvent, this->WarningCb);
+    alg->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, this->Quiet);
+  }
+  static void Store(vtkObject*, unsigned long, void* client, void* call)
+  {
+    static_cast<std::vector<std::string>*>(client)->push_back(call ? static_cast<const char*>(call) : "");
+  }
+  bool ErrorContains(const std::string& s) const
+  {
+    for (const std::string& e : this->Errors)
+    {
+      if (e.find(s) != std::string::npos)
+      {
+        return true;
+      }
+    }
+    return false;
+  }
+  std::string All() const
+  {
+    std::string s;
+    for (const std::string& e : this->Errors)
+    {
+      s += e + " | ";
+    }
+    return s;
+  }
+};
+
+vtkSmartPointer<vtkPolyData> Polygon(const Points& pts)
+{
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> cells;
+  cells->InsertNextCell(static_cast<vtkIdType>(pts.size()));
+  for (const auto& p : pts)
+  {
+    cells->InsertCellPoint(points->InsertNextPoint(p[0], p[1], 0.0));
+  }
+  pd->SetPoints(points);
+  pd->SetPolys(cells);
+  return pd;
+}
+
+Points Circle(double cx, double cy, double r, int n)
+{
+  Points pts(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i)
+  {
+    pts[static_cast<std::size_t>(i)] = { cx + r * std::cos(2 * Pi * i / n), cy + r * std::sin(2 * Pi * i / n) };
+  }
+  return pts;
+}
+
+/// Figure-eight with lobes of different sizes (so its signed area is not
+/// zero): the right lobe (radius ~ big) is counter-clockwise, the left one
+/// clockwise; the curve crosses itself at the origin.
+Points FigureEight(double big, double small, int n)
+{
+  Points pts;
+  for (int i = 0; i < n; ++i)
+  {
+    const double t = 2 * Pi * (i + 0.5) / n;
+    const double s = std::sin(t);
+    const double scale = s >= 0 ? big : small;
+    pts.push_back({ scale * s, scale * 0.5 * std::sin(2 * t) });
+  }
+  return pts;
+}
+
+/// n x n mask image ("TargetMask", unsigned char) with a disk.
+vtkSmartPointer<vtkImageData> DiskMask(int n, double cx, double cy, double r)
+{
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(n, n, 1);
+  vtkNew<vtkUnsignedCharArray> mask;
+  mask->SetName("TargetMask");
+  mask->SetNumberOfTuples(static_cast<vtkIdType>(n) * n);
+  for (int j = 0; j < n; ++j)
+  {
+    for (int i = 0; i < n; ++i)
+    {
+      mask->SetValue(static_cast<vtkIdType>(j) * n + i, std::hypot(i - cx, j - cy) <= r ? 1 : 0);
+    }
+  }
+  img->GetPointData()->AddArray(mask);
+  return img;
+}
+
+struct Pipeline
+{
+  vtkNew<vtkTrivialProducer> Loops;
+  vtkNew<vtkTrivialProducer> Mask;
+  vtkNew<vtkImageToDriverField> Field;
+  vtkNew<vtkBubbleFlowFilter> Flow;
+  Pipeline(vtkPolyData* loops, bool withField)
+  {
+    this->Loops->SetOutput(loops);
+    this->Flow->SetInputConnection(0, this->Loops->GetOutputPort());
+    if (withField)
+    {
+      this->Mask->SetOutput(DiskMask(64, 32, 32, 12));
+      this->Field->SetInputConnection(this->Mask->GetOutputPort());
+      this->Flow->SetInputConnection(1, this->Field->GetOutputPort());
+    }
+    this->Flow->SetNumberOfFrames(5);
+    this->Flow->SetStepsPerFrame(4);
+  }
+  vtkPolyData* RunToEnd()
+  {
+    this->Flow->UpdateTimeStep(1e300);
+    return this->Flow->GetOutput();
+  }
+};
+
+bool AllFinite(vtkPolyData* pd)
+{
+  for (vtkIdType i = 0; i < pd->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    pd->GetPoint(i, x);
+    if (!std::isfinite(x[0]) || !std::isfinite(x[1]))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+/// Keeps each case well under a few seconds.
+struct Deadline
+{
+  std::chrono::steady_clock::time_point Start = std::chrono::steady_clock::now();
+  ~Deadline()
+  {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - this->Start).count();
+    EXPECT_LT(s, 10.0) << "a bad-input case must not hang";
+  }
+};
+} // namespace
+
+// --- Flow filter -----------------------------------------------------------
+
+TEST(BadInputs, FlowSymmetricFigureEightHasNoArea)
+{
+  Deadline d;
+  Pipeline p(Polygon(FigureEight(10, 10, 80)), false);
+  Messages m(p.Flow);
+  vtkPolyData* out = p.RunToEnd();
+  // Equal lobes: the signed area cancels, CleanLoop refuses it.
+  EXPECT_TRUE(m.ErrorContains("no area")) << m.All();
+  EXPECT_EQ(out->GetNumberOfPoints(), 0);
+}
+
+TEST(BadInputs, FlowAsymmetricFigureEight)
+{
+  Deadline d;
+  const Points eight = FigureEight(12, 6, 120);
+  std::vector<bubbleflow::Vec2> loop;
+  for (const auto& q : eight)
+  {
+    loop.push_back({ q[0], q[1] });
+  }
+  bubbleflow::LoopIntersection where;
+  ASSERT_TRUE(bubbleflow::LoopSelfIntersects(loop, &where));
+  EXPECT_NEAR(where.Point.x, 0.0, 1e-9);
+  EXPECT_NEAR(where.Point.y, 0.0, 1e-9);
+
+  Pipeline p(Polygon(eight), false);
+  Messages m(p.Flow);
+  vtkPolyData* out = p.RunToEnd();
+  if (!m.Errors.empty())
+  {
+    // Wanted behaviour (once vtkBubbleFlowFilter calls LoopSelfIntersects):
+    // the loop is refused with an error naming the crossing.
+    EXPECT_TRUE(m.ErrorContains("crosses itself")) << m.All();
+    EXPECT_EQ(out->GetNumberOfPoints(), 0);
+  }
+  else
+  {
+    // Current behaviour: accepted (its signed area, the difference of the
+    // lobes, is positive) and simulated without error; the output stays
+    // finite. Recorded so the report shows it.
+    ::testing::Test::RecordProperty("FigureEight", "accepted and simulated");
+    EXPECT_GT(out->GetNumberOfPoints(), 0);
+    EXPECT_TRUE(AllFinite(out));
+  }
+}
+
+TEST(BadInputs, FlowHugeTimeStepWithDriverFieldStopsWithAnError)
+{
+  Deadline d;
+  Pipeline p(Polygon(Circle(30, 30, 8, 48)), true);
+  p.Flow->SetTimeStep(1e9);
+  Messages m(p.Flow);
+  vtkPolyData* out = p.RunToEnd();
+  if (m.Errors.empty())
+  {
+    // Also acceptable: the semi-implicit scheme survives; then every
+    // position must be finite.
+    EXPECT_TRUE(AllFinite(out));
+  }
+  else
+  {
+    EXPECT_TRUE(m.ErrorContains("lower TimeStep")) << m.All();
+    EXPECT_EQ(out->GetNumberOfPoints(), 0);
+  }
+}
+
+TEST(BadInputs, FlowZeroSurfaceTensionIsValid)
+{
+  Deadline d;
+  Pipeline p(Polygon(Circle(30, 30, 8, 48)), true);
+  p.Flow->SetSurfaceTension(0.0);
+  Messages m(p.Flow);
+  vtkPolyData* out = p.RunToEnd();
+  EXPECT_TRUE(m.Errors.empty()) << m.All();
+  EXPECT_GT(out->GetNumberOfPoints(), 0);
+  EXPECT_TRUE(AllFinite(out));
+}
+
+TEST(BadInputs, FlowNegativeSurfaceTensionIsClampedToZero)
+{
+  Deadline d;
+  Pipeline p(Polygon(Circle(30, 30, 8, 48)), false);
+  p.Flow->SetSurfaceTension(-1.0);
+  EXPECT_EQ(p.Flow->GetSurfaceTension(), 0.0); // vtkSetClampMacro
+  Messages m(p.Flow);
+  vtkPolyData* out = p.RunToEnd();
+  EXPECT_TRUE(m.Errors.empty()) << m.All();
+  EXPECT_GT(out->GetNumberOfPoints(), 0);
+  EXPECT_TRUE(AllFinite(out));
+}
+
+TEST(BadInputs, FlowNaNParametersAreRefused)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case
+  {
+    const char* Name;
+    void (*Set)(vtkBubbleFlowFilter*, double);
+    double Value;
+    const char* Expected;
+  };
+  const Case cases[] = {
+    { "NaN DrivingStrength", [](vtkBubbleFlowFilter* f, double v) { f->SetDrivingStrength(v); }, nan,
+      "DrivingStrength" },
+    { "NaN Attenuation", [](vtkBubbleFlowFilter* f, double v) { f->SetAttenuation(v); }, nan, "Attenuation" },
+    { "NaN TimeStep", [](vtkBubbleFlowFilter* f, double v) { f->SetTimeStep(v); }, nan, "TimeStep" },
+    { "infinite TimeStep", [](vtkBubbleFlowFilter* f, double v) { f->SetTimeStep(v); }, inf, "TimeStep" },
+    { "NaN EdgeLength", [](vtkBubbleFlowFilter* f, double v) { f->SetEdgeLength(v); }, nan, "EdgeLength" },
+    { "NaN RegionWidth", [](vtkBubbleFlowFilter* f, double v) { f->SetRegionWidth(v); }, nan, "RegionWidth" },
+    { "NaN AreaRampTime", [](vtkBubbleFlowFilter* f, double v) { f->SetAreaRampTime(v); }, nan,
+      "AreaRampTime" },
+    // The clamp macro turns +inf into VTK_DOUBLE_MAX (finite, so valid);
+    // the first step then overflows and stops with an error.
+    { "infinite SurfaceTension", [](vtkBubbleFlowFilter* f, double v) { f->SetSurfaceTension(v); }, inf,
+      "The simulation stopped" },
+  };
+  for (const Case& c : cases)
+  {
+    Deadline d;
+    Pipeline p(Polygon(Circle(30, 30, 8, 48)), true);
+    c.Set(p.Flow, c.Value);
+    Messages m(p.Flow);
+    vtkPolyData* out = p.RunToEnd();
+    EXPECT_TRUE(m.ErrorContains(c.Expected)) << c.Name << ": " << m.All();
+    EXPECT_EQ(out->GetNumberOfPoints(), 0) << c.Name;
+  }
+}
+
+TEST(BadInputs, FlowLoopFarFromTheOriginKeepsItsArea)
+{
+  // A bubble of radius 10 at (1e7, 1e7): the area must not drown in the
+  // rounding of coordinates ~1e7 (products ~1e14, so absolute-coordinate
+  // shoelace sums carry errors ~1e-2 per term).
+  Deadline d;
+  const double c = 1e7;
+  Pipeline p(Polygon(Circle(c, c, 10, 64)), false);
+  p.Flow->SetNumberOfFrames(10);
+  Messages m(p.Flow);
+  vtkPolyData* out = p.RunToEnd();
+  ASSERT_TRUE(m.Errors.empty()) << m.All();
+  vtkDataArray* area = out->GetCellData()->GetArray("Area");
+  ASSERT_NE(area, nullptr);
+  const double expected = 0.5 * 64 * 100 * std::sin(2 * Pi / 64); // the input polygon's area
+  EXPECT_NEAR(area->GetComponent(0, 0), expected, 1e-3 * expected);
+}
+
+// --- Driver field filter ---------------------------------------------------
+
+TEST(BadInputs, FieldAllNaNMaskHasNoInsidePixels)
+{
+  Deadline d;
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(32, 32, 1);
+  vtkNew<vtkFloatArray> mask;
+  mask->SetName("TargetMask");
+  mask->SetNumberOfTuples(32 * 32);
+  mask->Fill(std::numeric_limits<float>::quiet_NaN());
+  img->GetPointData()->AddArray(mask);
+  vtkNew<vtkImageToDriverField> field;
+  field->SetInputData(img);
+  Messages m(field);
+  field->Update();
+  EXPECT_TRUE(m.ErrorContains("no inside pixels")) << m.All();
+  EXPECT_EQ(field->GetOutput()->GetPointData()->GetArray("DriverField"), nullptr);
+}
+
+TEST(BadInputs, FieldBandWiderThanTheImageIsFlat)
+{
+  Deadline d;
+  vtkNew<vtkImageToDriverField> field;
+  field->SetInputData(DiskMask(48, 24, 24, 10));
+  field->SetBandWidth(1000.0);
+  Messages m(field);
+  field->Update();
+  // Documented (vtkImageToDriverField.h, DriverField.h): allowed; the band
+  // covers the image, the field is 1 and the gradient 0 everywhere.
+  EXPECT_TRUE(m.Errors.empty()) << m.All();
+  vtkDataArray* rho = field->GetOutput()->GetPointData()->GetArray("DriverField");
+  vtkDataArray* grad = field->GetOutput()->GetPointData()->GetArray("DriverGradient");
+  ASSERT_NE(rho, nullptr);
+  ASSERT_NE(grad, nullptr);
+  for (vtkIdType i = 0; i < rho->GetNumberOfTuples(); ++i)
+  {
+    ASSERT_NEAR(rho->GetComponent(i, 0), 1.0, 1e-5) << i;
+    ASSERT_NEAR(grad->GetComponent(i, 0), 0.0, 1e-5) << i;
+    ASSERT_NEAR(grad->GetComponent(i, 1), 0.0, 1e-5) << i;
+  }
+}
+
+TEST(BadInputs, FieldBlurWiderThanTheImageIsRefused)
+{
+  Deadline d;
+  vtkNew<vtkImageToDriverField> field;
+  field->SetInputData(DiskMask(48, 24, 24, 10));
+  field->SetBlurSigma(500.0);
+  Messages m(field);
+  field->Update();
+  EXPECT_TRUE(m.ErrorContains("BlurSigma")) << m.All();
+}

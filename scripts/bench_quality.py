@@ -1,0 +1,163 @@
+"""Shape-control quality on the target suite (METHOD.md section 4).
+
+Runs every target in Data/Targets through the plugin's pipeline (seed placed
+on the target exactly as ./scripts/demo does) for each preset, and reports
+per target: IoU, symmetric Hausdorff and mean distance (px), relative area
+error, largest convex-corner gap (px), jitter (RMS centroid speed over the
+last 20 % of frames, px per time unit), and the simulated and wall time
+until IoU first reaches 0.95. Writes quality.json and quality.md.
+
+Usage (through ./scripts/bench-quality, which builds first):
+  bench_quality.py [--out DIR] [--presets default,paper] [targets...]
+"""
+import argparse
+import glob
+import math
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import bubbleflow_pipeline as bf  # noqa: E402
+
+from paraview import servermanager, simple  # noqa: E402
+
+# The goals of the shape-control issue; a row meets them when every one holds.
+GOALS = {"iou": (">=", 0.97), "hausdorff_px": ("<=", 3.0), "area_error": ("<=", 1e-3),
+         "jitter_px_per_time": ("<=", 0.01), "max_corner_gap_px": ("<=", 2.0)}
+
+
+def meets(row):
+    fails = []
+    for key, (op, limit) in GOALS.items():
+        v = row.get(key)
+        ok = v is not None and not (isinstance(v, float) and math.isnan(v)) and (
+            v >= limit if op == ">=" else v <= limit)
+        if not ok:
+            fails.append(key)
+    return fails
+
+
+def run_target(path, preset, overrides=None):
+    start = time.time()
+    p = bf.build_pipeline(path, preset=preset, flow_overrides=overrides)
+    metrics = simple.BubbleShapeMetrics(Input=p.flow, Target=p.field)
+    times = p.times
+    pixel = p.reader.PixelSize
+    centroids = []
+    t95 = wall95 = None
+    last = None
+    for t in times:
+        p.flow.UpdatePipeline(t)
+        metrics.UpdatePipeline(t)
+        table = servermanager.Fetch(metrics)
+        row = {table.GetColumnName(i): table.GetColumn(i).GetValue(0)
+               for i in range(table.GetNumberOfColumns()) if table.GetColumn(i).GetNumberOfTuples()}
+        loops = bf.loops_of(bf.fetch(p.flow, t))
+        if not loops:
+            raise RuntimeError("the simulation stopped at t = %g" % t)
+        centroids.append(bf.area_centroid(loops[0])[0])
+        if t95 is None and row.get("IoU", 0.0) >= 0.95:
+            t95, wall95 = t, time.time() - start
+        last = row
+    out = {
+        "target": os.path.splitext(os.path.basename(path))[0],
+        "preset": preset,
+        "iou": last.get("IoU"),
+        "hausdorff_px": last.get("HausdorffDistance"),
+        "mean_distance_px": last.get("MeanDistance"),
+        "area_error": last.get("AreaError"),
+        "max_corner_gap_px": last.get("MaxCornerGap") if last.get("CornerCount", 0) > 0 else 0.0,
+        "corners": int(last.get("CornerCount", 0)),
+        "jitter_px_per_time": bf.jitter(centroids, times) / pixel,
+        "time_to_iou95": t95,
+        "wall_to_iou95_s": wall95,
+        "simulated_time": times[-1],
+        "wall_time_s": time.time() - start,
+    }
+    for proxy in (metrics, p.flow, p.seed, p.field, p.reader):
+        simple.Delete(proxy)
+    return out
+
+
+def fmt(v, spec):
+    if v is None:
+        return "never"
+    if isinstance(v, float) and math.isnan(v):
+        return "nan"
+    return spec % v
+
+
+def markdown(rows):
+    head = ("| target | preset | IoU | Hausdorff px | mean px | area err | corner gap px | "
+            "jitter px/t | t(IoU 0.95) | wall(IoU 0.95) s | wall s | goals |")
+    lines = [head, "|" + "---|" * 12]
+    for r in rows:
+        fails = meets(r)
+        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            r["target"], r["preset"], fmt(r["iou"], "%.4f"), fmt(r["hausdorff_px"], "%.2f"),
+            fmt(r["mean_distance_px"], "%.2f"), fmt(r["area_error"], "%.1e"),
+            fmt(r["max_corner_gap_px"], "%.2f") if r["corners"] else "-",
+            fmt(r["jitter_px_per_time"], "%.1e"), fmt(r["time_to_iou95"], "%.1f"),
+            fmt(r["wall_to_iou95_s"], "%.2f"), fmt(r["wall_time_s"], "%.1f"),
+            "met" if not fails else ("failed: " + r["failed"] if r.get("failed")
+                                     else "missed: " + ", ".join(fails))))
+    return "\n".join(lines) + "\n"
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("targets", nargs="*")
+    ap.add_argument("--out", default=os.path.join(bf.ROOT, "out", "quality"))
+    ap.add_argument("--presets", default="default,paper")
+    ap.add_argument("--set", action="append", default=[], metavar="PROPERTY=VALUE",
+                    help="override a Bubble Flow property (for experiments), e.g. --set SurfaceTension=0.2")
+    args = ap.parse_args(argv)
+    targets = args.targets or sorted(glob.glob(os.path.join(bf.ROOT, "Data", "Targets", "*.png")))
+    os.makedirs(args.out, exist_ok=True)
+    bf.load_plugin()
+    rows = []
+    for preset in args.presets.split(","):
+        for path in targets:
+            problem = bf.check_image(path)
+            if problem:
+                sys.stderr.write("bench-quality: %s\n" % problem)
+                return 2
+            overrides = {}
+            for kv in args.set:
+                k, v = kv.split("=", 1)
+                try:
+                    overrides[k] = float(v)
+                except ValueError:
+                    overrides[k] = v
+            try:
+                r = run_target(path, preset, overrides)
+            except RuntimeError as e:
+                r = {"target": os.path.splitext(os.path.basename(path))[0], "preset": preset,
+                     "failed": str(e), "iou": float("nan"), "hausdorff_px": float("nan"),
+                     "mean_distance_px": float("nan"), "area_error": float("nan"),
+                     "max_corner_gap_px": float("nan"), "corners": 0,
+                     "jitter_px_per_time": float("nan"), "time_to_iou95": None,
+                     "wall_to_iou95_s": None, "simulated_time": None, "wall_time_s": float("nan")}
+                rows.append(r)
+                bf.log("%-10s %-8s FAILED: %s" % (r["target"], preset, e))
+                continue
+            rows.append(r)
+            bf.log("%-10s %-8s IoU %.4f  H %.2f px  corner %s px  jitter %.1e  t95 %s  (%.1f s)" % (
+                r["target"], preset, r["iou"], r["hausdorff_px"],
+                fmt(r["max_corner_gap_px"], "%.2f") if r["corners"] else "-",
+                r["jitter_px_per_time"], fmt(r["time_to_iou95"], "%.1f"), r["wall_time_s"]))
+    bf.write_json(os.path.join(args.out, "quality.json"), rows)
+    md = markdown(rows)
+    with open(os.path.join(args.out, "quality.md"), "w") as f:
+        f.write(md)
+    sys.stdout.write("\n" + md)
+    missed = [r for r in rows if r["preset"] == "default" and meets(r)]
+    bf.log("defaults meet every goal on %d of %d targets"
+           % (len([r for r in rows if r["preset"] == "default"]) - len(missed),
+              len([r for r in rows if r["preset"] == "default"])))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
