@@ -1,6 +1,7 @@
 #include "vtkBubbleFlowFilter.h"
 
 #include "BubbleSolver.h"
+#include "LoopChecks.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -24,6 +25,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -48,9 +50,13 @@ bool CopyComponent(vtkDataArray* array, int component, std::vector<float>& out)
   }
   const vtkIdType n = array->GetNumberOfTuples();
   out.resize(static_cast<std::size_t>(n));
+  constexpr double fmax = std::numeric_limits<float>::max();
   for (vtkIdType i = 0; i < n; ++i)
   {
-    out[static_cast<std::size_t>(i)] = static_cast<float>(array->GetComponent(i, component));
+    // Clamped first: a double beyond the float range does not convert.
+    const double v = array->GetComponent(i, component);
+    out[static_cast<std::size_t>(i)] =
+      static_cast<float>(std::isnan(v) ? v : std::max(-fmax, std::min(fmax, v)));
   }
   return true;
 }
@@ -443,6 +449,14 @@ bool vtkBubbleFlowFilter::ResetSimulation(vtkPolyData* input, vtkImageData* fiel
       vtkErrorMacro(<< "Input cell " << cellIndex << " cannot be a bubble: "
                     << bubbleflow::LoopStatusMessage(st)
                     << ". Give each bubble as a closed loop of at least 3 distinct finite points.");
+      return false;
+    }
+    bubbleflow::LoopIntersection crossing;
+    if (bubbleflow::LoopSelfIntersects(loop, &crossing))
+    {
+      vtkErrorMacro(<< "Input cell " << cellIndex << " cannot be a bubble: it crosses itself (edges "
+                    << crossing.EdgeA << " and " << crossing.EdgeB << " meet near (" << crossing.Point.x
+                    << ", " << crossing.Point.y << ")). Give each bubble as a simple closed loop.");
       return false;
     }
     loops.push_back(std::move(loop));

@@ -8,7 +8,7 @@
  * whose last point repeats the first); each loop is one bubble. Clockwise
  * loops are reoriented; consecutive duplicate points are dropped; an open
  * polyline is closed with a warning. Loops with fewer than 3 distinct points,
- * NaN coordinates or zero area are errors.
+ * NaN coordinates, zero area or crossing themselves are errors.
  *
  * Port 1 (optional, "DriverField"): the output of vtkImageToDriverField
  * (point arrays DriverField, DriverGradient, SignedDistance; field data
@@ -57,7 +57,7 @@ public:
     GRADIENT = 0,        ///< V_f grad(rho): the source paper
     LOG_GRADIENT = 1,    ///< V_f grad(rho)/(rho+eps): Fattal & Lischinski
     SIGNED_DISTANCE = 2, ///< -V_f phi grad(phi): Shi & Yu
-    REGION = 3           ///< -V_f w tanh(phi/w) n: region force (default)
+    REGION = 3           ///< -V_f w s(phi/w) n, s(u) = u/sqrt(1+u^2): region force (default)
   };
   enum AreaModeType
   {

@@ -82,11 +82,18 @@ const char* LoopStatusMessage(LoopStatus s)
 
 double SignedArea(const std::vector<Vec2>& x)
 {
+  // Relative to the first point: products of absolute coordinates far from
+  // the origin would let rounding noise pass for area.
   const std::size_t n = x.size();
-  double a = 0.0;
-  for (std::size_t i = 0; i < n; ++i)
+  if (n < 3)
   {
-    a += Cross(x[i], x[(i + 1) % n]);
+    return 0.0;
+  }
+  const Vec2 o = x[0];
+  double a = 0.0;
+  for (std::size_t i = 1; i + 1 < n; ++i)
+  {
+    a += Cross(x[i] - o, x[i + 1] - o);
   }
   return 0.5 * a;
 }
@@ -162,11 +169,11 @@ LoopStatus CleanLoop(std::vector<Vec2>& points, double tolerance)
   return LoopStatus::Ok;
 }
 
-bool DriverFieldView::SampleAt(Vec2 p, Sample& s) const
+bool DriverFieldView::SampleAt(Vec2 p, Sample& s, unsigned want) const
 {
   const int nx = this->Grid.nx;
   const int ny = this->Grid.ny;
-  if (nx < 2 || ny < 2 || !this->Field)
+  if (nx < 2 || ny < 2)
   {
     return false;
   }
@@ -189,8 +196,8 @@ bool DriverFieldView::SampleAt(Vec2 p, Sample& s) const
   auto lerp2 = [&](const float* a) {
     return (1.0 - ty) * ((1.0 - tx) * a[k00] + tx * a[k10]) + ty * ((1.0 - tx) * a[k01] + tx * a[k11]);
   };
-  s.Rho = lerp2(this->Field);
-  if (this->GradientX && this->GradientY)
+  s.Rho = ((want & WantRho) && this->Field) ? lerp2(this->Field) : 0.0;
+  if ((want & WantGradient) && this->GradientX && this->GradientY)
   {
     s.Gradient = { lerp2(this->GradientX), lerp2(this->GradientY) };
   }
@@ -198,17 +205,16 @@ bool DriverFieldView::SampleAt(Vec2 p, Sample& s) const
   {
     s.Gradient = { 0.0, 0.0 };
   }
-  if (this->SignedDistance)
+  const float* d = this->SignedDistance;
+  s.Phi = ((want & WantPhi) && d) ? lerp2(d) : 0.0;
+  if ((want & WantPhiGradient) && d)
   {
-    const float* d = this->SignedDistance;
-    s.Phi = lerp2(d);
     // Exact gradient of the bilinear interpolant.
     s.PhiGradient = { ((1.0 - ty) * (d[k10] - d[k00]) + ty * (d[k11] - d[k01])) / this->Grid.spacing[0],
       ((1.0 - tx) * (d[k01] - d[k00]) + tx * (d[k11] - d[k10])) / this->Grid.spacing[1] };
   }
   else
   {
-    s.Phi = 0.0;
     s.PhiGradient = { 0.0, 0.0 };
   }
   return true;
@@ -322,13 +328,15 @@ void BubbleSolver::RemeshLoop(BubbleLoop& loop) const
       break;
     }
     bool any = false;
-    for (std::size_t i = 0; i < n; ++i)
+    const double lo2 = lo * lo;
+    for (std::size_t i = 0; i + 1 < n; ++i)
     {
-      if (Norm(x[(i + 1) % n] - x[i]) < lo)
-      {
-        any = true;
-        break;
-      }
+      const Vec2 e = x[i + 1] - x[i];
+      any = any || Dot(e, e) < lo2;
+    }
+    {
+      const Vec2 e = x[0] - x[n - 1];
+      any = any || Dot(e, e) < lo2;
     }
     if (!any)
     {
@@ -371,19 +379,23 @@ void BubbleSolver::RemeshLoop(BubbleLoop& loop) const
   // Split edges longer than hi into pieces of at most h, new points on a
   // Catmull-Rom spline through the neighbours, velocities interpolated.
   const std::size_t n = x.size();
-  std::size_t extra = 0;
+  // Counted in double: with a tiny EdgeLength, l / h may not fit an integer.
+  double extraCount = 0.0;
+  const double hi2 = hi * hi;
   for (std::size_t i = 0; i < n; ++i)
   {
-    const double l = Norm(x[(i + 1) % n] - x[i]);
-    if (l > hi)
+    const Vec2 e = x[i + 1 == n ? 0 : i + 1] - x[i];
+    const double l2 = Dot(e, e);
+    if (l2 > hi2)
     {
-      extra += static_cast<std::size_t>(std::ceil(l / h)) - 1;
+      extraCount += std::ceil(std::sqrt(l2) / h) - 1.0;
     }
   }
-  if (extra == 0 || n + extra > MaxLoopVertices)
+  if (!(extraCount > 0.0) || static_cast<double>(n) + extraCount > static_cast<double>(MaxLoopVertices))
   {
     return;
   }
+  const std::size_t extra = static_cast<std::size_t>(extraCount);
   std::vector<Vec2> nx, nv;
   nx.reserve(n + extra);
   nv.reserve(n + extra);
@@ -410,59 +422,121 @@ void BubbleSolver::RemeshLoop(BubbleLoop& loop) const
   v.swap(nv);
 }
 
-void BubbleSolver::ComputeDrive(BubbleLoop& loop) const
+void BubbleSolver::ComputeDrive(BubbleLoop& loop, std::vector<double>* edgeLengths, bool curvature) const
 {
   const std::vector<Vec2>& x = loop.X;
   const std::size_t n = x.size();
-  loop.Drive.assign(n, Vec2{});
+  loop.Drive.resize(n);
   loop.Curvature.resize(n);
+  if (edgeLengths)
+  {
+    edgeLengths->resize(n);
+  }
   const SolverParameters& p = this->Params;
   const bool haveField = this->Field != nullptr && p.DrivingStrength > 0.0;
+  unsigned want = 0;
+  switch (p.Model)
+  {
+    case ForceModel::Gradient:
+      want = DriverFieldView::WantGradient;
+      break;
+    case ForceModel::LogGradient:
+      want = DriverFieldView::WantRho | DriverFieldView::WantGradient;
+      break;
+    case ForceModel::SignedDistance:
+      want = DriverFieldView::WantPhi | DriverFieldView::WantPhiGradient;
+      break;
+    case ForceModel::Region:
+      want = DriverFieldView::WantPhi;
+      break;
+  }
+  const double invW = 1.0 / p.RegionWidth;
+  const bool regionFast = haveField && p.Model == ForceModel::Region &&
+    this->Field->SignedDistance != nullptr && this->Field->Grid.nx >= 2 && this->Field->Grid.ny >= 2;
+  const int gnx = haveField ? this->Field->Grid.nx : 0;
+  const int gny = haveField ? this->Field->Grid.ny : 0;
+  const double ox = haveField ? this->Field->Grid.origin[0] : 0.0;
+  const double oy = haveField ? this->Field->Grid.origin[1] : 0.0;
+  const double isx = haveField ? 1.0 / this->Field->Grid.spacing[0] : 0.0;
+  const double isy = haveField ? 1.0 / this->Field->Grid.spacing[1] : 0.0;
+  const double maxX = gnx - 1, maxY = gny - 1;
+  const float* phiData = haveField ? this->Field->SignedDistance : nullptr;
+  const double regionScale = p.DrivingStrength * p.RegionWidth;
+  Vec2 ePrev = x[0] - x[n - 1];
+  double lp = Norm(ePrev);
   for (std::size_t i = 0; i < n; ++i)
   {
-    const Vec2 nrm = VertexNormal(x, i);
+    const Vec2 eNext = x[i + 1 == n ? 0 : i + 1] - x[i];
+    const double ln = Norm(eNext);
+    // Unit outward vertex normal from the chord x_{i+1} - x_{i-1}.
+    const Vec2 chord = eNext + ePrev;
+    const double lc = Norm(chord);
+    const Vec2 nrm = lc > 0.0 ? (1.0 / lc) * Perp(chord) : Vec2{};
+    if (edgeLengths)
+    {
+      (*edgeLengths)[i] = ln;
+    }
     // Discrete curvature (positive where convex): turning of the unit tangents
-    // over the dual length.
-    const Vec2 ePrev = x[i] - x[(i + n - 1) % n];
-    const Vec2 eNext = x[(i + 1) % n] - x[i];
-    const double lp = Norm(ePrev), ln = Norm(eNext);
-    if (lp > 0.0 && ln > 0.0)
+    // over the dual length. An output only; the step does not need it.
+    if (curvature)
     {
-      const Vec2 dt = (1.0 / ln) * eNext - (1.0 / lp) * ePrev;
-      loop.Curvature[i] = -Dot(dt, nrm) / (0.5 * (lp + ln));
+      if (lp > 0.0 && ln > 0.0)
+      {
+        const Vec2 dt = (1.0 / ln) * eNext - (1.0 / lp) * ePrev;
+        loop.Curvature[i] = -Dot(dt, nrm) / (0.5 * (lp + ln));
+      }
+      else
+      {
+        loop.Curvature[i] = 0.0;
+      }
     }
-    else
-    {
-      loop.Curvature[i] = 0.0;
-    }
-    if (!haveField)
-    {
-      continue;
-    }
-    DriverFieldView::Sample s;
-    if (!this->Field->SampleAt(x[i], s))
-    {
-      continue; // outside the field: no driving force
-    }
+    ePrev = eNext;
+    lp = ln;
     Vec2 a{};
-    switch (p.Model)
+    DriverFieldView::Sample s;
+    if (regionFast)
     {
-      case ForceModel::Gradient:
-        a = p.DrivingStrength * s.Gradient;
-        break;
-      case ForceModel::LogGradient:
-        a = (p.DrivingStrength / (std::max(s.Rho, 0.0) + p.LogEpsilon)) * s.Gradient;
-        break;
-      case ForceModel::SignedDistance:
-        a = (-p.DrivingStrength * s.Phi) * s.PhiGradient;
-        break;
-      case ForceModel::Region:
-        a = (-p.DrivingStrength * p.RegionWidth * std::tanh(s.Phi / p.RegionWidth)) * nrm;
-        break;
+      // The default model needs only phi: sample it inline (the hot path).
+      const double fx = (x[i].x - ox) * isx;
+      const double fy = (x[i].y - oy) * isy;
+      if (fx >= 0.0 && fy >= 0.0 && fx <= maxX && fy <= maxY)
+      {
+        const int i0 = std::min(static_cast<int>(fx), gnx - 2);
+        const int j0 = std::min(static_cast<int>(fy), gny - 2);
+        const double tx = fx - i0, ty = fy - j0;
+        const float* d = phiData + static_cast<std::size_t>(j0) * gnx + i0;
+        const double phi = (1.0 - ty) * ((1.0 - tx) * d[0] + tx * d[1]) +
+          ty * ((1.0 - tx) * d[gnx] + tx * d[gnx + 1]);
+        const double u = phi * invW;
+        a = (-regionScale * u / std::sqrt(1.0 + u * u)) * nrm;
+      }
     }
-    if (p.NormalForceOnly)
+    else if (haveField && this->Field->SampleAt(x[i], s, want))
     {
-      a = Dot(a, nrm) * nrm;
+      switch (p.Model)
+      {
+        case ForceModel::Gradient:
+          a = p.DrivingStrength * s.Gradient;
+          break;
+        case ForceModel::LogGradient:
+          a = (p.DrivingStrength / (std::max(s.Rho, 0.0) + p.LogEpsilon)) * s.Gradient;
+          break;
+        case ForceModel::SignedDistance:
+          a = (-p.DrivingStrength * s.Phi) * s.PhiGradient;
+          break;
+        case ForceModel::Region:
+        {
+          // Algebraic sigmoid: linear near the outline, saturating far away,
+          // smooth, and far cheaper than tanh.
+          const double u = s.Phi * invW;
+          a = (-regionScale * u / std::sqrt(1.0 + u * u)) * nrm;
+          break;
+        }
+      }
+      if (p.NormalForceOnly)
+      {
+        a = Dot(a, nrm) * nrm;
+      }
     }
     loop.Drive[i] = a;
   }
@@ -472,7 +546,7 @@ void BubbleSolver::UpdateDiagnostics()
 {
   for (BubbleLoop& loop : this->LoopsData)
   {
-    this->ComputeDrive(loop);
+    this->ComputeDrive(loop, nullptr, true);
   }
 }
 
@@ -550,7 +624,8 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
     this->Error = "a bubble lost all but fewer than 3 vertices";
     return Status::Runaway;
   }
-  this->ComputeDrive(loop);
+  std::vector<double>& len = this->ScratchT;
+  this->ComputeDrive(loop, &len, false);
 
   const double dt = p.TimeStep;
   const double s = p.SurfaceTension * dt * dt;
@@ -561,14 +636,11 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
   std::vector<double>& a = this->ScratchA; // sub-diagonal (x_{i-1})
   std::vector<double>& b = this->ScratchB; // diagonal
   std::vector<double>& c = this->ScratchC; // super-diagonal (x_{i+1})
-  std::vector<double>& len = this->ScratchT;
   a.resize(n);
   b.resize(n);
   c.resize(n);
-  len.resize(n);
   for (std::size_t i = 0; i < n; ++i)
   {
-    len[i] = Norm(x[(i + 1) % n] - x[i]);
     if (!(len[i] > 0.0))
     {
       len[i] = std::numeric_limits<double>::min() * 1e10 + this->EdgeLength * 1e-9;
@@ -601,14 +673,12 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
     const double alpha = c[n - 1]; // row n-1, column 0
     const double beta = a[0];      // row 0, column n-1
     const double gamma = -b[0];
-    std::vector<double>& bb = this->ScratchBB;
-    bb.assign(b.begin(), b.end());
+    std::vector<double>& bb = b; // modified in place: b is not needed afterwards
     bb[0] -= gamma;
     bb[n - 1] -= alpha * beta / gamma;
     std::vector<double>& u = this->ScratchU;
-    u.assign(n, 0.0);
+    u.resize(n);
     u[0] = gamma;
-    u[n - 1] = alpha;
     // Thomas forward sweep on three right-hand sides.
     std::vector<double>& cp = this->ScratchCP;
     cp.resize(n);
@@ -623,7 +693,7 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
       cp[i] = c[i] * inv;
       rx[i] = (rx[i] - a[i] * rx[i - 1]) * inv;
       ry[i] = (ry[i] - a[i] * ry[i - 1]) * inv;
-      u[i] = (u[i] - a[i] * u[i - 1]) * inv;
+      u[i] = ((i + 1 == n ? alpha : 0.0) - a[i] * u[i - 1]) * inv;
     }
     for (std::size_t i = n - 1; i-- > 0;)
     {
@@ -654,12 +724,16 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
   {
     nrm[i] = VertexNormal(xs, i);
   }
+  // Sums relative to xs[0] (translation-invariant, exact for a closed loop)
+  // so that precision does not depend on the distance to the origin.
   double A = 0.0, B = 0.0, C = 0.0;
+  const Vec2 o = xs[0];
   for (std::size_t i = 0; i < n; ++i)
   {
-    const std::size_t j = (i + 1) % n;
-    A += Cross(xs[i], xs[j]);
-    B += Cross(xs[i], nrm[j]) + Cross(nrm[i], xs[j]);
+    const std::size_t j = i + 1 == n ? 0 : i + 1;
+    const Vec2 pi = xs[i] - o, pj = xs[j] - o;
+    A += Cross(pi, pj);
+    B += Cross(pi, nrm[j]) + Cross(nrm[i], pj);
     C += Cross(nrm[i], nrm[j]);
   }
   A *= 0.5;
@@ -686,7 +760,8 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
     const Vec2 xn = xs[i] + d * nrm[i];
     if (!Finite(xn))
     {
-      this->Error = "the simulation produced a NaN or infinite position; lower TimeStep or DrivingStrength";
+      this->Error = "the simulation produced a NaN or infinite position; lower TimeStep, DrivingStrength "
+                    "or SurfaceTension";
       return Status::NonFinite;
     }
     if (std::abs(xn.x) > limit || std::abs(xn.y) > limit)

@@ -37,8 +37,10 @@ enum class ForceModel : int
   LogGradient = 1,
   /// a = -V_f phi grad(phi): signed-distance feedback (Shi & Yu 2005).
   SignedDistance = 2,
-  /// a = -V_f w tanh(phi / w) n: region force along the curve normal,
-  /// pushing out where the curve is inside the target and in where outside.
+  /// a = -V_f w s(phi / w) n with s(u) = u / sqrt(1 + u^2): region force
+  /// along the curve normal, pushing out where the curve is inside the target
+  /// and in where outside; linear (stiffness V_f) within w of the outline,
+  /// saturating at V_f w beyond.
   Region = 3,
 };
 
@@ -58,8 +60,17 @@ struct DriverFieldView
     double Phi{ 0.0 };
     Vec2 PhiGradient;
   };
+  /// Which parts of a Sample to compute (bit flags).
+  enum : unsigned
+  {
+    WantRho = 1u,
+    WantGradient = 2u,
+    WantPhi = 4u,
+    WantPhiGradient = 8u,
+    WantAll = 15u,
+  };
   /// Bilinear sample at world point p; false (and no force) outside the grid.
-  bool SampleAt(Vec2 p, Sample& s) const;
+  bool SampleAt(Vec2 p, Sample& s, unsigned want = WantAll) const;
 };
 
 /// The solver's parameters. These defaults are the project's defaults: the
@@ -163,7 +174,9 @@ public:
 
 private:
   void RemeshLoop(BubbleLoop& loop) const;
-  void ComputeDrive(BubbleLoop& loop) const;
+  /// Driving acceleration per vertex; with `edgeLengths`, also stores each
+  /// edge's length there; with `curvature`, the loop's Curvature output.
+  void ComputeDrive(BubbleLoop& loop, std::vector<double>* edgeLengths, bool curvature) const;
   Status StepLoop(std::size_t k);
 
   SolverParameters Params;

@@ -84,6 +84,10 @@ void BM_Step(benchmark::State& state, bool withField)
 {
   const int n = static_cast<int>(state.range(0));
   BubbleSolver solver = MakeSolver(n, withField);
+  // Two untimed steps first: the first touch of the scratch memory (page
+  // faults, about 3 ms per MB on these machines) is not throughput.
+  solver.Step();
+  solver.Step();
   for (auto _ : state)
   {
     if (solver.Step() != BubbleSolver::Status::Ok)
