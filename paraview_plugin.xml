@@ -253,6 +253,11 @@
         <Documentation>Target edge length of the curve in world units: every step edges longer than 1.5x are split and shorter than 0.5x collapsed. 0 (default) uses the mean edge length of the input loops. Smaller resolves sharper corners at a higher cost.</Documentation>
       </DoubleVectorProperty>
 
+      <DoubleVectorProperty name="CurvatureRefinement" command="SetCurvatureRefinement" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1000"/>
+        <Documentation>Extra resolution where the curve bends, dimensionless, &gt;= 0: edges aim at EdgeLength / (1 + CurvatureRefinement x EdgeLength x curvature), at least EdgeLength / 8. 0 (default) keeps edges uniform, which already resolves pixel-sharp corners at the default EdgeLength.</Documentation>
+      </DoubleVectorProperty>
+
       <PropertyGroup label="Physics">
         <Property name="SurfaceTension"/>
         <Property name="Attenuation"/>
@@ -272,6 +277,7 @@
       </PropertyGroup>
       <PropertyGroup label="Remeshing">
         <Property name="EdgeLength"/>
+        <Property name="CurvatureRefinement"/>
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="BubbleFlow"/>

@@ -97,6 +97,7 @@ vtkBubbleFlowFilter::vtkBubbleFlowFilter()
   this->ForceModel = static_cast<int>(defaults.Model);
   this->RegionWidth = defaults.RegionWidth;
   this->AreaRampTime = defaults.AreaRampTime;
+  this->CurvatureRefinement = defaults.CurvatureRefinement;
   this->NormalForceOnly = defaults.NormalForceOnly ? 1 : 0;
 }
 
@@ -188,6 +189,7 @@ int vtkBubbleFlowFilter::RequestData(
     p.NormalForceOnly = this->NormalForceOnly != 0;
     p.RegionWidth = this->RegionWidth;
     p.AreaRampTime = this->AreaRampTime;
+    p.CurvatureRefinement = this->CurvatureRefinement;
     std::string error;
     if (!BubbleSolver::ValidateParameters(p, error))
     {
@@ -599,5 +601,6 @@ void vtkBubbleFlowFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AreaMode: " << this->AreaMode << "\n";
   os << indent << "RegionWidth: " << this->RegionWidth << "\n";
   os << indent << "AreaRampTime: " << this->AreaRampTime << "\n";
+  os << indent << "CurvatureRefinement: " << this->CurvatureRefinement << "\n";
   os << indent << "NormalForceOnly: " << this->NormalForceOnly << "\n";
 }

@@ -142,6 +142,14 @@ public:
   ///@}
 
   ///@{
+  /// Extra resolution where the curve bends: edges target EdgeLength / (1 +
+  /// c EdgeLength kappa), at least EdgeLength / 8. 0 (default) keeps edges
+  /// uniform.
+  vtkSetClampMacro(CurvatureRefinement, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(CurvatureRefinement, double);
+  ///@}
+
+  ///@{
   /// Keep only the normal component of the driving force. Default on.
   vtkSetMacro(NormalForceOnly, vtkTypeBool);
   vtkGetMacro(NormalForceOnly, vtkTypeBool);
@@ -168,6 +176,7 @@ protected:
   int AreaMode = AREA_TARGET;
   double RegionWidth = 4.0;
   double AreaRampTime = 20.0;
+  double CurvatureRefinement = 0.0;
   vtkTypeBool NormalForceOnly = 1;
 
 private:

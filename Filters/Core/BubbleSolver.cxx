@@ -257,6 +257,11 @@ bool BubbleSolver::ValidateParameters(const SolverParameters& p, std::string& er
     error = "LogEpsilon must be positive and finite";
     return false;
   }
+  if (!std::isfinite(p.CurvatureRefinement) || p.CurvatureRefinement < 0.0)
+  {
+    error = "CurvatureRefinement must be finite and >= 0 (0 keeps edges uniform)";
+    return false;
+  }
   if (!std::isfinite(p.AreaRampTime) || p.AreaRampTime < 0.0)
   {
     error = "AreaRampTime must be finite and >= 0";
@@ -314,12 +319,39 @@ void BubbleSolver::RemeshLoop(BubbleLoop& loop) const
   {
     return;
   }
-  const double lo = 0.5 * h;
-  const double hi = 1.5 * h;
   std::vector<Vec2>& x = loop.X;
   std::vector<Vec2>& v = loop.V;
+  const double refine = this->Params.CurvatureRefinement;
 
-  // Collapse edges shorter than lo into their midpoint (repeat until none).
+  // Target length of edge (i, i+1): EdgeLength, or with CurvatureRefinement
+  // c > 0, EdgeLength / (1 + c h kappa) where the curve bends (kappa the
+  // larger curvature of the edge's ends), never below EdgeLength / 8.
+  std::vector<double> target;
+  auto updateTargets = [&]() {
+    if (!(refine > 0.0))
+    {
+      return;
+    }
+    const std::size_t n = x.size();
+    std::vector<double> kappa(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const Vec2 ep = x[i] - x[(i + n - 1) % n];
+      const Vec2 en = x[(i + 1) % n] - x[i];
+      const double lp = Norm(ep), ln = Norm(en);
+      kappa[i] = (lp > 0.0 && ln > 0.0) ? std::abs(Cross(ep, en)) / (lp * ln) / (0.5 * (lp + ln)) : 0.0;
+    }
+    target.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const double k = std::max(kappa[i], kappa[(i + 1) % n]);
+      target[i] = std::max(h / 8.0, h / (1.0 + refine * h * k));
+    }
+  };
+  auto edgeTarget = [&](std::size_t i) { return refine > 0.0 ? target[i] : h; };
+
+  // Collapse edges shorter than half their target into their midpoint
+  // (repeat until none).
   for (int pass = 0; pass < 64; ++pass)
   {
     const std::size_t n = x.size();
@@ -327,16 +359,13 @@ void BubbleSolver::RemeshLoop(BubbleLoop& loop) const
     {
       break;
     }
+    updateTargets();
     bool any = false;
-    const double lo2 = lo * lo;
-    for (std::size_t i = 0; i + 1 < n; ++i)
+    for (std::size_t i = 0; i < n; ++i)
     {
-      const Vec2 e = x[i + 1] - x[i];
-      any = any || Dot(e, e) < lo2;
-    }
-    {
-      const Vec2 e = x[0] - x[n - 1];
-      any = any || Dot(e, e) < lo2;
+      const Vec2 e = x[i + 1 == n ? 0 : i + 1] - x[i];
+      const double lo = 0.5 * edgeTarget(i);
+      any = any || Dot(e, e) < lo * lo;
     }
     if (!any)
     {
@@ -354,7 +383,7 @@ void BubbleSolver::RemeshLoop(BubbleLoop& loop) const
       {
         continue;
       }
-      if (Norm(x[j] - x[i]) < lo)
+      if (Norm(x[j] - x[i]) < 0.5 * edgeTarget(i))
       {
         // merge j into i; i takes the midpoint
         x[i] = 0.5 * (x[i] + x[j]);
@@ -376,19 +405,21 @@ void BubbleSolver::RemeshLoop(BubbleLoop& loop) const
     v.swap(nv);
   }
 
-  // Split edges longer than hi into pieces of at most h, new points on a
-  // Catmull-Rom spline through the neighbours, velocities interpolated.
+  // Split edges longer than 1.5 x their target into pieces of at most the
+  // target, new points on a Catmull-Rom spline through the neighbours,
+  // velocities interpolated.
+  updateTargets();
   const std::size_t n = x.size();
   // Counted in double: with a tiny EdgeLength, l / h may not fit an integer.
   double extraCount = 0.0;
-  const double hi2 = hi * hi;
   for (std::size_t i = 0; i < n; ++i)
   {
     const Vec2 e = x[i + 1 == n ? 0 : i + 1] - x[i];
     const double l2 = Dot(e, e);
-    if (l2 > hi2)
+    const double he = edgeTarget(i);
+    if (l2 > 2.25 * he * he)
     {
-      extraCount += std::ceil(std::sqrt(l2) / h) - 1.0;
+      extraCount += std::ceil(std::sqrt(l2) / he) - 1.0;
     }
   }
   if (!(extraCount > 0.0) || static_cast<double>(n) + extraCount > static_cast<double>(MaxLoopVertices))
@@ -405,9 +436,10 @@ void BubbleSolver::RemeshLoop(BubbleLoop& loop) const
     nx.push_back(x[i]);
     nv.push_back(v[i]);
     const double l = Norm(x[j] - x[i]);
-    if (l > hi)
+    const double he = edgeTarget(i);
+    if (l > 1.5 * he)
     {
-      const int pieces = static_cast<int>(std::ceil(l / h));
+      const int pieces = static_cast<int>(std::ceil(l / he));
       const Vec2 p0 = x[(i + n - 1) % n];
       const Vec2 p3 = x[(j + 1) % n];
       for (int k = 1; k < pieces; ++k)

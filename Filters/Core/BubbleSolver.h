@@ -93,6 +93,9 @@ struct SolverParameters
   double LogEpsilon{ 1e-8 };
   /// Time over which each loop's target area ramps from its start value.
   double AreaRampTime{ 20.0 };
+  /// Resolution where the curve bends: edge targets EdgeLength / (1 + c h
+  /// kappa), at least EdgeLength / 8. 0 keeps edges uniform.
+  double CurvatureRefinement{ 0.0 };
 };
 
 struct BubbleLoop

@@ -333,6 +333,55 @@ TEST(BubbleSolver, RemeshingKeepsEdgesInRange)
   EXPECT_GT(solver.Loops()[0].X.size(), 200u);
 }
 
+TEST(BubbleSolver, CurvatureRefinementResolvesTheTightEnds)
+{
+  // An ellipse 3:1 has curvature a/b^2 = 3 at its long ends and b/a^2 = 1/9
+  // on its flat sides. With CurvatureRefinement 4 and EdgeLength 0.1 the
+  // ends' edges aim at 0.1 / (1 + 4 * 0.1 * 3) = 0.045 and the sides' at
+  // 0.096: after remeshing, the ends' edges are at least 1.6x shorter. The
+  // area stays exact (1e-9).
+  std::vector<Vec2> x(400);
+  for (int i = 0; i < 400; ++i)
+  {
+    const double t = 2.0 * Pi * i / 400;
+    x[i] = { 3.0 * std::cos(t), 1.0 * std::sin(t) };
+  }
+  const double A0 = SignedArea(x);
+  SolverParameters p = FreeParameters(1e-3);
+  p.EdgeLength = 0.1;
+  p.CurvatureRefinement = 4.0;
+  p.SurfaceTension = 0.0; // keep the shape: this tests the remeshing
+  BubbleSolver solver;
+  solver.SetParameters(p);
+  solver.AddLoop(x, 0.0);
+  for (int s = 0; s < 5; ++s)
+  {
+    ASSERT_EQ(solver.Step(), BubbleSolver::Status::Ok);
+  }
+  const auto& y = solver.Loops()[0].X;
+  double endSum = 0, sideSum = 0;
+  int endCount = 0, sideCount = 0;
+  for (std::size_t i = 0; i < y.size(); ++i)
+  {
+    const Vec2 e = y[(i + 1) % y.size()] - y[i];
+    const double l = std::sqrt(Dot(e, e));
+    if (std::abs(y[i].x) > 2.9)
+    {
+      endSum += l;
+      ++endCount;
+    }
+    else if (std::abs(y[i].x) < 1.0)
+    {
+      sideSum += l;
+      ++sideCount;
+    }
+  }
+  ASSERT_GT(endCount, 0);
+  ASSERT_GT(sideCount, 0);
+  EXPECT_GT((sideSum / sideCount) / (endSum / endCount), 1.6);
+  EXPECT_NEAR(SignedArea(y) / A0, 1.0, 1e-9);
+}
+
 TEST(BubbleSolver, RegionForceCentresOnDiskTarget)
 {
   // A smaller circle off-centre in the signed-distance field of a disk of
