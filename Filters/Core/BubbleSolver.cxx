@@ -361,11 +361,26 @@ void BubbleSolver::RemeshLoop(BubbleLoop& loop) const
     }
     updateTargets();
     bool any = false;
-    for (std::size_t i = 0; i < n; ++i)
+    if (refine > 0.0)
     {
-      const Vec2 e = x[i + 1 == n ? 0 : i + 1] - x[i];
-      const double lo = 0.5 * edgeTarget(i);
-      any = any || Dot(e, e) < lo * lo;
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        const Vec2 e = x[i + 1 == n ? 0 : i + 1] - x[i];
+        const double lo = 0.5 * target[i];
+        any = any || Dot(e, e) < lo * lo;
+      }
+    }
+    else
+    {
+      // The common case, uniform edges: a branch-free scan (every step).
+      const double lo2 = 0.25 * h * h;
+      for (std::size_t i = 0; i + 1 < n; ++i)
+      {
+        const Vec2 e = x[i + 1] - x[i];
+        any |= Dot(e, e) < lo2;
+      }
+      const Vec2 e = x[0] - x[n - 1];
+      any |= Dot(e, e) < lo2;
     }
     if (!any)
     {
@@ -412,14 +427,14 @@ void BubbleSolver::RemeshLoop(BubbleLoop& loop) const
   const std::size_t n = x.size();
   // Counted in double: with a tiny EdgeLength, l / h may not fit an integer.
   double extraCount = 0.0;
+  const double hi2 = 2.25 * h * h;
   for (std::size_t i = 0; i < n; ++i)
   {
     const Vec2 e = x[i + 1 == n ? 0 : i + 1] - x[i];
     const double l2 = Dot(e, e);
-    const double he = edgeTarget(i);
-    if (l2 > 2.25 * he * he)
+    if (refine > 0.0 ? l2 > 2.25 * target[i] * target[i] : l2 > hi2)
     {
-      extraCount += std::ceil(std::sqrt(l2) / he) - 1.0;
+      extraCount += std::ceil(std::sqrt(l2) / edgeTarget(i)) - 1.0;
     }
   }
   if (!(extraCount > 0.0) || static_cast<double>(n) + extraCount > static_cast<double>(MaxLoopVertices))
@@ -502,7 +517,35 @@ void BubbleSolver::ComputeDrive(BubbleLoop& loop, std::vector<double>* edgeLengt
     const double ln = Norm(eNext);
     // Unit outward vertex normal from the chord x_{i+1} - x_{i-1}.
     const Vec2 chord = eNext + ePrev;
-    const double lc = Norm(chord);
+    const double lc2 = Dot(chord, chord);
+    if (regionFast && !curvature)
+    {
+      // The hot path of the default model: phi sampled inline, and the
+      // normal's and the sigmoid's square roots folded into one.
+      if (edgeLengths)
+      {
+        (*edgeLengths)[i] = ln;
+      }
+      ePrev = eNext;
+      lp = ln;
+      Vec2 a{};
+      const double fx = (x[i].x - ox) * isx;
+      const double fy = (x[i].y - oy) * isy;
+      if (fx >= 0.0 && fy >= 0.0 && fx <= maxX && fy <= maxY && lc2 > 0.0)
+      {
+        const int i0 = std::min(static_cast<int>(fx), gnx - 2);
+        const int j0 = std::min(static_cast<int>(fy), gny - 2);
+        const double tx = fx - i0, ty = fy - j0;
+        const float* d = phiData + static_cast<std::size_t>(j0) * gnx + i0;
+        const double phi = (1.0 - ty) * ((1.0 - tx) * d[0] + tx * d[1]) +
+          ty * ((1.0 - tx) * d[gnx] + tx * d[gnx + 1]);
+        const double u = phi * invW;
+        a = (-regionScale * u / std::sqrt((1.0 + u * u) * lc2)) * Perp(chord);
+      }
+      loop.Drive[i] = a;
+      continue;
+    }
+    const double lc = std::sqrt(lc2);
     const Vec2 nrm = lc > 0.0 ? (1.0 / lc) * Perp(chord) : Vec2{};
     if (edgeLengths)
     {
@@ -542,6 +585,8 @@ void BubbleSolver::ComputeDrive(BubbleLoop& loop, std::vector<double>* edgeLengt
         const double u = phi * invW;
         a = (-regionScale * u / std::sqrt(1.0 + u * u)) * nrm;
       }
+      loop.Drive[i] = a; // along the normal already
+      continue;
     }
     else if (haveField && this->Field->SampleAt(x[i], s, want))
     {
@@ -680,11 +725,13 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
   }
   for (std::size_t i = 0; i < n; ++i)
   {
-    const double lPrev = len[(i + n - 1) % n];
+    const double lPrev = len[i == 0 ? n - 1 : i - 1];
     const double lNext = len[i];
-    const double m = 0.5 * (lPrev + lNext);
-    a[i] = -s / (lPrev * m);
-    c[i] = -s / (lNext * m);
+    // a = -s / (lPrev m), c = -s / (lNext m), m = (lPrev + lNext) / 2, with
+    // one division
+    const double k = -2.0 * s / (lPrev * lNext * (lPrev + lNext));
+    a[i] = k * lNext;
+    c[i] = k * lPrev;
     b[i] = 1.0 - a[i] - c[i];
   }
   // Right-hand sides: x and y components, and the Sherman-Morrison vector u.
@@ -754,7 +801,10 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
   nrm.resize(n);
   for (std::size_t i = 0; i < n; ++i)
   {
-    nrm[i] = VertexNormal(xs, i);
+    // as VertexNormal, without the index modulo (hot loop)
+    const Vec2 chord = xs[i + 1 == n ? 0 : i + 1] - xs[i == 0 ? n - 1 : i - 1];
+    const double lc = Norm(chord);
+    nrm[i] = lc > 0.0 ? (1.0 / lc) * Perp(chord) : Vec2{};
   }
   // Sums relative to xs[0] (translation-invariant, exact for a closed loop)
   // so that precision does not depend on the distance to the origin.
