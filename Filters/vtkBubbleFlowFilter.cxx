@@ -2,6 +2,7 @@
 
 #include "BubbleSolver.h"
 #include "LoopChecks.h"
+#include "vtkBubbleFlowPipelineHelpers.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -154,14 +155,9 @@ int vtkBubbleFlowFilter::RequestUpdateExtent(
       continue;
     }
     inInfo->Remove(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
-    if (port == 1 && inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    if (port == 1)
     {
-      // Every rank needs the whole driver field.
-      int whole[6];
-      inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
-      inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), whole, 6);
-      inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
-      inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
+      bubbleflow::RequestWholeImage(inInfo); // every rank needs the whole driver field
     }
   }
   return 1;

@@ -1,6 +1,7 @@
 #include "vtkBubbleSeedSource.h"
 
 #include "SeedPlacement.h"
+#include "vtkBubbleFlowPipelineHelpers.h"
 
 #include "vtkCellArray.h"
 #include "vtkDataArray.h"
@@ -52,15 +53,7 @@ int vtkBubbleSeedSource::RequestInformation(
 int vtkBubbleSeedSource::RequestUpdateExtent(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
 {
-  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
-  if (inInfo && inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
-  {
-    int whole[6];
-    inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
-    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), whole, 6);
-    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
-    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
-  }
+  bubbleflow::RequestWholeImage(inputVector[0]->GetInformationObject(0));
   return 1;
 }
 

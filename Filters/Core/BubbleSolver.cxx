@@ -222,50 +222,31 @@ bool DriverFieldView::SampleAt(Vec2 p, Sample& s, unsigned want) const
 
 bool BubbleSolver::ValidateParameters(const SolverParameters& p, std::string& error)
 {
-  if (!std::isfinite(p.TimeStep) || p.TimeStep <= 0.0)
+  struct Rule
   {
-    error = "TimeStep must be a positive finite number of time units";
-    return false;
-  }
-  if (!std::isfinite(p.SurfaceTension) || p.SurfaceTension < 0.0)
+    double Value;
+    bool ZeroAllowed;
+    const char* Message;
+  };
+  const Rule rules[] = {
+    { p.TimeStep, false, "TimeStep must be a positive finite number of time units" },
+    { p.SurfaceTension, true,
+      "SurfaceTension must be finite and >= 0 (a negative tension makes every bubble unstable)" },
+    { p.DrivingStrength, true, "DrivingStrength must be finite and >= 0" },
+    { p.Attenuation, true, "Attenuation must be finite and >= 0 (a rate in 1/time)" },
+    { p.EdgeLength, true, "EdgeLength must be finite and >= 0 (0 selects the mean initial edge length)" },
+    { p.RegionWidth, false, "RegionWidth must be a positive finite length" },
+    { p.LogEpsilon, false, "LogEpsilon must be positive and finite" },
+    { p.CurvatureRefinement, true, "CurvatureRefinement must be finite and >= 0 (0 keeps edges uniform)" },
+    { p.AreaRampTime, true, "AreaRampTime must be finite and >= 0" },
+  };
+  for (const Rule& r : rules)
   {
-    error = "SurfaceTension must be finite and >= 0 (a negative tension makes every bubble unstable)";
-    return false;
-  }
-  if (!std::isfinite(p.DrivingStrength) || p.DrivingStrength < 0.0)
-  {
-    error = "DrivingStrength must be finite and >= 0";
-    return false;
-  }
-  if (!std::isfinite(p.Attenuation) || p.Attenuation < 0.0)
-  {
-    error = "Attenuation must be finite and >= 0 (a rate in 1/time)";
-    return false;
-  }
-  if (!std::isfinite(p.EdgeLength) || p.EdgeLength < 0.0)
-  {
-    error = "EdgeLength must be finite and >= 0 (0 selects the mean initial edge length)";
-    return false;
-  }
-  if (!std::isfinite(p.RegionWidth) || p.RegionWidth <= 0.0)
-  {
-    error = "RegionWidth must be a positive finite length";
-    return false;
-  }
-  if (!std::isfinite(p.LogEpsilon) || p.LogEpsilon <= 0.0)
-  {
-    error = "LogEpsilon must be positive and finite";
-    return false;
-  }
-  if (!std::isfinite(p.CurvatureRefinement) || p.CurvatureRefinement < 0.0)
-  {
-    error = "CurvatureRefinement must be finite and >= 0 (0 keeps edges uniform)";
-    return false;
-  }
-  if (!std::isfinite(p.AreaRampTime) || p.AreaRampTime < 0.0)
-  {
-    error = "AreaRampTime must be finite and >= 0";
-    return false;
+    if (!std::isfinite(r.Value) || r.Value < 0.0 || (!r.ZeroAllowed && r.Value == 0.0))
+    {
+      error = r.Message;
+      return false;
+    }
   }
   return true;
 }
