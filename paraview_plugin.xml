@@ -109,8 +109,10 @@
         SignedDistance (distance to the outline in world units, negative
         inside, zero half-way between inside and outside pixel centres), the
         mask passed through, and field data TargetArea (inside pixels times
-        pixel area, world units squared). An image with no outside pixel uses
-        the image border as its outline. The whole image is always requested
+        pixel area, world units squared). With CoarseBlurSigma above 0 it
+        also has DriverFieldCoarse and DriverGradientCoarse (the band under
+        the wider blur, for Bubble Flow's BlurAnnealTime). An image with no
+        outside pixel uses the image border as its outline. The whole image is always requested
         and the field computed on it, so any number of MPI ranks give the same
         values (each rank's output is cropped to its requested extent).
       </Documentation>
@@ -141,10 +143,15 @@
         <DoubleRangeDomain name="range" min="1e-6" max="1000"/>
         <Documentation>Standard deviation of the Gaussian blur of the band, world units, greater than 0 and at most the image's larger side. Default 3. Larger captures a bubble from farther away (about 6 x BlurSigma) but rounds corners by about 0.7 x BlurSigma and fills notches narrower than about 2 x BlurSigma; the cost grows with it.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="CoarseBlurSigma" command="SetCoarseBlurSigma" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1000"/>
+        <Documentation>Standard deviation of a second, wider Gaussian blur of the same band, world units, 0 or more and at most the image's larger side. Default 0: off. Above 0 the output also has DriverFieldCoarse (maximum 1) and DriverGradientCoarse, which Bubble Flow's BlurAnnealTime blends into the fine field for the Gradient and Log-gradient models: the wide blur captures the bubble from about 6 x CoarseBlurSigma, the fine one then sharpens the corners. Typically 3 to 5 x BlurSigma.</Documentation>
+      </DoubleVectorProperty>
       <PropertyGroup label="Field">
         <Property name="MaskArray"/>
         <Property name="BandWidth"/>
         <Property name="BlurSigma"/>
+        <Property name="CoarseBlurSigma"/>
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="BubbleFlow"/>
@@ -230,6 +237,10 @@
         <DoubleRangeDomain name="range" min="0" max="10000"/>
         <Documentation>Time units over which a bubble's area moves smoothly from its start value to its target. 0 jumps at once. Default 20: the seed starts inside the shape and needs time to grow into thin parts.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="BlurAnnealTime" command="SetBlurAnnealTime" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="10000"/>
+        <Documentation>Coarse-to-fine anneal of the band blur for the Gradient and Log-gradient models, time units, 0 or more. The driving field moves from the driver field's coarse blur (set CoarseBlurSigma on Image To Driver Field) to its fine blur along a smoothstep over this time, fine only afterwards: wide capture range first, sharp corners last. 0 (default) is off; without the coarse arrays a warning is given and the fine field is used. Region and Signed distance ignore it.</Documentation>
+      </DoubleVectorProperty>
 
       <DoubleVectorProperty name="TimeStep" command="SetTimeStep" number_of_elements="1" default_values="0.1">
         <DoubleRangeDomain name="range" min="1e-9" max="10"/>
@@ -269,6 +280,7 @@
         <Property name="NormalForceOnly"/>
         <Property name="AreaMode"/>
         <Property name="AreaRampTime"/>
+        <Property name="BlurAnnealTime"/>
       </PropertyGroup>
       <PropertyGroup label="Time">
         <Property name="TimeStep"/>

@@ -72,6 +72,7 @@ struct vtkBubbleFlowFilter::Internals
   bool HadField = false;
 
   std::vector<float> Rho, GradX, GradY, Phi;
+  std::vector<float> RhoCoarse, GradXCoarse, GradYCoarse;
   bubbleflow::DriverFieldView View;
   bool HasField = false;
 
@@ -99,6 +100,7 @@ vtkBubbleFlowFilter::vtkBubbleFlowFilter()
   this->RegionWidth = defaults.RegionWidth;
   this->AreaRampTime = defaults.AreaRampTime;
   this->CurvatureRefinement = defaults.CurvatureRefinement;
+  this->BlurAnnealTime = defaults.BlurAnnealTime;
   this->NormalForceOnly = defaults.NormalForceOnly ? 1 : 0;
 }
 
@@ -186,6 +188,7 @@ int vtkBubbleFlowFilter::RequestData(
     p.RegionWidth = this->RegionWidth;
     p.AreaRampTime = this->AreaRampTime;
     p.CurvatureRefinement = this->CurvatureRefinement;
+    p.BlurAnnealTime = this->BlurAnnealTime;
     std::string error;
     if (!BubbleSolver::ValidateParameters(p, error))
     {
@@ -367,6 +370,35 @@ bool vtkBubbleFlowFilter::ResetSimulation(vtkPolyData* input, vtkImageData* fiel
     {
       v = std::isfinite(v) ? v : 0.0f;
     }
+    // The coarse field of a coarse-to-fine anneal, when the field has it.
+    vtkDataArray* rhoCoarse = pd->GetArray("DriverFieldCoarse");
+    vtkDataArray* gradCoarse = pd->GetArray("DriverGradientCoarse");
+    const bool haveCoarse = rhoCoarse && gradCoarse && gradCoarse->GetNumberOfComponents() >= 2 &&
+      rhoCoarse->GetNumberOfTuples() == static_cast<vtkIdType>(n) &&
+      gradCoarse->GetNumberOfTuples() == static_cast<vtkIdType>(n);
+    I.RhoCoarse.clear();
+    I.GradXCoarse.clear();
+    I.GradYCoarse.clear();
+    if (haveCoarse)
+    {
+      CopyComponent(rhoCoarse, 0, I.RhoCoarse);
+      CopyComponent(gradCoarse, 0, I.GradXCoarse);
+      CopyComponent(gradCoarse, 1, I.GradYCoarse);
+      for (std::vector<float>* values : { &I.RhoCoarse, &I.GradXCoarse, &I.GradYCoarse })
+      {
+        for (float& v : *values)
+        {
+          v = std::isfinite(v) ? v : 0.0f;
+        }
+      }
+    }
+    else if (p.BlurAnnealTime > 0.0 && !distanceModel)
+    {
+      vtkWarningMacro(<< "BlurAnnealTime is " << p.BlurAnnealTime
+                      << " but the DriverField input has no 'DriverFieldCoarse' and "
+                         "'DriverGradientCoarse' arrays; set CoarseBlurSigma on Image To Driver "
+                         "Field. Running with the fine field only.");
+    }
     int extent[6];
     field->GetExtent(extent);
     double origin[3], spacing[3];
@@ -388,6 +420,9 @@ bool vtkBubbleFlowFilter::ResetSimulation(vtkPolyData* input, vtkImageData* fiel
     I.View.GradientX = I.GradX.data();
     I.View.GradientY = I.GradY.data();
     I.View.SignedDistance = phi ? I.Phi.data() : nullptr;
+    I.View.FieldCoarse = haveCoarse ? I.RhoCoarse.data() : nullptr;
+    I.View.GradientCoarseX = haveCoarse ? I.GradXCoarse.data() : nullptr;
+    I.View.GradientCoarseY = haveCoarse ? I.GradYCoarse.data() : nullptr;
     I.HasField = true;
 
     if (this->AreaMode == AREA_TARGET)
@@ -598,5 +633,6 @@ void vtkBubbleFlowFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "RegionWidth: " << this->RegionWidth << "\n";
   os << indent << "AreaRampTime: " << this->AreaRampTime << "\n";
   os << indent << "CurvatureRefinement: " << this->CurvatureRefinement << "\n";
+  os << indent << "BlurAnnealTime: " << this->BlurAnnealTime << "\n";
   os << indent << "NormalForceOnly: " << this->NormalForceOnly << "\n";
 }

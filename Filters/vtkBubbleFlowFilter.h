@@ -11,7 +11,8 @@
  * NaN coordinates, zero area or crossing themselves are errors.
  *
  * Port 1 (optional, "DriverField"): the output of vtkImageToDriverField
- * (point arrays DriverField, DriverGradient, SignedDistance; field data
+ * (point arrays DriverField, DriverGradient, SignedDistance, and with its
+ * CoarseBlurSigma > 0 DriverFieldCoarse and DriverGradientCoarse; field data
  * TargetArea). Without it the bubbles move by surface tension alone. Vertices
  * outside the field's bounds feel no driving force.
  *
@@ -150,6 +151,18 @@ public:
   ///@}
 
   ///@{
+  /// Coarse-to-fine anneal of the band blur for the Gradient and LogGradient
+  /// models, time units, >= 0: the field and gradient move from the driver
+  /// field's coarse arrays (DriverFieldCoarse, DriverGradientCoarse; set
+  /// CoarseBlurSigma on vtkImageToDriverField) to the fine ones along
+  /// smoothstep(t / BlurAnnealTime), fine only from t = BlurAnnealTime on.
+  /// 0 (default) is off. Without the coarse arrays it warns and runs with
+  /// the fine field. The other models ignore it.
+  vtkSetClampMacro(BlurAnnealTime, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(BlurAnnealTime, double);
+  ///@}
+
+  ///@{
   /// Keep only the normal component of the driving force. Default on.
   vtkSetMacro(NormalForceOnly, vtkTypeBool);
   vtkGetMacro(NormalForceOnly, vtkTypeBool);
@@ -177,6 +190,7 @@ protected:
   double RegionWidth = 4.0;
   double AreaRampTime = 20.0;
   double CurvatureRefinement = 0.0;
+  double BlurAnnealTime = 0.0;
   vtkTypeBool NormalForceOnly = 1;
 
 private:

@@ -32,6 +32,8 @@ constexpr const char* kDefaultMaskArray = "TargetMask";
 constexpr const char* kFieldName = "DriverField";
 constexpr const char* kGradientName = "DriverGradient";
 constexpr const char* kSignedDistanceName = "SignedDistance";
+constexpr const char* kFieldCoarseName = "DriverFieldCoarse";
+constexpr const char* kGradientCoarseName = "DriverGradientCoarse";
 constexpr const char* kTargetAreaName = "TargetArea";
 }
 
@@ -48,6 +50,7 @@ void vtkImageToDriverField::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "BandWidth: " << this->BandWidth << "\n";
   os << indent << "BlurSigma: " << this->BlurSigma << "\n";
+  os << indent << "CoarseBlurSigma: " << this->CoarseBlurSigma << "\n";
 }
 
 //------------------------------------------------------------------------------
@@ -175,6 +178,7 @@ int vtkImageToDriverField::Execute(
   bubbleflow::DriverFieldParameters params;
   params.BandWidth = this->BandWidth;
   params.BlurSigma = this->BlurSigma;
+  params.CoarseBlurSigma = this->CoarseBlurSigma;
   params.ComputeSignedDistance = true;
 
   bubbleflow::DriverFieldResult result;
@@ -195,7 +199,19 @@ int vtkImageToDriverField::Execute(
     vtkOpenCVImageBridge::MatsToVectorArray(gxMat, gyMat, kGradientName);
   vtkSmartPointer<vtkDataArray> distance =
     vtkOpenCVImageBridge::MatToArray(sdMat, kSignedDistanceName);
-  if (!field || !gradient || !distance)
+  vtkSmartPointer<vtkDataArray> fieldCoarse;
+  vtkSmartPointer<vtkFloatArray> gradientCoarse;
+  const bool coarse = !result.FieldCoarse.empty();
+  if (coarse)
+  {
+    const cv::Mat fieldCoarseMat(ny, nx, CV_32F, result.FieldCoarse.data());
+    const cv::Mat gxCoarseMat(ny, nx, CV_32F, result.GradientCoarseX.data());
+    const cv::Mat gyCoarseMat(ny, nx, CV_32F, result.GradientCoarseY.data());
+    fieldCoarse = vtkOpenCVImageBridge::MatToArray(fieldCoarseMat, kFieldCoarseName);
+    gradientCoarse =
+      vtkOpenCVImageBridge::MatsToVectorArray(gxCoarseMat, gyCoarseMat, kGradientCoarseName);
+  }
+  if (!field || !gradient || !distance || (coarse && (!fieldCoarse || !gradientCoarse)))
   {
     vtkErrorMacro(<< "could not convert the driver field to VTK arrays");
     return 0;
@@ -206,7 +222,10 @@ int vtkImageToDriverField::Execute(
   const char* maskName = maskArray->GetName();
   const bool maskNameClashes = maskName &&
     (std::strcmp(maskName, kFieldName) == 0 || std::strcmp(maskName, kGradientName) == 0 ||
-      std::strcmp(maskName, kSignedDistanceName) == 0);
+      std::strcmp(maskName, kSignedDistanceName) == 0 ||
+      (coarse &&
+        (std::strcmp(maskName, kFieldCoarseName) == 0 ||
+          std::strcmp(maskName, kGradientCoarseName) == 0)));
   if (!maskNameClashes)
   {
     pd->AddArray(maskArray);
@@ -214,6 +233,11 @@ int vtkImageToDriverField::Execute(
   pd->SetScalars(field);
   pd->SetVectors(gradient);
   pd->AddArray(distance);
+  if (coarse)
+  {
+    pd->AddArray(fieldCoarse);
+    pd->AddArray(gradientCoarse);
+  }
 
   vtkFieldData* fd = output->GetFieldData();
   if (vtkFieldData* inFd = input->GetFieldData())

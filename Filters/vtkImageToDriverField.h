@@ -17,6 +17,10 @@
  *    DriverField per world unit;
  *  - "SignedDistance" (float): distance to the outline in world units,
  *    negative inside, positive outside;
+ *  - only when CoarseBlurSigma > 0: "DriverFieldCoarse" (float) and
+ *    "DriverGradientCoarse" (float 3-vector, z = 0), the same band blurred
+ *    with CoarseBlurSigma, normalised to a maximum of 1, and its gradient per
+ *    world unit (the wide field of the bubble flow's BlurAnnealTime);
  *  - the mask array, passed through unchanged;
  * and field data "TargetArea" (double, world units squared): inside pixels
  * times pixel area, replacing any TargetArea of the input. Other input field
@@ -37,7 +41,8 @@
  *
  * Errors (vtkErrorMacro, RequestData returns 0): no input, missing or
  * multi-component mask array, a 3D image, a mask without inside pixels,
- * non-square pixels, non-positive or NaN BandWidth/BlurSigma. An image with
+ * non-square pixels, non-positive or NaN BandWidth/BlurSigma, a BlurSigma or
+ * CoarseBlurSigma larger than the image. An image with
  * no points (an empty piece) gives an empty output without error.
  */
 #ifndef vtkImageToDriverField_h
@@ -73,6 +78,19 @@ public:
   vtkGetMacro(BlurSigma, double);
   ///@}
 
+  ///@{
+  /**
+   * Standard deviation of a second, coarse Gaussian blur of the same band,
+   * world units (>= 0, at most the image's larger side). Default 0: no coarse
+   * field. When > 0 the output also has DriverFieldCoarse and
+   * DriverGradientCoarse, which the bubble flow blends into the fine field
+   * over its BlurAnnealTime (wide capture range first, sharp corners last).
+   * Typically 3 to 5 x BlurSigma.
+   */
+  vtkSetClampMacro(CoarseBlurSigma, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(CoarseBlurSigma, double);
+  ///@}
+
 protected:
   vtkImageToDriverField();
   ~vtkImageToDriverField() override = default;
@@ -83,6 +101,7 @@ protected:
 
   double BandWidth = 4.0;
   double BlurSigma = 3.0;
+  double CoarseBlurSigma = 0.0;
 
 private:
   int Execute(vtkInformationVector** inputVector, vtkInformationVector* outputVector);

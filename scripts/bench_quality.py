@@ -8,7 +8,8 @@ last 20 % of frames, px per time unit), and the simulated and wall time
 until IoU first reaches 0.95. Writes quality.json and quality.md.
 
 Usage (through ./scripts/bench-quality, which builds first):
-  bench_quality.py [--out DIR] [--presets default,paper] [targets...]
+  bench_quality.py [--out DIR] [--presets default,paper] [--set P=V] [--field-set P=V]
+                   [targets...]
 """
 import argparse
 import glob
@@ -38,9 +39,10 @@ def meets(row):
     return fails
 
 
-def run_target(path, preset, overrides=None):
+def run_target(path, preset, overrides=None, field_overrides=None):
     start = time.time()
-    p = bf.build_pipeline(path, preset=preset, flow_overrides=overrides)
+    p = bf.build_pipeline(path, preset=preset, flow_overrides=overrides,
+                          field_overrides=field_overrides)
     metrics = simple.BubbleShapeMetrics(Input=p.flow, Target=p.field)
     times = p.times
     pixel = p.reader.PixelSize
@@ -105,6 +107,18 @@ def markdown(rows):
     return "\n".join(lines) + "\n"
 
 
+def parse_overrides(pairs):
+    """PROPERTY=VALUE strings as a dict; numbers become floats."""
+    overrides = {}
+    for kv in pairs:
+        k, v = kv.split("=", 1)
+        try:
+            overrides[k] = float(v)
+        except ValueError:
+            overrides[k] = v
+    return overrides
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("targets", nargs="*")
@@ -112,6 +126,8 @@ def main(argv):
     ap.add_argument("--presets", default="default,paper")
     ap.add_argument("--set", action="append", default=[], metavar="PROPERTY=VALUE",
                     help="override a Bubble Flow property (for experiments), e.g. --set SurfaceTension=0.2")
+    ap.add_argument("--field-set", action="append", default=[], metavar="PROPERTY=VALUE",
+                    help="override an Image To Driver Field property, e.g. --field-set CoarseBlurSigma=12")
     args = ap.parse_args(argv)
     targets = args.targets or sorted(glob.glob(os.path.join(bf.ROOT, "Data", "Targets", "*.png")))
     os.makedirs(args.out, exist_ok=True)
@@ -123,15 +139,10 @@ def main(argv):
             if problem:
                 sys.stderr.write("bench-quality: %s\n" % problem)
                 return 2
-            overrides = {}
-            for kv in args.set:
-                k, v = kv.split("=", 1)
-                try:
-                    overrides[k] = float(v)
-                except ValueError:
-                    overrides[k] = v
+            overrides = parse_overrides(args.set)
+            field_overrides = parse_overrides(args.field_set)
             try:
-                r = run_target(path, preset, overrides)
+                r = run_target(path, preset, overrides, field_overrides)
             except RuntimeError as e:
                 r = {"target": os.path.splitext(os.path.basename(path))[0], "preset": preset,
                      "failed": str(e), "iou": float("nan"), "hausdorff_px": float("nan"),

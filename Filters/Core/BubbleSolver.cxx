@@ -205,6 +205,16 @@ bool DriverFieldView::SampleAt(Vec2 p, Sample& s, unsigned want) const
   {
     s.Gradient = { 0.0, 0.0 };
   }
+  if ((want & WantCoarse) && this->HasCoarse())
+  {
+    s.RhoCoarse = lerp2(this->FieldCoarse);
+    s.GradientCoarse = { lerp2(this->GradientCoarseX), lerp2(this->GradientCoarseY) };
+  }
+  else
+  {
+    s.RhoCoarse = 0.0;
+    s.GradientCoarse = { 0.0, 0.0 };
+  }
   const float* d = this->SignedDistance;
   s.Phi = ((want & WantPhi) && d) ? lerp2(d) : 0.0;
   if ((want & WantPhiGradient) && d)
@@ -239,6 +249,7 @@ bool BubbleSolver::ValidateParameters(const SolverParameters& p, std::string& er
     { p.LogEpsilon, false, "LogEpsilon must be positive and finite" },
     { p.CurvatureRefinement, true, "CurvatureRefinement must be finite and >= 0 (0 keeps edges uniform)" },
     { p.AreaRampTime, true, "AreaRampTime must be finite and >= 0" },
+    { p.BlurAnnealTime, true, "BlurAnnealTime must be finite and >= 0 time units (0 turns the anneal off)" },
   };
   for (const Rule& r : rules)
   {
@@ -291,6 +302,17 @@ double BubbleSolver::TargetAreaAt(std::size_t k, double t) const
   const double s = std::max(0.0, t / T);
   const double smooth = s * s * (3.0 - 2.0 * s);
   return loop.StartArea + (loop.TargetArea - loop.StartArea) * smooth;
+}
+
+double BubbleSolver::FineBlurWeightAt(double t) const
+{
+  const double T = this->Params.BlurAnnealTime;
+  if (!(T > 0.0) || t >= T)
+  {
+    return 1.0;
+  }
+  const double s = std::max(0.0, t / T);
+  return s * s * (3.0 - 2.0 * s);
 }
 
 void BubbleSolver::RemeshLoop(BubbleLoop& loop) const
@@ -478,6 +500,15 @@ void BubbleSolver::ComputeDrive(BubbleLoop& loop, std::vector<double>* edgeLengt
       want = DriverFieldView::WantPhi;
       break;
   }
+  // Coarse-to-fine anneal of the band blur (Gradient and LogGradient only):
+  // the fine field's weight; the coarse field is not sampled once it is 1.
+  const bool bandModel = p.Model == ForceModel::Gradient || p.Model == ForceModel::LogGradient;
+  const double fineWeight = this->FineBlurWeightAt(this->CurrentTime);
+  const bool anneal = haveField && bandModel && fineWeight < 1.0 && this->Field->HasCoarse();
+  if (anneal)
+  {
+    want |= DriverFieldView::WantCoarse;
+  }
   const double invW = 1.0 / p.RegionWidth;
   const bool regionFast = haveField && p.Model == ForceModel::Region &&
     this->Field->SignedDistance != nullptr && this->Field->Grid.nx >= 2 && this->Field->Grid.ny >= 2;
@@ -571,6 +602,12 @@ void BubbleSolver::ComputeDrive(BubbleLoop& loop, std::vector<double>* edgeLengt
     }
     else if (haveField && this->Field->SampleAt(x[i], s, want))
     {
+      if (anneal)
+      {
+        const double c = 1.0 - fineWeight;
+        s.Rho = c * s.RhoCoarse + fineWeight * s.Rho;
+        s.Gradient = c * s.GradientCoarse + fineWeight * s.Gradient;
+      }
       switch (p.Model)
       {
         case ForceModel::Gradient:

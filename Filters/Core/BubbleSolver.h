@@ -52,6 +52,17 @@ struct DriverFieldView
   const float* GradientX{ nullptr };      ///< d Field / dx
   const float* GradientY{ nullptr };      ///< d Field / dy
   const float* SignedDistance{ nullptr }; ///< world units, < 0 inside
+  /// Optional coarse field (the band under a wider blur, max 1) and its
+  /// gradient, blended into Field/Gradient over SolverParameters::BlurAnnealTime.
+  const float* FieldCoarse{ nullptr };
+  const float* GradientCoarseX{ nullptr };
+  const float* GradientCoarseY{ nullptr };
+
+  /// True when the coarse field and both its gradient components are set.
+  bool HasCoarse() const
+  {
+    return this->FieldCoarse && this->GradientCoarseX && this->GradientCoarseY;
+  }
 
   struct Sample
   {
@@ -59,6 +70,8 @@ struct DriverFieldView
     Vec2 Gradient;
     double Phi{ 0.0 };
     Vec2 PhiGradient;
+    double RhoCoarse{ 0.0 };
+    Vec2 GradientCoarse;
   };
   /// Which parts of a Sample to compute (bit flags).
   enum : unsigned
@@ -67,7 +80,8 @@ struct DriverFieldView
     WantGradient = 2u,
     WantPhi = 4u,
     WantPhiGradient = 8u,
-    WantAll = 15u,
+    WantCoarse = 16u, ///< RhoCoarse and GradientCoarse (zero without coarse arrays)
+    WantAll = 31u,
   };
   /// Bilinear sample at world point p; false (and no force) outside the grid.
   bool SampleAt(Vec2 p, Sample& s, unsigned want = WantAll) const;
@@ -96,6 +110,13 @@ struct SolverParameters
   /// Resolution where the curve bends: edge targets EdgeLength / (1 + c h
   /// kappa), at least EdgeLength / 8. 0 keeps edges uniform.
   double CurvatureRefinement{ 0.0 };
+  /// Coarse-to-fine anneal of the band blur for Gradient and LogGradient,
+  /// time units: with the field's coarse arrays, rho and grad rho are
+  /// (1 - a) coarse + a fine with a = smoothstep(t / BlurAnnealTime), so the
+  /// wide blur captures the curve first and the fine one sharpens corners
+  /// (a = 1 from t = BlurAnnealTime on). 0 (or no coarse arrays): fine only.
+  /// Other models ignore it.
+  double BlurAnnealTime{ 0.0 };
 };
 
 struct BubbleLoop
@@ -172,6 +193,8 @@ public:
   double CurrentTargetArea(std::size_t k) const;
   /// Target area of loop k at time t (smooth ramp from StartArea over AreaRampTime).
   double TargetAreaAt(std::size_t k, double t) const;
+  /// Weight a of the fine field at time t under BlurAnnealTime (1 when off).
+  double FineBlurWeightAt(double t) const;
   /// The edge length used for remeshing (resolved from the first loops).
   double ResolvedEdgeLength() const { return this->EdgeLength; }
 

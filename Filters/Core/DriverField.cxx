@@ -117,6 +117,60 @@ void BandFromMorphology(const cv::Mat& inside, bool allInside, double bandRadius
   cv::subtract(dilated, eroded, band);
 }
 
+// A blur wider than the image gives a flat field: refused.
+bool CheckSigmaFitsImage(
+  const char* name, double sigma, double sigmaPixels, int largest, std::string& error)
+{
+  if (!std::isfinite(sigmaPixels) || sigmaPixels > largest)
+  {
+    std::ostringstream os;
+    os << name << " " << sigma << " (" << sigmaPixels << " pixels) is larger than the image ("
+       << largest << " pixels): the field would be flat; use a smaller " << name;
+    error = os.str();
+    return false;
+  }
+  return true;
+}
+
+// The 0/1 band blurred with sigmaPixels, normalised to a maximum of 1, and its
+// Sobel gradient per world unit (conventions in DriverField.h).
+bool BlurBand(const cv::Mat& band, const Grid2D& grid, double sigmaPixels,
+  std::vector<float>& fieldValues, std::vector<float>& gradientX, std::vector<float>& gradientY,
+  std::string& error)
+{
+  cv::Mat field = WrapFloat(fieldValues, grid);
+  if (sigmaPixels < kMinimumBlurSigmaPixels)
+  {
+    band.convertTo(field, CV_32F);
+  }
+  else
+  {
+    // The slack keeps the support unchanged when sigma / spacing rounds just
+    // above an integer third (scale invariance: (3 * 0.1) / 0.1 is 3.0000000000000004).
+    const int kernelSize = 2 * static_cast<int>(std::ceil(3.0 * sigmaPixels - 1e-9)) + 1;
+    const cv::Mat kernel = cv::getGaussianKernel(kernelSize, sigmaPixels, CV_32F);
+    // 8-bit band in, float out: no separate conversion pass.
+    cv::sepFilter2D(band, field, CV_32F, kernel, kernel, cv::Point(-1, -1), 0.0,
+      cv::BORDER_REPLICATE);
+  }
+  double maximum = 0.0;
+  cv::minMaxIdx(field, nullptr, &maximum);
+  if (!(maximum > 0.0))
+  {
+    error = "the driver field is zero everywhere (internal error: empty band)";
+    return false;
+  }
+  field *= 1.0 / maximum;
+
+  // Sobel ksize 3 is 8x the per-pixel derivative; 1/(8h) gives per world unit.
+  const double gradientScale = 1.0 / (8.0 * grid.spacing[0]);
+  cv::Mat gx = WrapFloat(gradientX, grid);
+  cv::Mat gy = WrapFloat(gradientY, grid);
+  cv::Sobel(field, gx, CV_32F, 1, 0, 3, gradientScale, 0.0, cv::BORDER_REPLICATE);
+  cv::Sobel(field, gy, CV_32F, 0, 1, 3, gradientScale, 0.0, cv::BORDER_REPLICATE);
+  return true;
+}
+
 bool Compute(const Grid2D& grid, const std::uint8_t* mask, const DriverFieldParameters& params,
   DriverFieldResult& result, std::string& error)
 {
@@ -159,16 +213,27 @@ bool Compute(const Grid2D& grid, const std::uint8_t* mask, const DriverFieldPara
     error = Describe("BlurSigma", params.BlurSigma);
     return false;
   }
-  const double h = grid.spacing[0];
-  const double sigmaPixels = params.BlurSigma / h;
-  const int largest = std::max(grid.nx, grid.ny);
-  if (!std::isfinite(sigmaPixels) || sigmaPixels > largest)
+  if (!std::isfinite(params.CoarseBlurSigma) || params.CoarseBlurSigma < 0.0)
   {
     std::ostringstream os;
-    os << "BlurSigma " << params.BlurSigma << " (" << sigmaPixels
-       << " pixels) is larger than the image (" << largest
-       << " pixels): the field would be flat; use a smaller BlurSigma";
+    os << "CoarseBlurSigma must be a finite length >= 0 in world units (0 turns the coarse "
+          "field off; got "
+       << params.CoarseBlurSigma << ")";
     error = os.str();
+    return false;
+  }
+  const double h = grid.spacing[0];
+  const int largest = std::max(grid.nx, grid.ny);
+  const double sigmaPixels = params.BlurSigma / h;
+  if (!CheckSigmaFitsImage("BlurSigma", params.BlurSigma, sigmaPixels, largest, error))
+  {
+    return false;
+  }
+  const bool coarse = params.CoarseBlurSigma > 0.0;
+  const double coarseSigmaPixels = params.CoarseBlurSigma / h;
+  if (coarse &&
+    !CheckSigmaFitsImage("CoarseBlurSigma", params.CoarseBlurSigma, coarseSigmaPixels, largest, error))
+  {
     return false;
   }
   const double halfWidthPixels = 0.5 * params.BandWidth / h;
@@ -223,36 +288,24 @@ bool Compute(const Grid2D& grid, const std::uint8_t* mask, const DriverFieldPara
     }
   }
 
-  cv::Mat field = WrapFloat(result.Field, grid);
-  if (sigmaPixels < kMinimumBlurSigmaPixels)
+  if (!BlurBand(band, grid, sigmaPixels, result.Field, result.GradientX, result.GradientY, error))
   {
-    band.convertTo(field, CV_32F);
+    return false;
+  }
+  if (coarse)
+  {
+    if (!BlurBand(band, grid, coarseSigmaPixels, result.FieldCoarse, result.GradientCoarseX,
+          result.GradientCoarseY, error))
+    {
+      return false;
+    }
   }
   else
   {
-    // The slack keeps the support unchanged when sigma / spacing rounds just
-    // above an integer third (scale invariance: (3 * 0.1) / 0.1 is 3.0000000000000004).
-    const int kernelSize = 2 * static_cast<int>(std::ceil(3.0 * sigmaPixels - 1e-9)) + 1;
-    const cv::Mat kernel = cv::getGaussianKernel(kernelSize, sigmaPixels, CV_32F);
-    // 8-bit band in, float out: no separate conversion pass.
-    cv::sepFilter2D(band, field, CV_32F, kernel, kernel, cv::Point(-1, -1), 0.0,
-      cv::BORDER_REPLICATE);
+    result.FieldCoarse.clear();
+    result.GradientCoarseX.clear();
+    result.GradientCoarseY.clear();
   }
-  double maximum = 0.0;
-  cv::minMaxIdx(field, nullptr, &maximum);
-  if (!(maximum > 0.0))
-  {
-    error = "the driver field is zero everywhere (internal error: empty band)";
-    return false;
-  }
-  field *= 1.0 / maximum;
-
-  // Sobel ksize 3 is 8x the per-pixel derivative; 1/(8h) gives per world unit.
-  const double gradientScale = 1.0 / (8.0 * h);
-  cv::Mat gx = WrapFloat(result.GradientX, grid);
-  cv::Mat gy = WrapFloat(result.GradientY, grid);
-  cv::Sobel(field, gx, CV_32F, 1, 0, 3, gradientScale, 0.0, cv::BORDER_REPLICATE);
-  cv::Sobel(field, gy, CV_32F, 0, 1, 3, gradientScale, 0.0, cv::BORDER_REPLICATE);
 
   result.InsideCount = count;
   result.TargetArea = static_cast<double>(count) * grid.PixelArea();

@@ -44,6 +44,13 @@
  *    the band radius is small (kMaximumMorphologyRadiusPixels), which skips
  *    the two distance transforms (the most expensive part). Field and
  *    gradients are identical either way; SignedDistance is then left empty.
+ *  - Coarse field (optional, CoarseBlurSigma > 0): the same band blurred with
+ *    CoarseBlurSigma instead of BlurSigma, with the same kernel size rule,
+ *    border, normalisation (maximum 1) and gradient scaling, in FieldCoarse,
+ *    GradientCoarseX and GradientCoarseY. It is the wide field of a
+ *    coarse-to-fine anneal (METHOD.md section 3): capture range from the wide
+ *    blur, corners from the fine one. With CoarseBlurSigma 0 those vectors
+ *    are left empty and every other output is unchanged.
  *  - OpenCV's own thread pool is used as configured by the caller.
  */
 #ifndef bubbleflow_DriverField_h
@@ -72,6 +79,9 @@ struct DriverFieldParameters
   double BandWidth{ 4.0 };
   /// Standard deviation of the Gaussian blur of the band, world units (> 0).
   double BlurSigma{ 3.0 };
+  /// Standard deviation of the optional coarse blur of the band, world units
+  /// (>= 0, at most the image's larger side); 0 computes no coarse field.
+  double CoarseBlurSigma{ 0.0 };
   /// Fill DriverFieldResult::SignedDistance (costs two distance transforms).
   bool ComputeSignedDistance{ true };
 };
@@ -85,6 +95,9 @@ struct DriverFieldResult
   std::vector<float> GradientX;      ///< d Field / dx per world unit
   std::vector<float> GradientY;      ///< d Field / dy per world unit
   std::vector<float> SignedDistance; ///< world units, < 0 inside (empty if not computed)
+  std::vector<float> FieldCoarse;     ///< band blurred with CoarseBlurSigma, max 1 (empty if off)
+  std::vector<float> GradientCoarseX; ///< d FieldCoarse / dx per world unit (empty if off)
+  std::vector<float> GradientCoarseY; ///< d FieldCoarse / dy per world unit (empty if off)
   std::size_t InsideCount{ 0 };      ///< mask pixels inside
   double TargetArea{ 0.0 };          ///< InsideCount * pixel area
   /// Working images kept for the next call with this result (repeated calls

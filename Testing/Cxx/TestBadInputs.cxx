@@ -221,22 +221,10 @@ TEST(BadInputs, FlowAsymmetricFigureEight)
   Pipeline p(Polygon(eight), false);
   Messages m(p.Flow);
   vtkPolyData* out = p.RunToEnd();
-  if (!m.Errors.empty())
-  {
-    // Wanted behaviour (once vtkBubbleFlowFilter calls LoopSelfIntersects):
-    // the loop is refused with an error naming the crossing.
-    EXPECT_TRUE(m.ErrorContains("crosses itself")) << m.All();
-    EXPECT_EQ(out->GetNumberOfPoints(), 0);
-  }
-  else
-  {
-    // Current behaviour: accepted (its signed area, the difference of the
-    // lobes, is positive) and simulated without error; the output stays
-    // finite. Recorded so the report shows it.
-    ::testing::Test::RecordProperty("FigureEight", "accepted and simulated");
-    EXPECT_GT(out->GetNumberOfPoints(), 0);
-    EXPECT_TRUE(AllFinite(out));
-  }
+  // Refused with an error naming the crossing (vtkBubbleFlowFilter calls
+  // LoopSelfIntersects on every input loop).
+  EXPECT_TRUE(m.ErrorContains("crosses itself")) << m.All();
+  EXPECT_EQ(out->GetNumberOfPoints(), 0);
 }
 
 TEST(BadInputs, FlowHugeTimeStepWithDriverFieldStopsWithAnError)

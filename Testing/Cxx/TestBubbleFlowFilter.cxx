@@ -25,6 +25,7 @@
 
 #include <array>
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -514,4 +515,46 @@ TEST(BubbleFlowFilter, LoopOutsideTheFieldFeelsNoDrive)
     ASSERT_EQ(drive->GetComponent(i, 0), 0.0);
     ASSERT_EQ(drive->GetComponent(i, 1), 0.0);
   }
+}
+
+TEST(BubbleFlowFilter, BlurAnnealUsesTheCoarseArraysOrWarnsOnce)
+{
+  vtkNew<vtkBubbleFlowFilter> defaults;
+  EXPECT_DOUBLE_EQ(defaults->GetBlurAnnealTime(), 0.0);
+  std::ostringstream os;
+  defaults->Print(os);
+  EXPECT_NE(os.str().find("BlurAnnealTime: 0"), std::string::npos);
+
+  vtkNew<vtkTrivialProducer> mask;
+  mask->SetOutput(DiskMask(128, 64, 64, 30));
+  vtkNew<vtkImageToDriverField> field;
+  field->SetInputConnection(mask->GetOutputPort());
+  vtkNew<vtkBubbleSeedSource> seed;
+  seed->SetCenter(60, 66, 0);
+  seed->SetRadius(20);
+  vtkNew<vtkBubbleFlowFilter> flow;
+  flow->SetInputConnection(0, seed->GetOutputPort());
+  flow->SetInputConnection(1, field->GetOutputPort());
+  flow->SetForceModel(vtkBubbleFlowFilter::GRADIENT);
+  flow->SetDrivingStrength(10.0);
+  flow->SetNumberOfFrames(4);
+  const double frameDt = flow->GetTimeStep() * flow->GetStepsPerFrame();
+  MessageCatcher messages(flow);
+  const std::vector<double> fineOnly = Flatten(UpdateAt(flow, 2 * frameDt));
+
+  // No coarse arrays: one warning per reset, and the fine field's result.
+  flow->SetBlurAnnealTime(5.0);
+  std::vector<double> fallback = Flatten(UpdateAt(flow, frameDt));
+  fallback = Flatten(UpdateAt(flow, 2 * frameDt));
+  EXPECT_TRUE(messages.Errors.empty());
+  ASSERT_EQ(messages.Warnings.size(), 1u);
+  EXPECT_NE(messages.Warnings[0].find("CoarseBlurSigma"), std::string::npos) << messages.Warnings[0];
+  EXPECT_EQ(fallback, fineOnly);
+
+  // With them: no warning, and the early frames follow the coarse field.
+  field->SetCoarseBlurSigma(9.0);
+  const std::vector<double> annealed = Flatten(UpdateAt(flow, 2 * frameDt));
+  EXPECT_TRUE(messages.Errors.empty());
+  EXPECT_EQ(messages.Warnings.size(), 1u);
+  EXPECT_NE(annealed, fineOnly);
 }

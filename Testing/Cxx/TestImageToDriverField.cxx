@@ -83,10 +83,59 @@ TEST(ImageToDriverField, DefaultsAndPrintSelf)
   vtkNew<vtkImageToDriverField> filter;
   EXPECT_DOUBLE_EQ(filter->GetBandWidth(), 4.0);
   EXPECT_DOUBLE_EQ(filter->GetBlurSigma(), 3.0);
+  EXPECT_DOUBLE_EQ(filter->GetCoarseBlurSigma(), 0.0);
   std::ostringstream os;
   filter->Print(os);
   EXPECT_NE(os.str().find("BandWidth: 4"), std::string::npos);
   EXPECT_NE(os.str().find("BlurSigma: 3"), std::string::npos);
+  EXPECT_NE(os.str().find("CoarseBlurSigma: 0"), std::string::npos);
+  filter->SetCoarseBlurSigma(-1.0);
+  EXPECT_DOUBLE_EQ(filter->GetCoarseBlurSigma(), 0.0); // clamped
+}
+
+TEST(ImageToDriverField, CoarseArraysOnlyWhenCoarseBlurSigmaIsSet)
+{
+  vtkNew<vtkImageToDriverField> filter;
+  filter->SetInputData(MakeDisk());
+  ErrorCatcher errors(filter);
+  filter->Update();
+  ASSERT_EQ(errors.Count, 0) << errors.Last;
+  vtkPointData* off = filter->GetOutput()->GetPointData();
+  EXPECT_EQ(off->GetArray("DriverFieldCoarse"), nullptr);
+  EXPECT_EQ(off->GetArray("DriverGradientCoarse"), nullptr);
+  vtkNew<vtkFloatArray> fineBefore;
+  fineBefore->DeepCopy(off->GetArray("DriverField"));
+
+  filter->SetCoarseBlurSigma(12.0);
+  filter->Update();
+  ASSERT_EQ(errors.Count, 0) << errors.Last;
+  vtkPointData* pd = filter->GetOutput()->GetPointData();
+  auto* coarse = vtkFloatArray::SafeDownCast(pd->GetArray("DriverFieldCoarse"));
+  auto* coarseGradient = vtkFloatArray::SafeDownCast(pd->GetArray("DriverGradientCoarse"));
+  ASSERT_TRUE(coarse && coarseGradient);
+  EXPECT_EQ(coarse->GetNumberOfComponents(), 1);
+  EXPECT_EQ(coarseGradient->GetNumberOfComponents(), 3);
+  EXPECT_EQ(coarse->GetNumberOfTuples(), static_cast<vtkIdType>(N) * N);
+  EXPECT_DOUBLE_EQ(coarse->GetRange()[1], 1.0);
+  EXPECT_DOUBLE_EQ(coarseGradient->GetRange(2)[0], 0.0);
+  EXPECT_DOUBLE_EQ(coarseGradient->GetRange(2)[1], 0.0);
+  // The active attributes and the fine field are unchanged.
+  auto* fine = vtkFloatArray::SafeDownCast(pd->GetArray("DriverField"));
+  ASSERT_NE(fine, nullptr);
+  EXPECT_EQ(pd->GetScalars(), fine);
+  EXPECT_EQ(pd->GetVectors(), pd->GetArray("DriverGradient"));
+  for (vtkIdType p = 0; p < fine->GetNumberOfTuples(); ++p)
+  {
+    ASSERT_EQ(fine->GetValue(p), fineBefore->GetValue(p)) << "point " << p;
+  }
+  // 20 px outside the disk the fine field (sigma 3) is zero, the coarse one is not.
+  EXPECT_EQ(Value(fine, static_cast<int>(C + R + 20), static_cast<int>(C)), 0.0);
+  EXPECT_GT(Value(coarse, static_cast<int>(C + R + 20), static_cast<int>(C)), 0.01);
+
+  filter->SetCoarseBlurSigma(0.0);
+  filter->Update();
+  EXPECT_EQ(filter->GetOutput()->GetPointData()->GetArray("DriverFieldCoarse"), nullptr);
+  EXPECT_EQ(filter->GetOutput()->GetPointData()->GetArray("DriverGradientCoarse"), nullptr);
 }
 
 TEST(ImageToDriverField, DiskThroughThePipeline)

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 using namespace bubbleflow;
@@ -469,7 +470,151 @@ TEST(BubbleSolver, BadParametersAreRejected)
   p.Attenuation = std::nan("");
   EXPECT_FALSE(BubbleSolver::ValidateParameters(p, err));
   p = SolverParameters();
+  p.BlurAnnealTime = -1.0;
+  EXPECT_FALSE(BubbleSolver::ValidateParameters(p, err));
+  EXPECT_NE(err.find("BlurAnnealTime"), std::string::npos);
+  p.BlurAnnealTime = std::nan("");
+  EXPECT_FALSE(BubbleSolver::ValidateParameters(p, err));
+  p.BlurAnnealTime = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(BubbleSolver::ValidateParameters(p, err));
+  p = SolverParameters();
+  EXPECT_DOUBLE_EQ(p.BlurAnnealTime, 0.0);
   EXPECT_TRUE(BubbleSolver::ValidateParameters(p, err));
+}
+
+namespace
+{
+// A ring-shaped band field of a disk of radius r centred at c, blurred with
+// sigma (analytic: exp(-(|x - c| - r)^2 / (2 sigma^2))), and its gradient.
+void RingField(int nx, int ny, Vec2 c, double r, double sigma, std::vector<float>& rho,
+  std::vector<float>& gx, std::vector<float>& gy)
+{
+  rho.resize(static_cast<std::size_t>(nx) * ny);
+  gx.resize(rho.size());
+  gy.resize(rho.size());
+  for (int j = 0; j < ny; ++j)
+  {
+    for (int i = 0; i < nx; ++i)
+    {
+      const Vec2 d = Vec2{ double(i), double(j) } - c;
+      const double dist = std::max(std::sqrt(Dot(d, d)), 1e-9);
+      const double u = (dist - r) / sigma;
+      const double v = std::exp(-0.5 * u * u);
+      const double dv = -v * u / sigma; // d rho / d dist
+      const std::size_t k = static_cast<std::size_t>(j) * nx + i;
+      rho[k] = static_cast<float>(v);
+      gx[k] = static_cast<float>(dv * d.x / dist);
+      gy[k] = static_cast<float>(dv * d.y / dist);
+    }
+  }
+}
+
+// Drive of a solver with parameters p over `field` at the given positions.
+std::vector<Vec2> DriveAt(const SolverParameters& p, const DriverFieldView& field,
+  const std::vector<Vec2>& x)
+{
+  BubbleSolver solver;
+  solver.SetParameters(p);
+  solver.SetField(&field);
+  solver.AddLoop(x, 0.0);
+  solver.UpdateDiagnostics();
+  return solver.Loops()[0].Drive;
+}
+
+void ExpectSameDrive(const std::vector<Vec2>& a, const std::vector<Vec2>& b, const char* what)
+{
+  ASSERT_EQ(a.size(), b.size()) << what;
+  double largest = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+  {
+    EXPECT_NEAR(a[i].x, b[i].x, 1e-12) << what << ", vertex " << i;
+    EXPECT_NEAR(a[i].y, b[i].y, 1e-12) << what << ", vertex " << i;
+    largest = std::max(largest, std::sqrt(Dot(a[i], a[i])));
+  }
+  EXPECT_GT(largest, 1e-3) << what << ": the comparison needs a nonzero drive";
+}
+} // namespace
+
+TEST(BubbleSolver, BlurAnnealBlendsCoarseIntoFine)
+{
+  // Gradient and LogGradient: at t = 0 the drive is the coarse field's, at
+  // t = T/2 (smoothstep 1/2) the mean of the two for the linear Gradient
+  // model, from t = T on the fine field's (all within 1e-12).
+  const int nx = 160, ny = 160;
+  const Vec2 c{ 80.0, 80.0 };
+  std::vector<float> rho, gx, gy, rhoC, gxC, gyC;
+  RingField(nx, ny, c, 40.0, 3.0, rho, gx, gy);
+  RingField(nx, ny, c, 40.0, 12.0, rhoC, gxC, gyC);
+  DriverFieldView fine;
+  fine.Grid.nx = nx;
+  fine.Grid.ny = ny;
+  fine.Field = rho.data();
+  fine.GradientX = gx.data();
+  fine.GradientY = gy.data();
+  DriverFieldView coarseOnly = fine;
+  coarseOnly.Field = rhoC.data();
+  coarseOnly.GradientX = gxC.data();
+  coarseOnly.GradientY = gyC.data();
+  DriverFieldView both = fine;
+  both.FieldCoarse = rhoC.data();
+  both.GradientCoarseX = gxC.data();
+  both.GradientCoarseY = gyC.data();
+  ASSERT_TRUE(both.HasCoarse());
+
+  for (const ForceModel model : { ForceModel::Gradient, ForceModel::LogGradient })
+  {
+    SCOPED_TRACE(model == ForceModel::Gradient ? "Gradient" : "LogGradient");
+    SolverParameters off;
+    off.Model = model;
+    off.DrivingStrength = model == ForceModel::Gradient ? 10.0 : 0.05;
+    off.Attenuation = 4.0;
+    off.TimeStep = 0.1;
+    off.AreaRampTime = 0.0;
+    SolverParameters on = off;
+    on.BlurAnnealTime = 2.0;
+
+    BubbleSolver solver;
+    solver.SetParameters(on);
+    solver.SetField(&both);
+    // Off-centre so the vertices sample the field at many distances.
+    solver.AddLoop(Circle({ 86.0, 77.0 }, 34.0, 120), 0.0);
+    solver.UpdateDiagnostics();
+    const std::vector<Vec2> x0 = solver.Loops()[0].X;
+    ExpectSameDrive(solver.Loops()[0].Drive, DriveAt(off, coarseOnly, x0), "t = 0, coarse");
+    // With the anneal off, the coarse arrays change nothing.
+    ExpectSameDrive(DriveAt(off, both, x0), DriveAt(off, fine, x0), "anneal off");
+    // Without the coarse arrays the anneal falls back to the fine field.
+    ExpectSameDrive(DriveAt(on, fine, x0), DriveAt(off, fine, x0), "no coarse arrays");
+
+    for (int s = 0; s < 10; ++s)
+    {
+      ASSERT_EQ(solver.Step(), BubbleSolver::Status::Ok) << solver.LastError();
+    }
+    ASSERT_DOUBLE_EQ(solver.Time(), 1.0);
+    EXPECT_DOUBLE_EQ(solver.FineBlurWeightAt(solver.Time()), 0.5);
+    if (model == ForceModel::Gradient)
+    {
+      solver.UpdateDiagnostics();
+      const std::vector<Vec2>& x = solver.Loops()[0].X;
+      const std::vector<Vec2> dc = DriveAt(off, coarseOnly, x);
+      const std::vector<Vec2> df = DriveAt(off, fine, x);
+      std::vector<Vec2> mean(dc.size());
+      for (std::size_t i = 0; i < dc.size(); ++i)
+      {
+        mean[i] = 0.5 * (dc[i] + df[i]);
+      }
+      ExpectSameDrive(solver.Loops()[0].Drive, mean, "t = T/2, mean");
+    }
+
+    for (int s = 0; s < 15; ++s)
+    {
+      ASSERT_EQ(solver.Step(), BubbleSolver::Status::Ok) << solver.LastError();
+    }
+    ASSERT_GE(solver.Time(), on.BlurAnnealTime);
+    EXPECT_EQ(solver.FineBlurWeightAt(solver.Time()), 1.0);
+    solver.UpdateDiagnostics();
+    ExpectSameDrive(solver.Loops()[0].Drive, DriveAt(off, fine, solver.Loops()[0].X), "t >= T, fine");
+  }
 }
 
 TEST(BubbleSolver, HugeTimeStepWithDriveStopsWithAnError)

@@ -336,6 +336,88 @@ struct BadCase
   const char* expected; // substring of the error
 };
 
+TEST_F(DriverFieldDisk, NoCoarseFieldByDefault)
+{
+  EXPECT_TRUE(this->Result.FieldCoarse.empty());
+  EXPECT_TRUE(this->Result.GradientCoarseX.empty());
+  EXPECT_TRUE(this->Result.GradientCoarseY.empty());
+}
+
+TEST_F(DriverFieldDisk, CoarseFieldIsWiderWithItsRidgeOnTheOutline)
+{
+  DriverFieldParameters params;
+  params.CoarseBlurSigma = 12.0;
+  DriverFieldResult coarse;
+  std::string error;
+  ASSERT_TRUE(ComputeDriverField(this->Grid, this->Mask.data(), params, coarse, error)) << error;
+  const std::size_t n = this->Grid.Size();
+  ASSERT_EQ(coarse.FieldCoarse.size(), n);
+  ASSERT_EQ(coarse.GradientCoarseX.size(), n);
+  ASSERT_EQ(coarse.GradientCoarseY.size(), n);
+  EXPECT_FLOAT_EQ(*std::max_element(coarse.FieldCoarse.begin(), coarse.FieldCoarse.end()), 1.0f);
+  EXPECT_GE(*std::min_element(coarse.FieldCoarse.begin(), coarse.FieldCoarse.end()), 0.0f);
+  for (int k = 0; k < 64; ++k)
+  {
+    const double a = 2.0 * kPi * k / 64.0;
+    const double ca = std::cos(a), sa = std::sin(a);
+    double best = -1.0;
+    double bestRadius = 0.0;
+    for (double rho = R - 30.0; rho <= R + 30.0; rho += 0.05)
+    {
+      const double v = Sample(coarse.FieldCoarse, N, C + rho * ca, C + rho * sa);
+      if (v > best)
+      {
+        best = v;
+        bestRadius = rho;
+      }
+    }
+    EXPECT_NEAR(bestRadius, R, 1.0) << "ray angle " << a;
+    // Wider: 25 px outside the outline the fine field (sigma 3, support 9 px
+    // beyond the band) is zero, the coarse one still pulls inward.
+    const double x = C + (R + 25.0) * ca, y = C + (R + 25.0) * sa;
+    EXPECT_EQ(Sample(this->Result.Field, N, x, y), 0.0) << "ray angle " << a;
+    EXPECT_GT(Sample(coarse.FieldCoarse, N, x, y), 0.01) << "ray angle " << a;
+    const double radial =
+      Sample(coarse.GradientCoarseX, N, x, y) * ca + Sample(coarse.GradientCoarseY, N, x, y) * sa;
+    EXPECT_LT(radial, 0.0) << "ray angle " << a;
+  }
+}
+
+TEST_F(DriverFieldDisk, CoarseFieldLeavesTheOtherOutputsIdentical)
+{
+  for (const bool distance : { true, false })
+  {
+    DriverFieldParameters fineOnly;
+    fineOnly.ComputeSignedDistance = distance;
+    DriverFieldParameters withCoarse = fineOnly;
+    withCoarse.CoarseBlurSigma = 9.0;
+    DriverFieldResult a, b;
+    std::string error;
+    ASSERT_TRUE(ComputeDriverField(this->Grid, this->Mask.data(), fineOnly, a, error)) << error;
+    ASSERT_TRUE(ComputeDriverField(this->Grid, this->Mask.data(), withCoarse, b, error)) << error;
+    EXPECT_EQ(a.Field, b.Field);
+    EXPECT_EQ(a.GradientX, b.GradientX);
+    EXPECT_EQ(a.GradientY, b.GradientY);
+    EXPECT_EQ(a.SignedDistance, b.SignedDistance);
+    EXPECT_EQ(a.InsideCount, b.InsideCount);
+    EXPECT_EQ(a.TargetArea, b.TargetArea);
+    EXPECT_EQ(b.FieldCoarse.size(), this->Grid.Size());
+    // The fixture's result (the defaults, coarse off) is the same again.
+    if (distance)
+    {
+      EXPECT_EQ(a.Field, this->Result.Field);
+      EXPECT_EQ(a.GradientX, this->Result.GradientX);
+      EXPECT_EQ(a.SignedDistance, this->Result.SignedDistance);
+    }
+    // Reusing a result with coarse on for coarse off empties the coarse vectors.
+    ASSERT_TRUE(ComputeDriverField(this->Grid, this->Mask.data(), fineOnly, b, error)) << error;
+    EXPECT_TRUE(b.FieldCoarse.empty());
+    EXPECT_TRUE(b.GradientCoarseX.empty());
+    EXPECT_TRUE(b.GradientCoarseY.empty());
+    EXPECT_EQ(a.Field, b.Field);
+  }
+}
+
 TEST(DriverField, RefusesBadInput)
 {
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -344,6 +426,11 @@ TEST(DriverField, RefusesBadInput)
     DriverFieldParameters p;
     p.BandWidth = bw;
     p.BlurSigma = sigma;
+    return p;
+  };
+  auto coarse = [](double sigma) {
+    DriverFieldParameters p;
+    p.CoarseBlurSigma = sigma;
     return p;
   };
   Grid2D nonSquare = MakeGrid(32, 32);
@@ -363,6 +450,10 @@ TEST(DriverField, RefusesBadInput)
     { "zero sigma", MakeGrid(32, 32), params(4.0, 0.0), false, false, "BlurSigma" },
     { "NaN sigma", MakeGrid(32, 32), params(4.0, nan), false, false, "BlurSigma" },
     { "sigma beyond the image", MakeGrid(32, 32), params(4.0, 33.0), false, false, "BlurSigma" },
+    { "negative coarse sigma", MakeGrid(32, 32), coarse(-1.0), false, false, "CoarseBlurSigma" },
+    { "NaN coarse sigma", MakeGrid(32, 32), coarse(nan), false, false, "CoarseBlurSigma" },
+    { "coarse sigma beyond the image", MakeGrid(32, 32), coarse(33.0), false, false,
+      "CoarseBlurSigma" },
     { "zero spacing", zeroSpacing, {}, false, false, "spacing" },
     { "NaN spacing", nanSpacing, {}, false, false, "spacing" },
     { "non-square pixels", nonSquare, {}, false, false, "non-square" },
