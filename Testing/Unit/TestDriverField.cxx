@@ -343,7 +343,7 @@ TEST_F(DriverFieldDisk, NoCoarseFieldByDefault)
   EXPECT_TRUE(this->Result.GradientCoarseY.empty());
 }
 
-TEST_F(DriverFieldDisk, CoarseFieldIsWiderWithItsRidgeOnTheOutline)
+TEST_F(DriverFieldDisk, CoarseFieldIsWiderWithItsRidgeNearTheOutline)
 {
   DriverFieldParameters params;
   params.CoarseBlurSigma = 12.0;
@@ -371,7 +371,9 @@ TEST_F(DriverFieldDisk, CoarseFieldIsWiderWithItsRidgeOnTheOutline)
         bestRadius = rho;
       }
     }
-    EXPECT_NEAR(bestRadius, R, 1.0) << "ray angle " << a;
+    // A ring of radius R blurred with sigma peaks at about R - sigma^2 / (2 R)
+    // (the 1/sqrt(r) of the Bessel profile): 38.2 px here, within 1 px.
+    EXPECT_NEAR(bestRadius, R - 12.0 * 12.0 / (2.0 * R), 1.0) << "ray angle " << a;
     // Wider: 25 px outside the outline the fine field (sigma 3, support 9 px
     // beyond the band) is zero, the coarse one still pulls inward.
     const double x = C + (R + 25.0) * ca, y = C + (R + 25.0) * sa;
