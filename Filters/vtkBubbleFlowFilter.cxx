@@ -42,7 +42,8 @@ namespace
 /// SnapshotBudget stored vertices.
 constexpr double SnapshotBudget = 4.0e6;
 
-/// Copies one component of a point array into floats.
+/// Copies one component of a point array into floats: NaN becomes 0 (no
+/// force), values beyond the float range are clamped to it.
 bool CopyComponent(vtkDataArray* array, int component, std::vector<float>& out)
 {
   if (!array || component >= array->GetNumberOfComponents())
@@ -57,7 +58,7 @@ bool CopyComponent(vtkDataArray* array, int component, std::vector<float>& out)
     // Clamped first: a double beyond the float range does not convert.
     const double v = array->GetComponent(i, component);
     out[static_cast<std::size_t>(i)] =
-      static_cast<float>(std::isnan(v) ? v : std::max(-fmax, std::min(fmax, v)));
+      std::isnan(v) ? 0.0f : static_cast<float>(std::max(-fmax, std::min(fmax, v)));
   }
   return true;
 }
@@ -354,22 +355,6 @@ bool vtkBubbleFlowFilter::ResetSimulation(vtkPolyData* input, vtkImageData* fiel
     {
       CopyComponent(phi, 0, I.Phi);
     }
-    for (float& v : I.Rho)
-    {
-      v = std::isfinite(v) ? v : 0.0f;
-    }
-    for (float& v : I.GradX)
-    {
-      v = std::isfinite(v) ? v : 0.0f;
-    }
-    for (float& v : I.GradY)
-    {
-      v = std::isfinite(v) ? v : 0.0f;
-    }
-    for (float& v : I.Phi)
-    {
-      v = std::isfinite(v) ? v : 0.0f;
-    }
     // The coarse field of a coarse-to-fine anneal, when the field has it.
     vtkDataArray* rhoCoarse = pd->GetArray("DriverFieldCoarse");
     vtkDataArray* gradCoarse = pd->GetArray("DriverGradientCoarse");
@@ -384,13 +369,6 @@ bool vtkBubbleFlowFilter::ResetSimulation(vtkPolyData* input, vtkImageData* fiel
       CopyComponent(rhoCoarse, 0, I.RhoCoarse);
       CopyComponent(gradCoarse, 0, I.GradXCoarse);
       CopyComponent(gradCoarse, 1, I.GradYCoarse);
-      for (std::vector<float>* values : { &I.RhoCoarse, &I.GradXCoarse, &I.GradYCoarse })
-      {
-        for (float& v : *values)
-        {
-          v = std::isfinite(v) ? v : 0.0f;
-        }
-      }
     }
     else if (p.BlurAnnealTime > 0.0 && !distanceModel)
     {
@@ -399,19 +377,9 @@ bool vtkBubbleFlowFilter::ResetSimulation(vtkPolyData* input, vtkImageData* fiel
                          "'DriverGradientCoarse' arrays; set CoarseBlurSigma on Image To Driver "
                          "Field. Running with the fine field only.");
     }
-    int extent[6];
-    field->GetExtent(extent);
-    double origin[3], spacing[3];
-    field->GetOrigin(origin);
-    field->GetSpacing(spacing);
     I.View = bubbleflow::DriverFieldView();
-    I.View.Grid.nx = dims[0];
-    I.View.Grid.ny = dims[1];
-    I.View.Grid.origin[0] = origin[0] + extent[0] * spacing[0];
-    I.View.Grid.origin[1] = origin[1] + extent[2] * spacing[1];
-    I.View.Grid.spacing[0] = spacing[0];
-    I.View.Grid.spacing[1] = spacing[1];
-    if (!(spacing[0] > 0.0) || !(spacing[1] > 0.0))
+    I.View.Grid = bubbleflow::ImageGrid(field);
+    if (!(I.View.Grid.spacing[0] > 0.0) || !(I.View.Grid.spacing[1] > 0.0))
     {
       vtkErrorMacro(<< "The DriverField input has a non-positive spacing.");
       return false;
@@ -536,7 +504,6 @@ bool vtkBubbleFlowFilter::ResetSimulation(vtkPolyData* input, vtkImageData* fiel
     I.Solver.AddLoop(loop, (I.HasField && this->AreaMode == AREA_TARGET) ? targetArea : 0.0);
     vertices += loop.size();
   }
-  I.Solver.UpdateDiagnostics();
   const double perFrame = std::max<double>(1.0, static_cast<double>(vertices));
   I.SnapshotInterval = std::max(1,
     static_cast<int>(std::ceil(perFrame * (this->NumberOfFrames + 1) / SnapshotBudget)));

@@ -2,6 +2,9 @@
 #ifndef vtkBubbleFlowPipelineHelpers_h
 #define vtkBubbleFlowPipelineHelpers_h
 
+#include "Grid2D.h"
+
+#include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 
@@ -21,6 +24,24 @@ inline void RequestWholeImage(vtkInformation* inInfo)
   inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), whole, 6);
   inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
   inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
+}
+/// The core's description of a 2D image's lattice: its point (i, j) is at
+/// origin + (extent min + (i, j)) x spacing, in vtkImageData point order.
+inline Grid2D ImageGrid(vtkImageData* image)
+{
+  int extent[6];
+  image->GetExtent(extent);
+  const double* origin = image->GetOrigin();
+  const double* spacing = image->GetSpacing();
+  Grid2D grid;
+  grid.nx = extent[1] - extent[0] + 1;
+  grid.ny = extent[3] - extent[2] + 1;
+  for (int a = 0; a < 2; ++a)
+  {
+    grid.spacing[a] = spacing[a];
+    grid.origin[a] = origin[a] + extent[2 * a] * spacing[a];
+  }
+  return grid;
 }
 } // namespace bubbleflow
 

@@ -78,12 +78,10 @@ int vtkBubbleSeedSource::RequestData(
     : nullptr;
   if (target && target->GetNumberOfPoints() > 0)
   {
-    double spacing[3], origin[3];
-    int dims[3], extent[6];
+    double spacing[3];
+    int dims[3];
     target->GetSpacing(spacing);
-    target->GetOrigin(origin);
     target->GetDimensions(dims);
-    target->GetExtent(extent);
     pointSpacing = AutoPointSpacingInPixels * std::min(std::abs(spacing[0]), std::abs(spacing[1]));
     if (this->PlaceOnTarget)
     {
@@ -99,13 +97,7 @@ int vtkBubbleSeedSource::RequestData(
         vtkErrorMacro(<< "The Target input must be a 2D image (it has " << dims[2] << " slices).");
         return 0;
       }
-      bubbleflow::Grid2D grid;
-      grid.nx = dims[0];
-      grid.ny = dims[1];
-      grid.origin[0] = origin[0] + extent[0] * spacing[0];
-      grid.origin[1] = origin[1] + extent[2] * spacing[1];
-      grid.spacing[0] = spacing[0];
-      grid.spacing[1] = spacing[1];
+      const bubbleflow::Grid2D grid = bubbleflow::ImageGrid(target);
       std::vector<std::uint8_t> mask(grid.Size());
       for (std::size_t k = 0; k < mask.size(); ++k)
       {

@@ -1,6 +1,7 @@
 // SPDX-FileCopyrightText: Copyright (c) BubbleFlow contributors
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkBubbleShapeMetrics.h"
+#include "vtkBubbleFlowPipelineHelpers.h"
 
 #include "ShapeMetrics.h"
 
@@ -194,17 +195,8 @@ int vtkBubbleShapeMetrics::RequestData(
       return 0;
     }
 
-    bubbleflow::Grid2D grid;
-    grid.nx = nx;
-    grid.ny = ny;
-    double origin[3], spacing[3];
-    image->GetOrigin(origin);
-    image->GetSpacing(spacing);
-    grid.spacing[0] = spacing[0];
-    grid.spacing[1] = spacing[1];
-    grid.origin[0] = origin[0] + extent[0] * spacing[0];
-    grid.origin[1] = origin[1] + extent[2] * spacing[1];
-    if (!(spacing[0] > 0.0) || !(spacing[1] > 0.0))
+    const bubbleflow::Grid2D grid = bubbleflow::ImageGrid(image);
+    if (!(grid.spacing[0] > 0.0) || !(grid.spacing[1] > 0.0))
     {
       vtkErrorMacro("The target image spacing must be positive along x and y.");
       return 0;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkImageToDriverField.h"
+#include "vtkBubbleFlowPipelineHelpers.h"
 
 #include "vtkOpenCVImageBridge.h"
 
@@ -165,16 +166,7 @@ int vtkImageToDriverField::Execute(
     return 0;
   }
 
-  bubbleflow::Grid2D grid;
-  grid.nx = nx;
-  grid.ny = ny;
-  const double* origin = input->GetOrigin();
-  const double* spacing = input->GetSpacing();
-  for (int a = 0; a < 2; ++a)
-  {
-    grid.spacing[a] = spacing[a];
-    grid.origin[a] = origin[a] + extent[2 * a] * spacing[a];
-  }
+  const bubbleflow::Grid2D grid = bubbleflow::ImageGrid(input);
   bubbleflow::DriverFieldParameters params;
   params.BandWidth = this->BandWidth;
   params.BlurSigma = this->BlurSigma;

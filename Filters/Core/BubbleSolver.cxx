@@ -27,18 +27,12 @@ inline bool Finite(Vec2 a)
   return std::isfinite(a.x) && std::isfinite(a.y);
 }
 
-/// Unit outward vertex normal: perpendicular of the chord x_{i+1} - x_{i-1}
-/// (the length-weighted mean of the two edge normals).
-inline Vec2 VertexNormal(const std::vector<Vec2>& x, std::size_t i)
+/// Unit outward vertex normal from the chord x_{i+1} - x_{i-1}: the
+/// length-weighted mean of the two edge normals (zero for a zero chord).
+inline Vec2 ChordNormal(Vec2 chord)
 {
-  const std::size_t n = x.size();
-  const Vec2 chord = x[(i + 1) % n] - x[(i + n - 1) % n];
   const double len = Norm(chord);
-  if (len <= 0.0)
-  {
-    return { 0.0, 0.0 };
-  }
-  return (1.0 / len) * Perp(chord);
+  return len > 0.0 ? (1.0 / len) * Perp(chord) : Vec2{};
 }
 
 /// Catmull-Rom point between p1 and p2 at parameter u in [0,1].
@@ -497,8 +491,7 @@ void BubbleSolver::ComputeDrive(BubbleLoop& loop, std::vector<double>* edgeLengt
       want = DriverFieldView::WantPhi | DriverFieldView::WantPhiGradient;
       break;
     case ForceModel::Region:
-      want = DriverFieldView::WantPhi;
-      break;
+      break; // phi is sampled inline below
   }
   // Coarse-to-fine anneal of the band blur (Gradient and LogGradient only):
   // the fine field's weight; the coarse field is not sampled once it is 1.
@@ -527,38 +520,7 @@ void BubbleSolver::ComputeDrive(BubbleLoop& loop, std::vector<double>* edgeLengt
   {
     const Vec2 eNext = x[i + 1 == n ? 0 : i + 1] - x[i];
     const double ln = Norm(eNext);
-    // Unit outward vertex normal from the chord x_{i+1} - x_{i-1}.
-    const Vec2 chord = eNext + ePrev;
-    const double lc2 = Dot(chord, chord);
-    if (regionFast && !curvature)
-    {
-      // The hot path of the default model: phi sampled inline, and the
-      // normal's and the sigmoid's square roots folded into one.
-      if (edgeLengths)
-      {
-        (*edgeLengths)[i] = ln;
-      }
-      ePrev = eNext;
-      lp = ln;
-      Vec2 a{};
-      const double fx = (x[i].x - ox) * isx;
-      const double fy = (x[i].y - oy) * isy;
-      if (fx >= 0.0 && fy >= 0.0 && fx <= maxX && fy <= maxY && lc2 > 0.0)
-      {
-        const int i0 = std::min(static_cast<int>(fx), gnx - 2);
-        const int j0 = std::min(static_cast<int>(fy), gny - 2);
-        const double tx = fx - i0, ty = fy - j0;
-        const float* d = phiData + static_cast<std::size_t>(j0) * gnx + i0;
-        const double phi = (1.0 - ty) * ((1.0 - tx) * d[0] + tx * d[1]) +
-          ty * ((1.0 - tx) * d[gnx] + tx * d[gnx + 1]);
-        const double u = phi * invW;
-        a = (-regionScale * u / std::sqrt((1.0 + u * u) * lc2)) * Perp(chord);
-      }
-      loop.Drive[i] = a;
-      continue;
-    }
-    const double lc = std::sqrt(lc2);
-    const Vec2 nrm = lc > 0.0 ? (1.0 / lc) * Perp(chord) : Vec2{};
+    const Vec2 chord = eNext + ePrev; // x_{i+1} - x_{i-1}: its perpendicular is the normal
     if (edgeLengths)
     {
       (*edgeLengths)[i] = ln;
@@ -570,7 +532,7 @@ void BubbleSolver::ComputeDrive(BubbleLoop& loop, std::vector<double>* edgeLengt
       if (lp > 0.0 && ln > 0.0)
       {
         const Vec2 dt = (1.0 / ln) * eNext - (1.0 / lp) * ePrev;
-        loop.Curvature[i] = -Dot(dt, nrm) / (0.5 * (lp + ln));
+        loop.Curvature[i] = -Dot(dt, ChordNormal(chord)) / (0.5 * (lp + ln));
       }
       else
       {
@@ -580,13 +542,16 @@ void BubbleSolver::ComputeDrive(BubbleLoop& loop, std::vector<double>* edgeLengt
     ePrev = eNext;
     lp = ln;
     Vec2 a{};
-    DriverFieldView::Sample s;
     if (regionFast)
     {
-      // The default model needs only phi: sample it inline (the hot path).
+      // The hot path of the default model: phi sampled inline (bilinear, as
+      // SampleAt), and the normal's and the sigmoid's square roots folded
+      // into one. The sigmoid u / sqrt(1 + u^2) is linear near the outline,
+      // saturates far away, and is far cheaper than tanh.
+      const double lc2 = Dot(chord, chord);
       const double fx = (x[i].x - ox) * isx;
       const double fy = (x[i].y - oy) * isy;
-      if (fx >= 0.0 && fy >= 0.0 && fx <= maxX && fy <= maxY)
+      if (fx >= 0.0 && fy >= 0.0 && fx <= maxX && fy <= maxY && lc2 > 0.0)
       {
         const int i0 = std::min(static_cast<int>(fx), gnx - 2);
         const int j0 = std::min(static_cast<int>(fy), gny - 2);
@@ -595,12 +560,13 @@ void BubbleSolver::ComputeDrive(BubbleLoop& loop, std::vector<double>* edgeLengt
         const double phi = (1.0 - ty) * ((1.0 - tx) * d[0] + tx * d[1]) +
           ty * ((1.0 - tx) * d[gnx] + tx * d[gnx + 1]);
         const double u = phi * invW;
-        a = (-regionScale * u / std::sqrt(1.0 + u * u)) * nrm;
+        a = (-regionScale * u / std::sqrt((1.0 + u * u) * lc2)) * Perp(chord); // along the normal
       }
-      loop.Drive[i] = a; // along the normal already
+      loop.Drive[i] = a;
       continue;
     }
-    else if (haveField && this->Field->SampleAt(x[i], s, want))
+    DriverFieldView::Sample s;
+    if (haveField && p.Model != ForceModel::Region && this->Field->SampleAt(x[i], s, want))
     {
       if (anneal)
       {
@@ -620,16 +586,11 @@ void BubbleSolver::ComputeDrive(BubbleLoop& loop, std::vector<double>* edgeLengt
           a = (-p.DrivingStrength * s.Phi) * s.PhiGradient;
           break;
         case ForceModel::Region:
-        {
-          // Algebraic sigmoid: linear near the outline, saturating far away,
-          // smooth, and far cheaper than tanh.
-          const double u = s.Phi * invW;
-          a = (-regionScale * u / std::sqrt(1.0 + u * u)) * nrm;
-          break;
-        }
+          break; // the inline path above; without a SignedDistance it has no force
       }
       if (p.NormalForceOnly)
       {
+        const Vec2 nrm = ChordNormal(chord);
         a = Dot(a, nrm) * nrm;
       }
     }
@@ -819,10 +780,7 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
   nrm.resize(n);
   for (std::size_t i = 0; i < n; ++i)
   {
-    // as VertexNormal, without the index modulo (hot loop)
-    const Vec2 chord = xs[i + 1 == n ? 0 : i + 1] - xs[i == 0 ? n - 1 : i - 1];
-    const double lc = Norm(chord);
-    nrm[i] = lc > 0.0 ? (1.0 / lc) * Perp(chord) : Vec2{};
+    nrm[i] = ChordNormal(xs[i + 1 == n ? 0 : i + 1] - xs[i == 0 ? n - 1 : i - 1]);
   }
   // Sums relative to xs[0] (translation-invariant, exact for a closed loop)
   // so that precision does not depend on the distance to the origin.

@@ -215,7 +215,7 @@ private:
   std::string Error;
   // scratch buffers reused across steps
   std::vector<double> ScratchA, ScratchB, ScratchC, ScratchR, ScratchS, ScratchT;
-  std::vector<double> ScratchBB, ScratchU, ScratchCP;
+  std::vector<double> ScratchU, ScratchCP;
   std::vector<Vec2> ScratchXs, ScratchN;
 };
 

@@ -6,6 +6,7 @@
 #include "vtkImageToDriverField.h"
 
 #include "LoopChecks.h"
+#include "PipelineTestUtilities.h"
 
 #include "vtkCallbackCommand.h"
 #include "vtkCellArray.h"
@@ -36,47 +37,9 @@ namespace
 {
 constexpr double Pi = 3.14159265358979323846;
 using Points = std::vector<std::array<double, 2>>;
+using bubbleflow_test::DiskMask;
+using bubbleflow_test::MessageCatcher;
 
-/// Errors and warnings of one algorithm (and silences its executive's echo).
-struct Messages
-{
-  std::vector<std::string> Errors, Warnings;
-  vtkNew<vtkCallbackCommand> ErrorCb, WarningCb, Quiet;
-  explicit Messages(vtkAlgorithm* alg)
-  {
-    this->ErrorCb->SetClientData(&this->Errors);
-    this->ErrorCb->SetCallback(&Messages::Store);
-    this->WarningCb->SetClientData(&this->Warnings);
-    this->WarningCb->SetCallback(&Messages::Store);
-    alg->AddObserver(vtkCommand::ErrorEvent, this->ErrorCb);
-    alg->AddObserver(vtkCommand::WarningEvent, this->WarningCb);
-    alg->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, this->Quiet);
-  }
-  static void Store(vtkObject*, unsigned long, void* client, void* call)
-  {
-    static_cast<std::vector<std::string>*>(client)->push_back(call ? static_cast<const char*>(call) : "");
-  }
-  bool ErrorContains(const std::string& s) const
-  {
-    for (const std::string& e : this->Errors)
-    {
-      if (e.find(s) != std::string::npos)
-      {
-        return true;
-      }
-    }
-    return false;
-  }
-  std::string All() const
-  {
-    std::string s;
-    for (const std::string& e : this->Errors)
-    {
-      s += e + " | ";
-    }
-    return s;
-  }
-};
 
 vtkSmartPointer<vtkPolyData> Polygon(const Points& pts)
 {
@@ -120,24 +83,6 @@ Points FigureEight(double big, double small, int n)
   return pts;
 }
 
-/// n x n mask image ("TargetMask", unsigned char) with a disk.
-vtkSmartPointer<vtkImageData> DiskMask(int n, double cx, double cy, double r)
-{
-  auto img = vtkSmartPointer<vtkImageData>::New();
-  img->SetDimensions(n, n, 1);
-  vtkNew<vtkUnsignedCharArray> mask;
-  mask->SetName("TargetMask");
-  mask->SetNumberOfTuples(static_cast<vtkIdType>(n) * n);
-  for (int j = 0; j < n; ++j)
-  {
-    for (int i = 0; i < n; ++i)
-    {
-      mask->SetValue(static_cast<vtkIdType>(j) * n + i, std::hypot(i - cx, j - cy) <= r ? 1 : 0);
-    }
-  }
-  img->GetPointData()->AddArray(mask);
-  return img;
-}
 
 struct Pipeline
 {
@@ -197,7 +142,7 @@ TEST(BadInputs, FlowSymmetricFigureEightHasNoArea)
 {
   Deadline d;
   Pipeline p(Polygon(FigureEight(10, 10, 80)), false);
-  Messages m(p.Flow);
+  MessageCatcher m(p.Flow);
   vtkPolyData* out = p.RunToEnd();
   // Equal lobes: the signed area cancels, CleanLoop refuses it.
   EXPECT_TRUE(m.ErrorContains("no area")) << m.All();
@@ -219,7 +164,7 @@ TEST(BadInputs, FlowAsymmetricFigureEight)
   EXPECT_NEAR(where.Point.y, 0.0, 1e-9);
 
   Pipeline p(Polygon(eight), false);
-  Messages m(p.Flow);
+  MessageCatcher m(p.Flow);
   vtkPolyData* out = p.RunToEnd();
   // Refused with an error naming the crossing (vtkBubbleFlowFilter calls
   // LoopSelfIntersects on every input loop).
@@ -232,7 +177,7 @@ TEST(BadInputs, FlowHugeTimeStepWithDriverFieldStopsWithAnError)
   Deadline d;
   Pipeline p(Polygon(Circle(30, 30, 8, 48)), true);
   p.Flow->SetTimeStep(1e9);
-  Messages m(p.Flow);
+  MessageCatcher m(p.Flow);
   vtkPolyData* out = p.RunToEnd();
   if (m.Errors.empty())
   {
@@ -252,7 +197,7 @@ TEST(BadInputs, FlowZeroSurfaceTensionIsValid)
   Deadline d;
   Pipeline p(Polygon(Circle(30, 30, 8, 48)), true);
   p.Flow->SetSurfaceTension(0.0);
-  Messages m(p.Flow);
+  MessageCatcher m(p.Flow);
   vtkPolyData* out = p.RunToEnd();
   EXPECT_TRUE(m.Errors.empty()) << m.All();
   EXPECT_GT(out->GetNumberOfPoints(), 0);
@@ -265,7 +210,7 @@ TEST(BadInputs, FlowNegativeSurfaceTensionIsClampedToZero)
   Pipeline p(Polygon(Circle(30, 30, 8, 48)), false);
   p.Flow->SetSurfaceTension(-1.0);
   EXPECT_EQ(p.Flow->GetSurfaceTension(), 0.0); // vtkSetClampMacro
-  Messages m(p.Flow);
+  MessageCatcher m(p.Flow);
   vtkPolyData* out = p.RunToEnd();
   EXPECT_TRUE(m.Errors.empty()) << m.All();
   EXPECT_GT(out->GetNumberOfPoints(), 0);
@@ -303,7 +248,7 @@ TEST(BadInputs, FlowNaNParametersAreRefused)
     Deadline d;
     Pipeline p(Polygon(Circle(30, 30, 8, 48)), true);
     c.Set(p.Flow, c.Value);
-    Messages m(p.Flow);
+    MessageCatcher m(p.Flow);
     vtkPolyData* out = p.RunToEnd();
     EXPECT_TRUE(m.ErrorContains(c.Expected)) << c.Name << ": " << m.All();
     EXPECT_EQ(out->GetNumberOfPoints(), 0) << c.Name;
@@ -319,7 +264,7 @@ TEST(BadInputs, FlowLoopFarFromTheOriginKeepsItsArea)
   const double c = 1e7;
   Pipeline p(Polygon(Circle(c, c, 10, 64)), false);
   p.Flow->SetNumberOfFrames(10);
-  Messages m(p.Flow);
+  MessageCatcher m(p.Flow);
   vtkPolyData* out = p.RunToEnd();
   ASSERT_TRUE(m.Errors.empty()) << m.All();
   vtkDataArray* area = out->GetCellData()->GetArray("Area");
@@ -342,7 +287,7 @@ TEST(BadInputs, FieldAllNaNMaskHasNoInsidePixels)
   img->GetPointData()->AddArray(mask);
   vtkNew<vtkImageToDriverField> field;
   field->SetInputData(img);
-  Messages m(field);
+  MessageCatcher m(field);
   field->Update();
   EXPECT_TRUE(m.ErrorContains("no inside pixels")) << m.All();
   EXPECT_EQ(field->GetOutput()->GetPointData()->GetArray("DriverField"), nullptr);
@@ -354,7 +299,7 @@ TEST(BadInputs, FieldBandWiderThanTheImageIsFlat)
   vtkNew<vtkImageToDriverField> field;
   field->SetInputData(DiskMask(48, 24, 24, 10));
   field->SetBandWidth(1000.0);
-  Messages m(field);
+  MessageCatcher m(field);
   field->Update();
   // Documented (vtkImageToDriverField.h, DriverField.h): allowed; the band
   // covers the image, the field is 1 and the gradient 0 everywhere.
@@ -377,7 +322,7 @@ TEST(BadInputs, FieldBlurWiderThanTheImageIsRefused)
   vtkNew<vtkImageToDriverField> field;
   field->SetInputData(DiskMask(48, 24, 24, 10));
   field->SetBlurSigma(500.0);
-  Messages m(field);
+  MessageCatcher m(field);
   field->Update();
   EXPECT_TRUE(m.ErrorContains("BlurSigma")) << m.All();
 }

@@ -4,6 +4,8 @@
 #include "vtkBubbleSeedSource.h"
 #include "vtkImageToDriverField.h"
 
+#include "PipelineTestUtilities.h"
+
 #include "vtkCallbackCommand.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -32,57 +34,10 @@
 namespace
 {
 constexpr double Pi = 3.14159265358979323846;
+using bubbleflow_test::DiskMask;
+using bubbleflow_test::MessageCatcher;
 
-/// Collects error and warning messages of an algorithm.
-struct MessageCatcher
-{
-  std::vector<std::string> Errors, Warnings;
-  vtkNew<vtkCallbackCommand> ErrorCb, WarningCb;
-  explicit MessageCatcher(vtkObject* obj)
-  {
-    ErrorCb->SetClientData(&Errors);
-    ErrorCb->SetCallback(&MessageCatcher::Store);
-    WarningCb->SetClientData(&Warnings);
-    WarningCb->SetCallback(&MessageCatcher::Store);
-    obj->AddObserver(vtkCommand::ErrorEvent, ErrorCb);
-    obj->AddObserver(vtkCommand::WarningEvent, WarningCb);
-  }
-  static void Store(vtkObject*, unsigned long, void* clientData, void* callData)
-  {
-    static_cast<std::vector<std::string>*>(clientData)->push_back(
-      callData ? static_cast<const char*>(callData) : "");
-  }
-  bool ErrorContains(const std::string& s) const
-  {
-    for (const auto& e : Errors)
-    {
-      if (e.find(s) != std::string::npos)
-      {
-        return true;
-      }
-    }
-    return false;
-  }
-};
 
-vtkSmartPointer<vtkImageData> DiskMask(int n, double cx, double cy, double r)
-{
-  auto img = vtkSmartPointer<vtkImageData>::New();
-  img->SetDimensions(n, n, 1);
-  vtkNew<vtkUnsignedCharArray> mask;
-  mask->SetName("TargetMask");
-  mask->SetNumberOfTuples(static_cast<vtkIdType>(n) * n);
-  for (int j = 0; j < n; ++j)
-  {
-    for (int i = 0; i < n; ++i)
-    {
-      const double d = std::hypot(i - cx, j - cy);
-      mask->SetValue(static_cast<vtkIdType>(j) * n + i, d <= r ? 1 : 0);
-    }
-  }
-  img->GetPointData()->SetScalars(mask);
-  return img;
-}
 
 vtkSmartPointer<vtkPolyData> Loop(const std::vector<std::array<double, 2>>& pts, bool asLine, bool close)
 {
@@ -263,8 +218,6 @@ TEST(BubbleFlowFilter, FramesAreIdenticalWhateverTheRequestOrder)
 
 TEST(BubbleFlowFilter, ParameterChangeResetsTheCache)
 {
-  vtkNew<vtkBubbleSeedSource> seed;
-  seed->SetResolution(64);
   std::vector<std::array<double, 2>> pts;
   for (int i = 0; i < 80; ++i)
   {

@@ -1,0 +1,85 @@
+// Helpers shared by the Testing/Cxx pipeline tests.
+#ifndef BubbleFlowPipelineTestUtilities_h
+#define BubbleFlowPipelineTestUtilities_h
+
+#include "vtkAlgorithm.h"
+#include "vtkCallbackCommand.h"
+#include "vtkCommand.h"
+#include "vtkExecutive.h"
+#include "vtkImageData.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkSmartPointer.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace bubbleflow_test
+{
+/// Errors and warnings one algorithm reports (its executive's echo of a
+/// failed request is silenced, so the log shows the algorithm's own words).
+struct MessageCatcher
+{
+  std::vector<std::string> Errors, Warnings;
+  vtkNew<vtkCallbackCommand> ErrorCb, WarningCb, Quiet;
+  explicit MessageCatcher(vtkAlgorithm* alg)
+  {
+    this->ErrorCb->SetClientData(&this->Errors);
+    this->ErrorCb->SetCallback(&MessageCatcher::Store);
+    this->WarningCb->SetClientData(&this->Warnings);
+    this->WarningCb->SetCallback(&MessageCatcher::Store);
+    alg->AddObserver(vtkCommand::ErrorEvent, this->ErrorCb);
+    alg->AddObserver(vtkCommand::WarningEvent, this->WarningCb);
+    alg->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, this->Quiet);
+  }
+  static void Store(vtkObject*, unsigned long, void* client, void* call)
+  {
+    static_cast<std::vector<std::string>*>(client)->push_back(call ? static_cast<const char*>(call) : "");
+  }
+  bool ErrorContains(const std::string& s) const
+  {
+    for (const std::string& e : this->Errors)
+    {
+      if (e.find(s) != std::string::npos)
+      {
+        return true;
+      }
+    }
+    return false;
+  }
+  /// Every error, for a failure message.
+  std::string All() const
+  {
+    std::string s;
+    for (const std::string& e : this->Errors)
+    {
+      s += e + " | ";
+    }
+    return s;
+  }
+};
+
+/// n x n image whose active scalars "TargetMask" (unsigned char) hold a disk
+/// of radius r about pixel (cx, cy).
+inline vtkSmartPointer<vtkImageData> DiskMask(int n, double cx, double cy, double r)
+{
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(n, n, 1);
+  vtkNew<vtkUnsignedCharArray> mask;
+  mask->SetName("TargetMask");
+  mask->SetNumberOfTuples(static_cast<vtkIdType>(n) * n);
+  for (int j = 0; j < n; ++j)
+  {
+    for (int i = 0; i < n; ++i)
+    {
+      mask->SetValue(static_cast<vtkIdType>(j) * n + i, std::hypot(i - cx, j - cy) <= r ? 1 : 0);
+    }
+  }
+  img->GetPointData()->SetScalars(mask);
+  return img;
+}
+} // namespace bubbleflow_test
+
+#endif
