@@ -5,11 +5,16 @@ on the target exactly as ./scripts/demo does) for each preset, and reports
 per target: IoU, symmetric Hausdorff and mean distance (px), relative area
 error, largest convex-corner gap (px), jitter (RMS centroid speed over the
 last 20 % of frames, px per time unit), and the simulated and wall time
-until IoU first reaches 0.95. Writes quality.json and quality.md.
+until IoU first reaches 0.95. Writes quality.json and quality.md, and
+quality_iou.png: IoU against simulated time for every target, one panel per
+preset (the per-frame IoU series are also in quality.json as "iou_series").
 
 Usage (through ./scripts/bench-quality, which builds first):
   bench_quality.py [--out DIR] [--presets default,paper] [--set P=V] [--field-set P=V]
-                   [targets...]
+                   [--plot PATH] [targets...]
+
+--plot PATH writes the plot to PATH as well (e.g. Data/Gallery/quality_iou.png,
+the copy README shows).
 """
 import argparse
 import glob
@@ -49,6 +54,7 @@ def run_target(path, preset, overrides=None, field_overrides=None):
     centroids = []
     t95 = wall95 = None
     last = None
+    series = []  # (t, IoU) per frame: the curve of quality_iou.png
     for t in times:
         p.flow.UpdatePipeline(t)
         metrics.UpdatePipeline(t)
@@ -57,8 +63,11 @@ def run_target(path, preset, overrides=None, field_overrides=None):
                for i in range(table.GetNumberOfColumns()) if table.GetColumn(i).GetNumberOfTuples()}
         loops = bf.loops_of(bf.fetch(p.flow, t))
         if not loops:
-            raise RuntimeError("the simulation stopped at t = %g" % t)
+            e = RuntimeError("the simulation stopped at t = %g" % t)
+            e.iou_series = series  # the plot still shows the run up to the stop
+            raise e
         centroids.append(bf.area_centroid(loops[0])[0])
+        series.append([t, row.get("IoU", float("nan"))])
         if t95 is None and row.get("IoU", 0.0) >= 0.95:
             t95, wall95 = t, time.time() - start
         last = row
@@ -76,6 +85,7 @@ def run_target(path, preset, overrides=None, field_overrides=None):
         "wall_to_iou95_s": wall95,
         "simulated_time": times[-1],
         "wall_time_s": time.time() - start,
+        "iou_series": series,
     }
     for proxy in (metrics, p.flow, p.seed, p.field, p.reader):
         simple.Delete(proxy)
@@ -107,6 +117,50 @@ def markdown(rows):
     return "\n".join(lines) + "\n"
 
 
+def plot_iou(rows, paths, goal=GOALS["iou"][1]):
+    """IoU against simulated time, one panel per preset side by side, one
+    line per target in the same colour in every panel, so a preset's
+    failures show as curves that never reach the goal line."""
+    import matplotlib
+    matplotlib.use("Agg")  # no display needed: bench-quality runs without Xvfb
+    import matplotlib.pyplot as plt
+
+    presets = []
+    for r in rows:
+        if r["preset"] not in presets:
+            presets.append(r["preset"])
+    targets = sorted({r["target"] for r in rows})
+    colours = {name: plt.get_cmap("tab10")(i % 10) for i, name in enumerate(targets)}
+    fig, axes = plt.subplots(1, len(presets), figsize=(5.2 * len(presets), 4.0), dpi=100,
+                             sharey=True, squeeze=False)
+    for ax, preset in zip(axes[0], presets):
+        for r in rows:
+            if r["preset"] != preset or not r.get("iou_series"):
+                continue
+            t = [s[0] for s in r["iou_series"]]
+            iou = [s[1] for s in r["iou_series"]]
+            ax.plot(t, iou, color=colours[r["target"]], lw=1.6)
+            if r.get("failed"):  # a run the solver stopped: mark where
+                ax.plot(t[-1:], iou[-1:], "x", color=colours[r["target"]], ms=7)
+        ax.axhline(goal, color="0.4", lw=0.8, ls="--")
+        ax.text(0.99, goal, "goal %.2f" % goal, color="0.3", fontsize=8, ha="right", va="top",
+                transform=ax.get_yaxis_transform())
+        ax.set_title("preset: %s" % preset)
+        ax.set_xlabel("simulated time")
+        ax.set_ylim(0.0, 1.02)
+        ax.grid(True, color="0.9")
+    axes[0][0].set_ylabel("IoU with the target")
+    # One legend for all panels: the colours mean the same target everywhere.
+    handles = [plt.Line2D([], [], color=colours[name], lw=1.6) for name in targets]
+    fig.legend(handles, targets, loc="center right", fontsize=9, frameon=False)
+    fig.tight_layout(rect=(0, 0, 1.0 - 1.1 / fig.get_figwidth(), 1))
+    for path in paths:
+        if os.path.dirname(path):
+            os.makedirs(os.path.dirname(path), exist_ok=True)
+        fig.savefig(path)
+    plt.close(fig)
+
+
 def parse_overrides(pairs):
     """PROPERTY=VALUE strings as a dict; numbers become floats."""
     overrides = {}
@@ -128,6 +182,8 @@ def main(argv):
                     help="override a Bubble Flow property (for experiments), e.g. --set SurfaceTension=0.2")
     ap.add_argument("--field-set", action="append", default=[], metavar="PROPERTY=VALUE",
                     help="override an Image To Driver Field property, e.g. --field-set CoarseBlurSigma=12")
+    ap.add_argument("--plot", metavar="PATH",
+                    help="also write the IoU plot here (it always goes to OUT/quality_iou.png)")
     args = ap.parse_args(argv)
     targets = args.targets or sorted(glob.glob(os.path.join(bf.ROOT, "Data", "Targets", "*.png")))
     os.makedirs(args.out, exist_ok=True)
@@ -149,7 +205,8 @@ def main(argv):
                      "mean_distance_px": float("nan"), "area_error": float("nan"),
                      "max_corner_gap_px": float("nan"), "corners": 0,
                      "jitter_px_per_time": float("nan"), "time_to_iou95": None,
-                     "wall_to_iou95_s": None, "simulated_time": None, "wall_time_s": float("nan")}
+                     "wall_to_iou95_s": None, "simulated_time": None, "wall_time_s": float("nan"),
+                     "iou_series": getattr(e, "iou_series", [])}
                 rows.append(r)
                 bf.log("%-10s %-8s FAILED: %s" % (r["target"], preset, e))
                 continue
@@ -163,6 +220,9 @@ def main(argv):
     with open(os.path.join(args.out, "quality.md"), "w") as f:
         f.write(md)
     sys.stdout.write("\n" + md)
+    plots = [os.path.join(args.out, "quality_iou.png")] + ([args.plot] if args.plot else [])
+    plot_iou(rows, plots)
+    bf.log("IoU plot: %s" % ", ".join(plots))
     missed = [r for r in rows if r["preset"] == "default" and meets(r)]
     bf.log("defaults meet every goal on %d of %d targets"
            % (len([r for r in rows if r["preset"] == "default"]) - len(missed),

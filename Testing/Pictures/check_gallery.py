@@ -1,0 +1,236 @@
+"""Pictures.Gallery: runs ./scripts/gallery as a user types it (from the
+current working directory, with the environment ctest gives), then checks
+what a reader of README sees in the pictures it wrote; then checks that a
+missing target fails with a message naming it and writes nothing.
+
+    pvpython check_gallery.py --gallery SOURCE/scripts/gallery --out DIR
+        [--targets NAME...] [--flow NAME] [--gif-frames N] [--ffprobe PATH]
+
+Needs numpy and matplotlib (pvpython has both) and no display: the gallery
+script starts its own Xvfb. The expected geometry is the fixed layout that
+scripts/gallery.py documents (cells of 300 px in rows of 3, ...).
+"""
+import argparse
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+
+# scripts/gallery.py's layout.
+CELL, COLUMNS, MARGIN, GAP, LABEL, TITLE = 300, 3, 12, 12, 28, 36
+INSET, INSET_PAD = 84, 4
+STRIP_CELL, STRIP_FRAMES = 220, 6
+GIF_SIZE = 256
+# The rendered colours: bubble [0.05, 0.25, 0.85], target 0.78 gray, white.
+BLUE = np.array([13, 64, 217])
+
+failures = []
+
+
+def check(cond, what):
+    print(("ok:   " if cond else "FAIL: ") + what)
+    sys.stdout.flush()
+    if not cond:
+        failures.append(what)
+    return cond
+
+
+def run(cmd, timeout):
+    print("running (in %s): %s" % (os.getcwd(), " ".join(cmd)))
+    sys.stdout.flush()
+    try:
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                           universal_newlines=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return None, ""
+    sys.stdout.write(p.stdout)
+    return p.returncode, p.stdout
+
+
+def read_rgb(path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    img = plt.imread(path)
+    if img.dtype != np.uint8:
+        img = np.round(img * 255.0).astype(np.uint8)
+    return img[:, :, :3].astype(int)
+
+
+def grid_size(n, cell, columns):
+    cols = min(columns, n)
+    rows = int(math.ceil(n / float(cols)))
+    return (2 * MARGIN + cols * cell + (cols - 1) * GAP,
+            TITLE + MARGIN + rows * (cell + LABEL) + (rows - 1) * GAP + MARGIN, cols)
+
+
+def cell_of(img, k, cell, cols):
+    r, c = divmod(k, cols)
+    x = MARGIN + c * (cell + GAP)
+    y = TITLE + MARGIN + r * (cell + LABEL + GAP)
+    return img[y:y + cell, x:x + cell]
+
+
+def masks(cell):
+    r, g, b = cell[:, :, 0], cell[:, :, 1], cell[:, :, 2]
+    spread = cell.max(axis=2) - cell.min(axis=2)
+    blue = (np.abs(cell - BLUE).max(axis=2) <= 40)
+    white = cell.min(axis=2) >= 245
+    gray = (spread <= 6) & (r >= 185) & (r <= 212)
+    # Inset colours (viridis): clearly coloured, neither the bubble's blue
+    # nor its blends with white and gray (which stay bluish).
+    bluish = (b > r + 60) & (b > g + 40)
+    coloured = (spread > 40) & ~bluish
+    return blue, white, gray, coloured
+
+
+def near(mask, radius):
+    """Pixels within `radius` (Chebyshev) of a True pixel of mask."""
+    k = 2 * radius + 1
+    s = np.pad(mask.astype(np.int32), radius + 1).cumsum(0).cumsum(1)
+    h, w = mask.shape
+    box = s[k:k + h, k:k + w] - s[:h, k:k + w] - s[k:k + h, :w] + s[:h, :w]
+    return box > 0
+
+
+def corner_boxes(n):
+    s = INSET + 2 * INSET_PAD
+    return {"top-right": (0, n - s), "top-left": (0, 0),
+            "bottom-right": (n - s, n - s), "bottom-left": (n - s, 0)}
+
+
+def check_gallery(path, names):
+    img = read_rgb(path)
+    w, h, cols = grid_size(len(names), CELL, COLUMNS)
+    if not check(img.shape[:2] == (h, w), "gallery.png is %d x %d for %d targets (got %d x %d)"
+                 % (w, h, len(names), img.shape[1], img.shape[0])):
+        return
+    s = INSET + 2 * INSET_PAD
+    for k, name in enumerate(names):
+        cell = cell_of(img, k, CELL, cols)
+        blue, white, gray, coloured = masks(cell)
+        # The inset: one corner almost entirely in the field's colours.
+        fill = {c: coloured[y:y + s, x:x + s].mean() for c, (y, x) in corner_boxes(CELL).items()}
+        corner = max(fill, key=fill.get)
+        check(fill[corner] > 0.6, "%s: DriverField inset in the %s corner (%.0f %% coloured)"
+              % (name, corner, 100 * fill[corner]))
+        y, x = corner_boxes(CELL)[corner]
+        outside = np.ones_like(blue)
+        outside[y:y + s, x:x + s] = False
+        blue, white, gray = blue & outside, white & outside, gray & outside
+        check(gray.sum() > 3000, "%s: the light-gray target is drawn (%d px)" % (name, gray.sum()))
+        check(blue.sum() > 300, "%s: the blue bubble is drawn (%d px)" % (name, blue.sum()))
+        # On the outline: a 3 px line over the gray/white edge has both
+        # within a few pixels; a bubble inside the shape (the seed) has gray
+        # only, one outside has white only.
+        on_edge = blue & near(white, 4) & near(gray, 4)
+        frac = on_edge.sum() / float(max(1, blue.sum()))
+        check(frac > 0.9, "%s: %.1f %% of the bubble's pixels lie on the gray/white outline"
+              % (name, 100 * frac))
+        # And the outline is covered: few gray pixels touch white directly.
+        bare = gray & near(white, 1)
+        check(bare.sum() < 0.1 * blue.sum(), "%s: the outline is under the bubble "
+              "(%d gray pixels touch white, %d blue)" % (name, bare.sum(), blue.sum()))
+
+
+def shape_of(cell):
+    """Blue pixels of a frame: bounding-box area and relative spread of the
+    distance to their centroid (about 0 for a circle)."""
+    blue = masks(cell)[0]
+    ys, xs = np.nonzero(blue)
+    if len(xs) < 50:
+        return None
+    r = np.hypot(xs - xs.mean(), ys - ys.mean())
+    return {"pixels": len(xs), "bbox": float((xs.max() - xs.min()) * (ys.max() - ys.min())),
+            "spread": float(r.std() / r.mean())}
+
+
+def check_strip(path, flow):
+    img = read_rgb(path)
+    w, h, cols = grid_size(STRIP_FRAMES, STRIP_CELL, STRIP_FRAMES)
+    if not check(img.shape[:2] == (h, w), "strip.png is %d x %d for %d frames (got %d x %d)"
+                 % (w, h, STRIP_FRAMES, img.shape[1], img.shape[0])):
+        return
+    shapes = []
+    for k in range(STRIP_FRAMES):
+        cell = cell_of(img, k, STRIP_CELL, cols)
+        shape = shape_of(cell)
+        gray = masks(cell)[2].sum()
+        check(shape is not None and gray > 2000, "strip frame %d: blue bubble (%s px) on the "
+              "gray target (%d px)" % (k, shape and shape["pixels"], gray))
+        shapes.append(shape)
+    first, last = shapes[0], shapes[-1]
+    if first and last:
+        check(first["spread"] < 0.05, "strip: the first frame is a circle (radius spread %.3f)"
+              % first["spread"])
+        check(last["bbox"] > 1.5 * first["bbox"], "strip: the bubble grows (bounding box %.0f -> %.0f px^2)"
+              % (first["bbox"], last["bbox"]))
+        if flow == "star":
+            check(last["spread"] > 0.15, "strip: the last frame is a star, not a circle "
+                  "(radius spread %.3f)" % last["spread"])
+
+
+def check_gif(path, ffprobe, frames):
+    size = os.path.getsize(path)
+    check(size < 2 * 1024 * 1024, "flow.gif is %d KB (< 2 MB)" % (size // 1024))
+    p = subprocess.run([ffprobe, "-v", "error", "-count_frames", "-select_streams", "v:0",
+                        "-show_entries", "stream=codec_name,width,height,nb_read_frames",
+                        "-of", "default=noprint_wrappers=1", path],
+                       stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)
+    info = dict(line.split("=", 1) for line in p.stdout.split() if "=" in line)
+    check(p.returncode == 0 and info.get("codec_name") == "gif", "flow.gif is a GIF (%s)"
+          % p.stdout.strip().replace("\n", ", "))
+    check(info.get("width") == str(GIF_SIZE) and info.get("height") == str(GIF_SIZE),
+          "flow.gif is %d x %d" % (GIF_SIZE, GIF_SIZE))
+    n = int(info.get("nb_read_frames", "0") or 0)
+    check(n > 1 and n >= frames, "flow.gif has %d frames (> 1, at least the %d rendered)" % (n, frames))
+
+
+def main(argv):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--gallery", required=True, help="the scripts/gallery command")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--targets", nargs="+", default=["circle", "letter_L", "star"])
+    ap.add_argument("--flow", default="star")
+    ap.add_argument("--gif-frames", type=int, default=6)
+    ap.add_argument("--ffprobe", default="ffprobe")
+    args = ap.parse_args(argv)
+    out = os.path.abspath(args.out)
+    shutil.rmtree(out, ignore_errors=True)
+
+    cmd = [args.gallery, "--out", out, "--targets"] + args.targets + [
+        "--flow", args.flow, "--gif-frames", str(args.gif_frames)]
+    rc, text = run(cmd, 240)
+    check(rc == 0, "scripts/gallery succeeded (exit status %s)" % rc)
+    files = {f: os.path.join(out, f) for f in ("gallery.png", "strip.png", "flow.gif")}
+    for f, path in files.items():
+        there = os.path.isfile(path) and os.path.getsize(path) > 0
+        check(there and ("wrote " + path) in text, "%s written and reported" % f)
+    for f in ("gallery.png", "strip.png"):
+        if os.path.isfile(files[f]):
+            check(os.path.getsize(files[f]) < 1024 * 1024, "%s is %d KB (< 1 MB)"
+                  % (f, os.path.getsize(files[f]) // 1024))
+    if os.path.isfile(files["gallery.png"]):
+        check_gallery(files["gallery.png"], sorted(args.targets))
+    if os.path.isfile(files["strip.png"]):
+        check_strip(files["strip.png"], args.flow)
+    if os.path.isfile(files["flow.gif"]):
+        check_gif(files["flow.gif"], args.ffprobe, args.gif_frames)
+
+    # Bad input: a clear message, a failing exit status, nothing written.
+    bad_out = out + "-bad"
+    shutil.rmtree(bad_out, ignore_errors=True)
+    rc, text = run([args.gallery, "--out", bad_out, "--targets", "star", "no_such_shape"], 120)
+    check(rc not in (0, None) and "no target 'no_such_shape'" in text,
+          "a missing target fails with a message naming it (exit status %s)" % rc)
+    check(not os.path.exists(bad_out), "a failed run writes nothing")
+
+    print("%d check(s) failed" % len(failures) if failures else "all checks passed")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,424 @@
+"""README's pictures: the target suite, one flow as a strip of frames, and the
+same flow as an animated GIF, all rendered from the plugin's real pipeline.
+
+Run through ./scripts/gallery (which installs, builds and starts this under
+pvpython and Xvfb). Usage:
+  gallery.py [--out DIR] [--targets NAME ...] [--flow NAME]
+             [--strip-frames N] [--gif-frames N] [--gif-size PX]
+
+Writes into DIR (default Data/Gallery/, the pictures README shows):
+  gallery.png  every target of Data/Targets (sorted by name) in a grid: the
+               final bubble (last time step, default preset) in blue over the
+               target in light gray, the target's DriverField (what the
+               bubble is steered by) as an inset in a free corner, the
+               target's name and the final IoU below
+  strip.png    the --flow target (default star) from the seed circle to the
+               settled shape, at evenly spaced times, each labelled with t
+  flow.gif     the same flow animated (ffmpeg, palettegen + paletteuse)
+
+NAME is a target of Data/Targets (with or without .png) or an image path.
+The layout is fixed (Testing/Pictures/check_gallery.py asserts it): cells of
+CELL px in rows of up to COLUMNS, MARGIN around, GAP between, LABEL below
+each cell, TITLE on top; the strip is the same with STRIP_CELL px frames in
+one row.
+"""
+import argparse
+import glob
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import bubbleflow_pipeline as bf  # noqa: E402
+import demo  # noqa: E402  (make_view: the demo's look, shared on purpose)
+
+from paraview import servermanager, simple  # noqa: E402
+
+TARGETS_DIR = os.path.join(bf.ROOT, "Data", "Targets")
+DEFAULT_OUT = os.path.join(bf.ROOT, "Data", "Gallery")
+
+# Layout in pixels (the checker's contract, see the docstring).
+CELL = 300
+COLUMNS = 3
+MARGIN = 12
+GAP = 12
+LABEL = 28
+TITLE = 36
+INSET = 84          # DriverField inset, square, inside the cell
+INSET_PAD = 4       # from the cell's edges
+STRIP_CELL = 220
+# The gallery's camera shows 1.25 x the image: the shapes come within 20 px
+# of the image border, and the zoom-out leaves a corner free for the inset
+# (the 130 px square then just clears an 84 px inset and its padding).
+GALLERY_ZOOM = 1.25
+STRIP_ZOOM = 1.04
+# A flow counts as settled at this IoU; the strip and the GIF end there
+# (after it nothing visible changes).
+SETTLED_IOU = 0.995
+
+BLUE = (0.05, 0.25, 0.85)
+TEXT = "0.15"
+
+
+def fail(msg):
+    sys.stderr.write("gallery: %s\n" % msg)
+    return 2
+
+
+def available_targets():
+    return sorted(glob.glob(os.path.join(TARGETS_DIR, "*.png")))
+
+
+def resolve_target(name):
+    """A target name (star, star.png) or an image path -> absolute path, or
+    raise ValueError with a message naming what was tried."""
+    candidates = [name]
+    if not os.path.dirname(name):
+        base = name if os.path.splitext(name)[1] else name + ".png"
+        candidates.insert(0, os.path.join(TARGETS_DIR, base))
+    for c in candidates:
+        if os.path.isfile(c):
+            problem = bf.check_image(c)
+            if problem:
+                raise ValueError(problem)
+            return os.path.abspath(c)
+    names = ", ".join(os.path.splitext(os.path.basename(p))[0] for p in available_targets())
+    raise ValueError("no target '%s' (looked for %s); the targets of Data/Targets are: %s"
+                     % (name, " and ".join("'%s'" % c for c in candidates), names))
+
+
+def target_name(path):
+    return os.path.splitext(os.path.basename(path))[0]
+
+
+def build(path):
+    """The plugin's pipeline on one target, checked like the demo checks it."""
+    p = bf.build_pipeline(path)
+    p.reader.UpdatePipeline()
+    if p.reader.GetDataInformation().GetNumberOfPoints() == 0:
+        raise ValueError("could not read '%s' as an image (see the error above)" % path)
+    p.field.UpdatePipeline()
+    if p.field.GetDataInformation().GetNumberOfPoints() == 0:
+        raise ValueError("no driver field for '%s' (see the error above)" % path)
+    return p
+
+
+def check_readable(path):
+    """Raise ValueError unless the plugin's reader reads path as an image,
+    so that a bad target late in the list fails before anything renders."""
+    reader = simple.TargetImageReader(FileName=path)
+    reader.UpdatePipeline()
+    ok = reader.GetDataInformation().GetNumberOfPoints() > 0
+    simple.Delete(reader)
+    if not ok:
+        raise ValueError("could not read '%s' as an image (see the error above)" % path)
+
+
+def release(p, *views):
+    for v in views:
+        simple.Delete(v)
+    for proxy in (p.flow, p.seed, p.field, p.reader):
+        simple.Delete(proxy)
+
+
+def zoom(view, factor):
+    # demo.make_view frames the image with a 2 % margin; widen or narrow it.
+    view.CameraParallelScale = view.CameraParallelScale / 1.02 * factor
+
+
+def field_view(p, size):
+    """The DriverField alone, filling the view edge to edge (viridis, [0, 1])."""
+    view = simple.CreateView("RenderView")
+    view.ViewSize = [size, size]
+    view.OrientationAxesVisibility = 0
+    try:
+        view.UseColorPaletteForBackground = 0
+    except AttributeError:
+        pass
+    view.Background = [0.267, 0.005, 0.329]  # viridis(0): no seam at the edge
+    view.InteractionMode = "2D"
+    rep = simple.Show(p.field, view)
+    rep.Representation = "Slice"
+    simple.ColorBy(rep, ("POINTS", "DriverField"))
+    lut = simple.GetColorTransferFunction("DriverField")
+    lut.ApplyPreset("Viridis (matplotlib)", True)
+    lut.AutomaticRescaleRangeMode = "Never"
+    lut.RescaleTransferFunction(0.0, 1.0)
+    rep.SetScalarBarVisibility(view, False)
+    simple.Render(view)
+    b = p.field.GetDataInformation().GetBounds()
+    cx, cy = 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3])
+    view.CameraPosition = [cx, cy, 1000.0]
+    view.CameraFocalPoint = [cx, cy, 0.0]
+    view.CameraViewUp = [0.0, 1.0, 0.0]
+    view.CameraParallelProjection = 1
+    view.CameraParallelScale = 0.5 * max(b[1] - b[0], b[3] - b[2])
+    return view
+
+
+def shoot(view, t, path, size):
+    view.ViewTime = t
+    simple.Render(view)
+    simple.SaveScreenshot(path, view, ImageResolution=[size, size])
+    return read_rgb(path)
+
+
+def read_rgb(path):
+    import matplotlib.pyplot as plt
+    import numpy as np
+    img = plt.imread(path)
+    if img.dtype != np.uint8:
+        img = np.round(img * 255.0).astype(np.uint8)
+    return np.ascontiguousarray(img[:, :, :3])
+
+
+def iou_series(p):
+    """IoU with the target at every time step (Bubble Shape Metrics)."""
+    m = simple.BubbleShapeMetrics(Input=p.flow, Target=p.field)
+    out = []
+    for t in p.times:
+        p.flow.UpdatePipeline(t)
+        m.UpdatePipeline(t)
+        table = servermanager.Fetch(m)
+        col = table.GetColumnByName("IoU")
+        out.append(col.GetValue(0) if col is not None and col.GetNumberOfTuples() else float("nan"))
+    simple.Delete(m)
+    return out
+
+
+def free_corner(cell):
+    """The corner whose inset square covers the fewest non-white pixels, so
+    the inset hides as little of the shape and bubble as possible. Ties go
+    to the first of top-right, top-left, bottom-right, bottom-left."""
+    n = cell.shape[0]
+    s = INSET + 2 * INSET_PAD
+    inked = (cell.min(axis=2) < 250)
+    corners = {"top-right": inked[:s, n - s:], "top-left": inked[:s, :s],
+               "bottom-right": inked[n - s:, n - s:], "bottom-left": inked[n - s:, :s]}
+    order = ["top-right", "top-left", "bottom-right", "bottom-left"]
+    best = min(order, key=lambda k: (int(corners[k].sum()), order.index(k)))
+    return best, int(corners[best].sum())
+
+
+def paste_inset(cell, inset, corner):
+    """The inset with a 1 px dark frame, INSET_PAD from the cell's edges."""
+    n = cell.shape[0]
+    y = INSET_PAD if corner.startswith("top") else n - INSET_PAD - INSET
+    x = INSET_PAD if corner.endswith("left") else n - INSET_PAD - INSET
+    out = cell.copy()
+    out[y:y + INSET, x:x + INSET] = inset
+    frame = (60, 60, 60)
+    out[y, x:x + INSET] = frame
+    out[y + INSET - 1, x:x + INSET] = frame
+    out[y:y + INSET, x] = frame
+    out[y:y + INSET, x + INSET - 1] = frame
+    return out
+
+
+def compose(cells, labels, cell, title, path, columns):
+    """Cells placed pixel for pixel (figimage: no resampling, so the
+    ParaView renders stay sharp), labels under them, a title on top."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    cols = min(columns, len(cells))
+    rows = int(math.ceil(len(cells) / float(cols)))
+    w = 2 * MARGIN + cols * cell + (cols - 1) * GAP
+    h = TITLE + MARGIN + rows * (cell + LABEL) + (rows - 1) * GAP + MARGIN
+    fig = plt.figure(figsize=(w / 100.0, h / 100.0), dpi=100, facecolor="white")
+    for k, (img, label) in enumerate(zip(cells, labels)):
+        r, c = divmod(k, cols)
+        x = MARGIN + c * (cell + GAP)
+        top = TITLE + MARGIN + r * (cell + LABEL + GAP)
+        # figimage's offsets are from the bottom-left corner of the figure.
+        fig.figimage(img, xo=x, yo=h - top - cell, origin="upper")
+        fig.text((x + 0.5 * cell) / w, 1.0 - (top + cell + 0.5 * LABEL) / h, label,
+                 ha="center", va="center", fontsize=12, color=TEXT)
+    fig.text(0.5, 1.0 - 0.5 * TITLE / h, title, ha="center", va="center", fontsize=13,
+             color=TEXT)
+    fig.savefig(path, dpi=100, facecolor="white")
+    plt.close(fig)
+    return w, h
+
+
+def make_gallery(paths, out, tmp):
+    cells, labels, end_times = [], [], []
+    for path in paths:
+        name = target_name(path)
+        start = time.time()
+        p = build(path)
+        t_end = p.times[-1]
+        end_times.append(t_end)
+        view = demo.make_view(p, [CELL, CELL])
+        zoom(view, GALLERY_ZOOM)
+        p.flow.UpdatePipeline(t_end)
+        if not bf.loops_of(bf.fetch(p.flow, t_end)):
+            raise RuntimeError("the simulation of '%s' stopped before t = %g (see the error above)"
+                               % (name, t_end))
+        cell = shoot(view, t_end, os.path.join(tmp, "cell_%s.png" % name), CELL)
+        fview = field_view(p, INSET)
+        inset = shoot(fview, t_end, os.path.join(tmp, "inset_%s.png" % name), INSET)
+        corner, covered = free_corner(cell)
+        if covered:
+            bf.log("gallery: note: %s has no free corner; the inset covers %d pixels of it"
+                   % (name, covered))
+        cells.append(paste_inset(cell, inset, corner))
+        iou = bf.shape_metrics(p, t_end).get("IoU", float("nan"))
+        labels.append("%s   IoU %.4f" % (name, iou))
+        bf.log("gallery: %-10s t = %g  IoU %.4f  inset %s  (%.1f s)"
+               % (name, t_end, iou, corner, time.time() - start))
+        release(p, view, fview)
+    dest = os.path.join(out, "gallery.png")
+    when = ", t = %g" % end_times[0] if len(set(end_times)) == 1 else ""
+    w, h = compose(cells, labels, CELL, "final bubble (blue, default preset%s) on each target "
+                   "(gray); inset: the target's DriverField" % when, dest, COLUMNS)
+    return dest, "%d x %d, %d targets" % (w, h, len(paths))
+
+
+def settle_index(ious, frames):
+    """The last frame index of the strip and GIF: the first step at which
+    the IoU reaches SETTLED_IOU, rounded up so the strip's times are evenly
+    spaced whole steps, clamped to the run."""
+    last = len(ious) - 1
+    k = next((i for i, v in enumerate(ious) if v >= SETTLED_IOU), last)
+    step = max(1, frames - 1)
+    return min(last, int(math.ceil(k / float(step))) * step) if k < last else last
+
+
+def make_flow(path, out, tmp, strip_frames, gif_frames, gif_size):
+    name = target_name(path)
+    start = time.time()
+    p = build(path)
+    times = p.times
+    ious = iou_series(p)
+    end = settle_index(ious, strip_frames)
+    bf.log("flow: %s settles (IoU >= %g) by t = %g of %g" % (name, SETTLED_IOU, times[end], times[-1]))
+
+    # The strip: frames at evenly spaced steps from the seed to the settled shape.
+    view = demo.make_view(p, [STRIP_CELL, STRIP_CELL])
+    zoom(view, STRIP_ZOOM)
+    picks = sorted({int(round(i * end / float(max(1, strip_frames - 1)))) for i in range(strip_frames)})
+    cells, labels = [], []
+    for k in picks:
+        cells.append(shoot(view, times[k], os.path.join(tmp, "strip_%04d.png" % k), STRIP_CELL))
+        labels.append("t = %g   IoU %.3f" % (times[k], ious[k]))
+    strip = os.path.join(out, "strip.png")
+    w, h = compose(cells, labels, STRIP_CELL, "%s: the bubble grows from the seed circle "
+                   "into the target" % name, strip, len(cells))
+    simple.Delete(view)
+
+    # The GIF: every step up to the settled shape (or gif_frames of them),
+    # the time in a corner, the last frame held for a moment.
+    view = demo.make_view(p, [gif_size, gif_size])
+    zoom(view, STRIP_ZOOM)
+    text = simple.Text(Text="")
+    trep = simple.Show(text, view)
+    trep.WindowLocation = "Upper Left Corner"
+    trep.FontSize = 14
+    trep.Color = [0.15, 0.15, 0.15]
+    n = end + 1 if not gif_frames else max(2, min(gif_frames, end + 1))
+    ks = sorted({int(round(i * end / float(n - 1))) for i in range(n)})
+    frames = os.path.join(tmp, "gif")
+    os.makedirs(frames)
+    for j, k in enumerate(ks):
+        text.Text = "t = %g" % times[k]
+        shoot(view, times[k], os.path.join(frames, "f_%04d.png" % j), gif_size)
+    gif = os.path.join(out, "flow.gif")
+    rate = 10
+    cmd = ["ffmpeg", "-nostdin", "-y", "-v", "error", "-framerate", str(rate),
+           "-i", os.path.join(frames, "f_%04d.png"),
+           # One palette for the whole clip (few colours: white, gray, blue
+           # and their blends), no dithering: flat areas stay flat and small.
+           "-filter_complex",
+           "tpad=stop_mode=clone:stop_duration=1.5,split[a][b];"
+           "[a]palettegen=max_colors=64:stats_mode=full[p];[b][p]paletteuse=dither=none",
+           "-loop", "0", gif]
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)
+    if r.returncode != 0:
+        raise RuntimeError("ffmpeg failed (exit status %d): %s" % (r.returncode, r.stdout.strip()))
+    simple.Delete(trep)
+    simple.Delete(text)
+    release(p, view)
+    bf.log("flow: %s strip and GIF (%.1f s)" % (name, time.time() - start))
+    return [(strip, "%d x %d, %d frames" % (w, h, len(cells))),
+            (gif, "%d x %d, %d frames + 1.5 s hold at %d fps" % (gif_size, gif_size, len(ks), rate))]
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description="Render README's pictures of BubbleFlow.")
+    ap.add_argument("--out", default=DEFAULT_OUT, help="output folder (default Data/Gallery/)")
+    ap.add_argument("--targets", nargs="+", action="extend", metavar="NAME",
+                    help="targets of the gallery (default: every Data/Targets/*.png)")
+    ap.add_argument("--flow", default="star", metavar="NAME",
+                    help="target of strip.png and flow.gif (default %(default)s)")
+    ap.add_argument("--strip-frames", type=int, default=6, help="frames of the strip (default 6)")
+    ap.add_argument("--gif-frames", type=int, default=0,
+                    help="frames of the GIF (default 0: every time step until the shape settles)")
+    ap.add_argument("--gif-size", type=int, default=256, help="GIF size in pixels (default 256)")
+    args = ap.parse_args(argv)
+    if args.strip_frames < 2:
+        return fail("--strip-frames must be at least 2 (got %d)" % args.strip_frames)
+    if args.gif_frames < 0 or args.gif_frames == 1:
+        return fail("--gif-frames must be 0 (every step) or at least 2 (got %d)" % args.gif_frames)
+    if not 32 <= args.gif_size <= 2048:
+        return fail("--gif-size must be between 32 and 2048 pixels (got %d)" % args.gif_size)
+    if shutil.which("ffmpeg") is None:
+        return fail("ffmpeg not found; install it (apt-get install ffmpeg) for flow.gif")
+
+    # Every input is checked before anything renders or is written.
+    try:
+        paths = [resolve_target(n) for n in args.targets] if args.targets else available_targets()
+        flow = resolve_target(args.flow)
+    except ValueError as e:
+        return fail(str(e))
+    if not paths:
+        return fail("no targets in %s" % TARGETS_DIR)
+    paths = sorted(set(paths), key=lambda q: (target_name(q), q))
+    out = os.path.abspath(args.out)
+    if os.path.exists(out) and not os.path.isdir(out):
+        return fail("the output folder '%s' is a file" % out)
+
+    start = time.time()
+    try:
+        bf.load_plugin()
+        for path in sorted(set(paths + [flow])):
+            check_readable(path)
+    except (ValueError, RuntimeError) as e:
+        return fail(str(e))
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as e:
+        return fail("cannot create the output folder '%s': %s" % (out, e.strerror))
+    if not os.access(out, os.W_OK):
+        return fail("the output folder '%s' is not writable" % out)
+
+    tmp = tempfile.mkdtemp(prefix="bubbleflow-gallery-")
+    try:
+        report(make_gallery(paths, out, tmp))
+        for item in make_flow(flow, out, tmp, args.strip_frames, args.gif_frames, args.gif_size):
+            report(item)
+    except (ValueError, RuntimeError) as e:
+        return fail(str(e))
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    bf.log("gallery done in %.1f s" % (time.time() - start))
+    return 0
+
+
+def report(item):
+    path, what = item
+    print("wrote %s (%s, %d KB)" % (path, what, (os.path.getsize(path) + 1023) // 1024))
+    sys.stdout.flush()
+
+
+if __name__ == "__main__":
+    rc = main(sys.argv[1:])
+    sys.stdout.flush()
+    sys.stderr.flush()
+    # As in demo.py: pvpython's teardown of the Mesa/GLX contexts under Xvfb
+    # can fail after everything is written and turn a good run into exit 1.
+    os._exit(rc)
