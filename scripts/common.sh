@@ -15,6 +15,7 @@ BF_PACKAGES=(
   libfreetype-dev libjpeg-dev libtiff-dev libpng-dev libeigen3-dev
   libglew-dev libgl-dev libx11-dev libxt-dev python3-dev libxml2-dev
   cmake ninja-build g++ clang libclang-rt-14-dev
+  ffmpeg x11-apps xdotool
 )
 
 bf_log() { printf '[bubbleflow] %s\n' "$*" >&2; }

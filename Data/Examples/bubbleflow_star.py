@@ -1,25 +1,59 @@
 # ParaView Python state: a bubble flowing into the five-pointed star.
 #
-# Open it in the ParaView GUI with File > Load State (pick this .py file), or
-# start `paraview --state=Data/Examples/bubbleflow_star.py`; in pvbatch or
-# pvpython run it as a script. The BubbleFlow plugin must be loaded (Tools >
-# Manage Plugins > Load New, or PV_PLUGIN_PATH); if it is not, this state
-# tries $BUBBLEFLOW_PLUGIN and the repository's build/ folder. The target is
-# found relative to this file (../Targets/star.png), so the state works from
-# any checkout location. See Data/Examples/README.md.
+# Laid out as the states ParaView itself writes (File > Save State, .py):
+# views, then a layout holding them, then the pipeline, then what each view
+# shows, then the animation scene and the time keeper. Open it with
+#   paraview --state=Data/Examples/bubbleflow_star.py     (or File > Load State)
+#   paraview --script=Data/Examples/bubbleflow_star.py
+# from any working directory, or run it with pvbatch/pvpython. The BubbleFlow
+# plugin must be loaded (Tools > Manage Plugins > Load New, or PV_PLUGIN_PATH
+# set to its folder); if it is not, this state tries $BUBBLEFLOW_PLUGIN and
+# the repository's build/ folder. The target is found relative to this file
+# (../Targets/star.png). See Data/Examples/README.md.
 import builtins
 import os
+import sys
 
+import paraview
 from paraview import simple
 
-# ParaView sets __file__ when it runs a Python state or script file; when it is
-# exec()'d by hand without one, BUBBLEFLOW_STATE_DIR gives the folder.
-try:
-    _here = os.path.dirname(os.path.abspath(__file__))
-except NameError:
-    _here = os.environ.get("BUBBLEFLOW_STATE_DIR", os.getcwd())
-_root = os.path.dirname(os.path.dirname(_here))
-TARGET = os.path.join(_root, "Data", "Targets", "star.png")
+paraview.compatibility.major = 5
+paraview.compatibility.minor = 11
+
+
+def _state_file():
+    """This file's path. ParaView sets __file__ for --state and File > Load
+    State, but not for --script; then the path is on ParaView's own command
+    line (relative to the working directory it was started in)."""
+    here = globals().get("__file__")
+    if here and os.path.isfile(here):
+        return os.path.abspath(here)
+    try:
+        with open("/proc/self/cmdline", "rb") as f:
+            args = [a.decode(errors="replace") for a in f.read().split(b"\0") if a]
+    except OSError:
+        args = list(sys.argv)
+    for k, a in enumerate(args):
+        for opt in ("--script", "--state"):
+            if a.startswith(opt + "="):
+                path = a[len(opt) + 1:]
+            elif a == opt and k + 1 < len(args):
+                path = args[k + 1]
+            else:
+                continue
+            if os.path.isfile(path):
+                return os.path.abspath(path)
+    folder = os.environ.get("BUBBLEFLOW_STATE_DIR")
+    if folder:
+        return os.path.join(os.path.abspath(folder), "bubbleflow_star.py")
+    raise RuntimeError(
+        "bubbleflow_star state: cannot tell where this file lives (no __file__ and no "
+        "--state/--script argument). Open it with File > Load State or "
+        "paraview --state=PATH, or set BUBBLEFLOW_STATE_DIR to its folder.")
+
+
+_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(_state_file())))
+TARGET = os.path.join(_ROOT, "Data", "Targets", "star.png")
 _PROXIES = ("TargetImageReader", "ImageToDriverField", "BubbleSeed", "BubbleFlow",
             "BubbleShapeMetrics")
 
@@ -32,7 +66,7 @@ def _ensure_plugin():
     for d in os.environ.get("PV_PLUGIN_PATH", "").split(os.pathsep):
         if d:
             candidates.append(os.path.join(d, "BubbleFlow.so"))
-    candidates.append(os.path.join(_root, "build", "lib", "paraview-5.11", "plugins",
+    candidates.append(os.path.join(_ROOT, "build", "lib", "paraview-5.11", "plugins",
                                    "BubbleFlow", "BubbleFlow.so"))
     for c in candidates:
         if c and os.path.isfile(c):
@@ -50,36 +84,52 @@ _ensure_plugin()
 if not os.path.isfile(TARGET):
     raise RuntimeError("bubbleflow_star state: target image not found at %s" % TARGET)
 
-# ---------------------------------------------------------------- pipeline
+# ----------------------------------------------------------------
+# setup views used in the visualization
+# ----------------------------------------------------------------
+renderView1 = simple.CreateView("RenderView")
+renderView1.OrientationAxesVisibility = 0
+try:
+    renderView1.UseColorPaletteForBackground = 0
+except AttributeError:
+    pass
+renderView1.Background = [1.0, 1.0, 1.0]
+renderView1.InteractionMode = "2D"
+simple.SetActiveView(None)
+
+# ----------------------------------------------------------------
+# setup view layouts
+# ----------------------------------------------------------------
+layout1 = simple.CreateLayout(name="BubbleFlow star")
+layout1.AssignView(0, renderView1)
+simple.SetActiveView(renderView1)
+
+# ----------------------------------------------------------------
+# setup the data processing pipelines
+# ----------------------------------------------------------------
 star = simple.TargetImageReader(registrationName="star.png", FileName=TARGET)
 field = simple.ImageToDriverField(registrationName="ImageToDriverField1", Input=star)
 seed = simple.BubbleSeed(registrationName="BubbleSeed1", Target=field)
 seed.PlaceOnTarget = 1
 flow = simple.BubbleFlow(registrationName="BubbleFlow1", Input=seed, DriverField=field)
 
-# ---------------------------------------------------------------- view
-view = simple.GetActiveViewOrCreate("RenderView")
-view.OrientationAxesVisibility = 0
-try:
-    view.UseColorPaletteForBackground = 0
-except AttributeError:
-    pass
-view.Background = [1.0, 1.0, 1.0]
-view.InteractionMode = "2D"
-
-# The target in light gray on white: TargetMask 0 -> white, 1 -> 0.78 gray.
-starDisplay = simple.Show(star, view)
+# ----------------------------------------------------------------
+# setup the visualization in view 'renderView1'
+# ----------------------------------------------------------------
+# The target in light gray on white: TargetMask 0 -> white, 1 -> 0.78 gray,
+# drawn behind the bubble.
+starDisplay = simple.Show(star, renderView1, "UniformGridRepresentation")
 starDisplay.Representation = "Slice"
 simple.ColorBy(starDisplay, ("POINTS", "TargetMask"))
 maskLUT = simple.GetColorTransferFunction("TargetMask")
 maskLUT.RGBPoints = [0.0, 1.0, 1.0, 1.0, 1.0, 0.78, 0.78, 0.78]
 maskLUT.AutomaticRescaleRangeMode = "Never"
 maskLUT.RescaleTransferFunction(0.0, 1.0)
-starDisplay.SetScalarBarVisibility(view, False)
-starDisplay.Position = [0.0, 0.0, -1.0]  # behind the bubble
+starDisplay.SetScalarBarVisibility(renderView1, False)
+starDisplay.Position = [0.0, 0.0, -1.0]
 
 # The bubble as a blue line of width 3.
-flowDisplay = simple.Show(flow, view)
+flowDisplay = simple.Show(flow, renderView1, "GeometryRepresentation")
 simple.ColorBy(flowDisplay, None)
 flowDisplay.AmbientColor = [0.05, 0.25, 0.85]
 flowDisplay.DiffuseColor = [0.05, 0.25, 0.85]
@@ -87,24 +137,38 @@ flowDisplay.LineWidth = 3.0
 flowDisplay.RenderLinesAsTubes = 0
 
 # The helpers stay in the pipeline browser but are not drawn.
-simple.Hide(field, view)
-simple.Hide(seed, view)
+simple.Hide(field, renderView1)
+simple.Hide(seed, renderView1)
 
 # A 2D parallel camera framing the whole image, y up (the star's tip up).
 star.UpdatePipeline()
 _b = star.GetDataInformation().GetBounds()
 _cx, _cy = 0.5 * (_b[0] + _b[1]), 0.5 * (_b[2] + _b[3])
-view.CameraPosition = [_cx, _cy, 1000.0]
-view.CameraFocalPoint = [_cx, _cy, 0.0]
-view.CameraViewUp = [0.0, 1.0, 0.0]
-view.CameraParallelProjection = 1
-view.CameraParallelScale = 0.5 * builtins.max(_b[1] - _b[0], _b[3] - _b[2]) * 1.02
-view.CenterOfRotation = [_cx, _cy, 0.0]
+renderView1.CameraPosition = [_cx, _cy, 1000.0]
+renderView1.CameraFocalPoint = [_cx, _cy, 0.0]
+renderView1.CameraViewUp = [0.0, 1.0, 0.0]
+renderView1.CameraParallelProjection = 1
+renderView1.CameraParallelScale = 0.5 * builtins.max(_b[1] - _b[0], _b[3] - _b[2]) * 1.02
+renderView1.CenterOfRotation = [_cx, _cy, 0.0]
 
-# ---------------------------------------------------------------- animation
-scene = simple.GetAnimationScene()
-scene.UpdateAnimationUsingDataTimeSteps()
-scene.PlayMode = "Snap To TimeSteps"
-scene.GoToFirst()
+# ----------------------------------------------------------------
+# setup animation scene, tracks and keyframes
+# ----------------------------------------------------------------
+# The flow's time steps reach the time keeper once its information is up to
+# date; the scene then spans them and snaps to them (Play shows every frame).
+flow.UpdatePipelineInformation()
+timeKeeper1 = simple.GetTimeKeeper()
+timeAnimationCue1 = simple.GetTimeTrack()
+animationScene1 = simple.GetAnimationScene()
+animationScene1.ViewModules = renderView1
+animationScene1.Cues = timeAnimationCue1
+animationScene1.UpdateAnimationUsingDataTimeSteps()
+animationScene1.PlayMode = "Snap To TimeSteps"
+animationScene1.AnimationTime = flow.TimestepValues[0]
+timeKeeper1.Time = flow.TimestepValues[0]
+
+# ----------------------------------------------------------------
+# restore active source
 simple.SetActiveSource(flow)
-simple.SetActiveView(view)
+simple.SetActiveView(renderView1)
+# ----------------------------------------------------------------
