@@ -87,7 +87,15 @@ if not os.path.isfile(TARGET):
 # ----------------------------------------------------------------
 # setup views used in the visualization
 # ----------------------------------------------------------------
-renderView1 = simple.CreateView("RenderView")
+# A GUI started without a state (--script, or File > Load State after
+# start-up) already shows an empty render view in its first layout: use
+# that one rather than leave it empty beside a second layout.
+renderView1 = simple.GetActiveView()
+layout1 = simple.GetLayout(renderView1) if renderView1 is not None else None
+if (renderView1 is None or renderView1.GetXMLName() != "RenderView" or layout1 is None
+        or len(renderView1.Representations) > 0):
+    renderView1 = simple.CreateView("RenderView")
+    layout1 = None
 renderView1.OrientationAxesVisibility = 0
 try:
     renderView1.UseColorPaletteForBackground = 0
@@ -100,8 +108,9 @@ simple.SetActiveView(None)
 # ----------------------------------------------------------------
 # setup view layouts
 # ----------------------------------------------------------------
-layout1 = simple.CreateLayout(name="BubbleFlow star")
-layout1.AssignView(0, renderView1)
+if layout1 is None:
+    layout1 = simple.CreateLayout(name="BubbleFlow star")
+    layout1.AssignView(0, renderView1)
 simple.SetActiveView(renderView1)
 
 # ----------------------------------------------------------------

@@ -1,10 +1,16 @@
 # Tests of what a user runs by hand: the ParaView GUI with the plugin and the
-# example state (Data/Examples/bubbleflow_star.py), the same state in pvbatch,
-# and the scripts/batch.py example. All render, so all run under Xvfb.
+# example states (Data/Examples/*.py), the user's day of README, the star
+# state in pvbatch, and the scripts/batch.py example. All render, so all run
+# under Xvfb; the GUI ones drive paraview through the X server (xdotool,
+# xwd from x11-apps: scripts/common.sh installs both).
 find_program(PARAVIEW_EXECUTABLE paraview)
+find_program(XDOTOOL_EXECUTABLE xdotool)
+find_program(XWD_EXECUTABLE xwd)
 
-if (NOT XVFB_RUN OR NOT PVPYTHON_EXECUTABLE OR NOT PVBATCH_EXECUTABLE OR NOT PARAVIEW_EXECUTABLE)
-  message(STATUS "BubbleFlow: GUI tests disabled (need xvfb-run, paraview, pvpython and pvbatch)")
+if (NOT XVFB_RUN OR NOT PVPYTHON_EXECUTABLE OR NOT PVBATCH_EXECUTABLE OR NOT PARAVIEW_EXECUTABLE
+    OR NOT XDOTOOL_EXECUTABLE OR NOT XWD_EXECUTABLE)
+  message(STATUS "BubbleFlow: GUI tests disabled (need xvfb-run, paraview, pvpython, pvbatch, "
+    "xdotool and xwd; ./scripts/test installs them)")
   return ()
 endif ()
 
@@ -32,23 +38,54 @@ file(MAKE_DIRECTORY "${gui_temp}/home")
 # tests never run at the same time as each other.
 set(gui_lock RESOURCE_LOCK bubbleflow_xvfb)
 
-# The real GUI: paraview loads the plugin from PV_PLUGIN_PATH, runs
-# gui_session_test.py (--script), which checks the proxies and loads the
-# state, goes to the last frame and saves a screenshot; an empty QtTesting
-# playback then lets --exit quit normally. run_gui_test.py fails on a crash,
-# a hang, any failed check, or a screenshot off the baseline.
-bubbleflow_gui_xvfb(gui_xvfb 151 paraview)
-add_test(NAME GUI.ParaViewLoadsPluginAndState
-  COMMAND ${gui_xvfb} ${PVPYTHON_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/run_gui_test.py"
+# The real GUI, every documented way in, for every example state in
+# Data/Examples/: `paraview --state=FILE`, `paraview --script=FILE` and
+# File > Load State, each from a working directory outside the repository,
+# with the plugin from PV_PLUGIN_PATH alone. run_documented_command.py works
+# the GUI through the X server (xdotool clicks and keys, xwd pictures of the
+# window) and judges the render view: the bubble at the first frame, Play,
+# the curve on the target's outline at the last frame, the baseline
+# Data/Baselines/gui_<state>_last_frame.png, and a clean Ctrl+Q.
+file(GLOB gui_examples "${PROJECT_SOURCE_DIR}/Data/Examples/*.py")
+set(gui_display 121)
+foreach (example IN LISTS gui_examples)
+  get_filename_component(example_name "${example}" NAME_WE)
+  foreach (way state script load-state)
+    string(REPLACE "load-state" "LoadState" way_name "${way}")
+    string(REPLACE "state" "State" way_name "${way_name}")
+    string(REPLACE "script" "Script" way_name "${way_name}")
+    set(test_name "GUI.${example_name}.${way_name}")
+    bubbleflow_gui_xvfb(gui_xvfb ${gui_display} "${example_name}-${way}")
+    math(EXPR gui_display "${gui_display} + 1")
+    add_test(NAME ${test_name}
+      COMMAND ${gui_xvfb} ${PVPYTHON_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/run_documented_command.py"
+        --way ${way}
+        --example "${example}"
+        --paraview "${PARAVIEW_EXECUTABLE}"
+        --baseline "${PROJECT_SOURCE_DIR}/Data/Baselines/gui_${example_name}_last_frame.png"
+        --threshold ${gui_threshold}
+        --out "${gui_temp}/${example_name}-${way}")
+    set_tests_properties(${test_name} PROPERTIES
+      ENVIRONMENT "PV_PLUGIN_PATH=${bubbleflow_plugin_dir}"
+      TIMEOUT 400 ${gui_lock})
+  endforeach ()
+endforeach ()
+
+# README's user's day (open the image with the BubbleFlow reader, Image To
+# Driver Field, Bubble Seed on the target, Bubble Flow, Play, Save
+# Animation, Save Data) in the paraview executable, judged on the saved
+# files and the X server's picture of the GUI at the end.
+bubbleflow_gui_xvfb(gui_xvfb 141 userday)
+add_test(NAME GUI.UserDay
+  COMMAND ${gui_xvfb} ${PVPYTHON_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/run_user_day.py"
     --paraview "${PARAVIEW_EXECUTABLE}"
-    --state "${gui_state}"
-    --baseline "${gui_baseline}"
+    --target "${PROJECT_SOURCE_DIR}/Data/Targets/heart.png"
+    --baseline "${PROJECT_SOURCE_DIR}/Data/Baselines/gui_user_day_last_frame.png"
     --threshold ${gui_threshold}
-    --size 512
-    --out "${gui_temp}/paraview")
-set_tests_properties(GUI.ParaViewLoadsPluginAndState PROPERTIES
-  ENVIRONMENT "PV_PLUGIN_PATH=${bubbleflow_plugin_dir};HOME=${gui_temp}/home"
-  TIMEOUT 300 ${gui_lock})
+    --out "${gui_temp}/userday")
+set_tests_properties(GUI.UserDay PROPERTIES
+  ENVIRONMENT "PV_PLUGIN_PATH=${bubbleflow_plugin_dir}"
+  TIMEOUT 500 ${gui_lock})
 
 # The same state without a GUI: pvbatch builds the scene and the final frame,
 # and its render matches the GUI's baseline.

@@ -1,0 +1,190 @@
+"""GUI.<state>.<way>: one documented way into the ParaView GUI, taken as a
+user takes it, judged on what the user sees.
+
+    pvpython run_documented_command.py --way state|script|load-state
+        --example Data/Examples/NAME.py --paraview PARAVIEW --out DIR
+        --baseline PNG --threshold T
+
+Run under xvfb-run. The ways (README.md, Data/Examples/README.md):
+  state       paraview --state=RELATIVE/PATH/NAME.py
+  script      paraview --script=RELATIVE/PATH/NAME.py
+  load-state  paraview, then File > Load State... and the file's path typed
+              into ParaView's file dialog, Enter
+Each starts from a working directory that is not the repository (the state
+path is given relative to it), with the caller's environment minus every
+BUBBLEFLOW_* variable (the plugin comes from PV_PLUGIN_PATH alone) and a
+fresh HOME, so ParaView starts as on a first run. The test then works the
+GUI through the X server only (xgui.py): it closes the Welcome dialog,
+waits for the first frame, presses the VCR Play button, watches the frames
+go by, presses Last Frame, and quits with Ctrl+Q.
+
+It passes only if
+  - the first frame shows the bubble colour in the render view, as a curve
+    inside the target (the seed, not yet on the outline);
+  - Play changes the picture several times and ends on the same picture as
+    Last Frame (the animation ran to the last time step);
+  - on the last frame the curve lies on the target's outline (xgui.
+    curve_on_outline) and the render view matches the baseline (vtkTesting,
+    explicit threshold, PASSED);
+  - ParaView quits with status 0 (no crash, no hang).
+Pictures of every stage are left in DIR.
+"""
+import argparse
+import os
+import shutil
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import xgui  # noqa: E402
+from xdisplay import wait_for_display  # noqa: E402
+
+failures = []
+
+
+def check(cond, what):
+    print(("ok:   " if cond else "FAIL: ") + what)
+    sys.stdout.flush()
+    if not cond:
+        failures.append(what)
+    return cond
+
+
+def start(args, out):
+    example = os.path.abspath(args.example)
+    cwd = os.path.join(out, "cwd")
+    os.makedirs(cwd)
+    rel = os.path.relpath(example, cwd)
+    cmd = [args.paraview]
+    if args.way == "state":
+        cmd.append("--state=" + rel)
+    elif args.way == "script":
+        cmd.append("--script=" + rel)
+    return xgui.start_paraview(cmd, cwd, out), example
+
+
+def load_state_from_menu(gui, example):
+    """File > Load State... (Alt+F, then L: the item's mnemonic), the path
+    typed into the file dialog, Enter."""
+    # Without a window manager the main window has the keyboard only once
+    # it has been clicked: a click in the (still empty) render view, which
+    # does nothing else there.
+    box = xgui.render_view_box(xgui.capture(gui.main))
+    if box is None:
+        box = (0, 0, gui.main.width, gui.main.height)
+    xgui.click(gui.main, (box[0] + box[2]) // 2, (box[1] + box[3]) // 2)
+    time.sleep(0.3)
+    xgui.key("alt+f")
+    time.sleep(0.6)
+    xgui.key("l")
+    dlg = xgui.wait_for("the Load State File dialog", lambda: xgui.find_window("Load State File"), 15)
+    if not check(dlg is not None, "File > Load State... opened the 'Load State File' dialog"):
+        return False
+    time.sleep(0.5)
+    xgui.type_text(example)
+    time.sleep(0.3)
+    xgui.key("Return")
+    closed = xgui.wait_for("the dialog to close", lambda: xgui.find_window("Load State File") is None, 15)
+    return check(bool(closed), "the file dialog took the path and closed")
+
+
+def drive(args, out):
+    proc, example = start(args, out)
+    gui = xgui.Gui(proc, out)
+    try:
+        if not check(gui.open_main_window() is not None, "the ParaView main window opened"):
+            return
+        print("main window:", gui.main)
+        if not check(gui.dismiss_welcome(), "the Welcome dialog was closed with Escape"):
+            return
+        if args.way == "load-state":
+            time.sleep(1.0)
+            if not load_state_from_menu(gui, example):
+                return
+
+        # The first frame: the seed, drawn in the bubble colour.
+        first = xgui.wait_for("the bubble in the render view", lambda: (
+            lambda fv: fv if fv[1] is not None and xgui.curve_on_outline(fv[1])["bubble_px"] > 200
+            else None)(gui.view()), 120)
+        if not check(first is not None, "the render view shows the target and the bubble colour"):
+            if gui.alive():
+                gui.save(xgui.capture(gui.main), "window_no_bubble")
+            return
+        full, view, _ = gui.settle(1.5, 60)
+        gui.save(full, "window_first_frame")
+        gui.save(view, "view_first_frame")
+        m = xgui.curve_on_outline(view)
+        print("first frame:", m, "view %dx%d" % (view.shape[1], view.shape[0]))
+        check(m["bubble_px"] > 200, "first frame: the bubble colour is present (%d px)" % m["bubble_px"])
+        check(m["on_outline"] < 0.5 and m["outline_covered"] < 0.3,
+              "first frame: the curve is the seed, not yet on the outline (%.0f %% of it on the "
+              "outline, %.0f %% of the outline covered)" % (100 * m["on_outline"],
+                                                           100 * m["outline_covered"]))
+
+        buttons = xgui.vcr_buttons(full)
+        if not check(buttons is not None, "found the VCR buttons in the tool bar"):
+            return
+        print("VCR buttons:", buttons)
+
+        # Play, and watch.
+        xgui.click(gui.main, *buttons["play"])
+        played_full, played, distinct = gui.settle(3.0, 180)
+        gui.save(played_full, "window_after_play")
+        check(distinct >= 4, "Play animated the bubble (%d distinct pictures seen)" % distinct)
+
+        # Last Frame: the converged bubble.
+        xgui.click(gui.main, *buttons["last"])
+        full, view, _ = gui.settle(2.0, 120)
+        gui.save(full, "window_last_frame")
+        gui.save(view, "view_last_frame")
+        check(played is not None and view is not None and played.shape == view.shape
+              and (played == view).all(), "Play ended on the last frame (same picture as Last Frame)")
+        m = xgui.curve_on_outline(view)
+        print("last frame:", m)
+        check(m["on_outline"] > 0.9, "last frame: the curve lies on the target's outline "
+              "(%.1f %% of its pixels)" % (100 * m["on_outline"]))
+        check(m["outline_covered"] > 0.95, "last frame: the curve covers the outline (%.1f %%)"
+              % (100 * m["outline_covered"]))
+        check(xgui.compare_with_baseline(view, args.baseline, out, args.threshold,
+                                         os.path.splitext(os.path.basename(args.baseline))[0]),
+              "last frame matches %s" % args.baseline)
+
+        # Quit as a user does.
+        rc = gui.quit()
+        check(rc == 0, "Ctrl+Q quit ParaView with status 0 (got %s)" % rc)
+    finally:
+        gui.kill()
+        print("paraview's output: %s" % os.path.join(out, "paraview.log"))
+
+
+def main(argv):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--way", required=True, choices=("state", "script", "load-state"))
+    ap.add_argument("--example", required=True)
+    ap.add_argument("--paraview", required=True)
+    ap.add_argument("--out", required=True, help="scratch folder (emptied first)")
+    ap.add_argument("--baseline", required=True)
+    ap.add_argument("--threshold", type=float, required=True)
+    args = ap.parse_args(argv)
+    if not wait_for_display():
+        return 1
+    out = os.path.abspath(args.out)
+    shutil.rmtree(out, ignore_errors=True)
+    os.makedirs(out)
+    try:
+        drive(args, out)
+    except Exception as e:  # a broken harness is a failed test, with the reason
+        import traceback
+        traceback.print_exc()
+        failures.append("exception: %s" % e)
+    for f in failures:
+        print("FAIL:", f)
+    print("PASSED" if not failures else "FAILED (%d checks; pictures in %s)" % (len(failures), out))
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    rc = main(sys.argv[1:])
+    sys.stdout.flush()
+    os._exit(rc)
