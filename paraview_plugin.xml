@@ -5,24 +5,15 @@
   target image's PixelSize per pixel), times are simulation time units.
 -->
 <ServerManagerConfiguration>
-  <ProxyGroup name="sources">
+  <ProxyGroup name="internal_sources">
     <!-- ============================================================ -->
-    <SourceProxy name="TargetImageReader" class="vtkTargetImageReader" label="Target Image Reader">
-      <Documentation short_help="Reads a target shape image (PNG, JPEG, BMP, TIFF, PGM, PPM, PBM)."
-                     long_help="Reads the picture of the shape a bubble should take.">
-        Reads a target image with OpenCV into vtkImageData: one point per pixel,
-        z = 0, origin (0,0,0), spacing PixelSize, y up so the picture is upright.
-        Point arrays: TargetMask (unsigned char, 1 inside the shape, the active
-        scalars) and Intensity (float luminance in [0,1]). Field data
-        TargetArea is the shape's area in world units squared (inside pixels
-        times PixelSize squared). The shape is the dark part on a light
-        background unless InvertMask is on; pixels with alpha below 0.5 are
-        background; 16-bit images are scaled to [0,1], not truncated; colour
-        images use Rec. 601 luminance (0.299 R + 0.587 G + 0.114 B). The
-        format is recognised by the file's content, not its extension; only
-        the first page of a multi-page TIFF is read. Files over MaximumPixels
-        are refused from their header, before decoding. Every rank of a
-        parallel run reads the whole image.
+    <!-- The Target Image Reader proper: one file. The "sources" proxy
+         TargetImageReader below wraps it in ParaView's file-series reader,
+         as ParaView wraps its own readers (readers_ioxml.xml). -->
+    <SourceProxy name="TargetImageReaderCore" class="vtkTargetImageReader" label="Target Image Reader Core">
+      <Documentation short_help="Reads one target shape image (the reader inside Target Image Reader).">
+        Reads one target image; Target Image Reader sets its FileName to the
+        file of the requested time step.
       </Documentation>
       <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1" animateable="0" panel_visibility="never">
         <FileListDomain name="files"/>
@@ -44,8 +35,59 @@
         <IntRangeDomain name="range" min="1"/>
         <Documentation>Largest accepted image, in pixels (width times height), at least 1; default 67108864 (64 Mpixel). Larger images are refused from their header before decoding, protecting the session's memory; downscale the image or raise this if the machine has the memory.</Documentation>
       </IdTypeVectorProperty>
+    </SourceProxy>
+  </ProxyGroup>
+
+  <ProxyGroup name="sources">
+    <!-- ============================================================ -->
+    <SourceProxy name="TargetImageReader" class="vtkFileSeriesReader" si_class="vtkSIMetaReaderProxy" file_name_method="SetFileName" label="Target Image Reader">
+      <Documentation short_help="Reads a target shape image (PNG, JPEG, BMP, TIFF, PGM, PPM, PBM), or a series of them in time."
+                     long_help="Reads the picture of the shape a bubble should take; a series of pictures gives a target that changes in time.">
+        Reads a target image with OpenCV into vtkImageData: one point per pixel,
+        z = 0, origin (0,0,0), spacing PixelSize, y up so the picture is upright.
+        Point arrays: TargetMask (unsigned char, 1 inside the shape, the active
+        scalars) and Intensity (float luminance in [0,1]). Field data
+        TargetArea is the shape's area in world units squared (inside pixels
+        times PixelSize squared). The shape is the dark part on a light
+        background unless InvertMask is on; pixels with alpha below 0.5 are
+        background; 16-bit images are scaled to [0,1], not truncated; colour
+        images use Rec. 601 luminance (0.299 R + 0.587 G + 0.114 B). The
+        format is recognised by the file's content, not its extension; only
+        the first page of a multi-page TIFF is read. Files over MaximumPixels
+        are refused from their header, before decoding. Every rank of a
+        parallel run reads the whole image. File series, as ParaView's own
+        readers: a list of files (numbered files are grouped in the Open
+        dialog) gives one time step per file at times 0, 1, 2, ...; a
+        NAME.png.series JSON file ({"file-series-version": "1.0", "files":
+        [{"name": "a.png", "time": 0}, ...]}, names relative to it) gives
+        its own times. A request between two times gets the file at or before
+        it. A single file publishes no time. The images of a series must share
+        their size: a file of another size than the first is an error naming
+        both.
+      </Documentation>
+      <SubProxy>
+        <Proxy name="Reader" proxygroup="internal_sources" proxyname="TargetImageReaderCore"/>
+        <ExposedProperties>
+          <Property name="PixelSize"/>
+          <Property name="Threshold"/>
+          <Property name="InvertMask"/>
+          <Property name="MaximumPixels"/>
+        </ExposedProperties>
+      </SubProxy>
+      <StringVectorProperty name="FileNameInfo" command="GetCurrentFileName" information_only="1">
+        <SimpleStringInformationHelper/>
+        <Documentation>The file read for the current time step.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="FileName" command="AddFileName" clean_command="RemoveAllFileNames" repeat_command="1" number_of_elements="1" information_property="FileNameInfo" animateable="0" panel_visibility="never">
+        <FileListDomain name="files"/>
+        <Documentation>The target image file (PNG, JPEG, BMP, TIFF first page, PGM, PPM or PBM, recognised by content), or several: a list of files is a series, one time step per file at times 0, 1, 2, ...; a NAME.png.series JSON file gives explicit times. The images of a series must share their size. An all-white image gives an empty mask (TargetArea 0).</Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="TimestepValues" information_only="1" repeatable="1">
+        <TimeStepsInformationHelper/>
+        <Documentation>One time per file of a series (0, 1, 2, ... for a list, the file's time from a .series file); empty for a single file.</Documentation>
+      </DoubleVectorProperty>
       <Hints>
-        <ReaderFactory extensions="png jpg jpeg bmp tif tiff pgm ppm pbm" file_description="BubbleFlow Target Image"/>
+        <ReaderFactory extensions="png jpg jpeg bmp tif tiff pgm ppm pbm png.series jpg.series jpeg.series bmp.series tif.series tiff.series pgm.series ppm.series pbm.series" file_description="BubbleFlow Target Image"/>
       </Hints>
     </SourceProxy>
 
@@ -89,6 +131,81 @@
         <IntRangeDomain name="range" min="0" max="10000000"/>
         <Documentation>Number of points on the circle (at least 3), or 0 (default) for one point per 0.75 pixel of the target (0.75 world units without a target). The flow remeshes to the resulting edge length unless its EdgeLength is set.</Documentation>
       </IntVectorProperty>
+      <Hints>
+        <ShowInMenu category="BubbleFlow"/>
+      </Hints>
+    </SourceProxy>
+
+    <!-- ============================================================ -->
+    <SourceProxy name="TextTargetSource" class="vtkTextTargetSource" label="Text Target">
+      <Documentation short_help="A target image made of typed text; several words separated by | are shown one after another in time."
+                     long_help="Renders text with FreeType into a target image with Target Image Reader's arrays.">
+        Renders Text with VTK's FreeType tools (no display needed) in the font
+        of FontFile at FontSize pixels to the em, thresholds the anti-aliased
+        coverage at 0.5 and gives the same image as Target Image Reader, so
+        Image To Driver Field and Bubble Seed take it unchanged: one point per
+        pixel, z = 0, origin (0,0,0), spacing PixelSize, y up; point arrays
+        TargetMask (unsigned char, 1 inside, the active scalars) and Intensity
+        (float, 1 - coverage: TargetMask is exactly Intensity below 0.5); field
+        data TargetArea (inside pixels times PixelSize squared), ComponentCount
+        (connected parts of the mask; "Hi" has 3), FilledHoleCount and Word
+        (the word shown). The image is the text's ink plus Padding pixels on
+        every side. Letters with holes (A, B, O, ...) cannot be taken by one
+        bubble: their holes are filled (and counted in TargetArea) and a
+        warning names them. Several words separated by | ("S|O|N") are shown
+        one after another, each for WordDuration time units: time steps 0,
+        WordDuration, 2 x WordDuration, ..., every word centred in the same
+        image so Bubble Flow can blend them. Every rank of a parallel run makes
+        the whole image.
+      </Documentation>
+      <StringVectorProperty name="Text" command="SetText" number_of_elements="1" default_values="S">
+        <Documentation>The text to show (UTF-8). One word, or several words separated by | shown one after another (white space around each word is dropped, spaces inside a word are kept). An empty text or an empty word (two | in a row) is an error. Default S.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="FontFile" command="SetFontFile" number_of_elements="1" default_values="/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf" animateable="0">
+        <FileListDomain name="files"/>
+        <Documentation>A TrueType (.ttf) or OpenType (.otf) font file. Default /usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf from the Debian package fonts-dejavu-core (the scripts install it). Empty: VTK's built-in Arial Bold. A file that does not exist or is not a scalable font is an error. Bold faces make thicker strokes, which a bubble takes more easily.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="FontSize" command="SetFontSize" number_of_elements="1" default_values="200">
+        <IntRangeDomain name="range" min="1" max="10000"/>
+        <Documentation>Font size in pixels: the em height (a capital letter is about 0.73 x FontSize tall in DejaVu Sans), from 1 to 10000; other values are an error. The area grows as FontSize squared. Default 200.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="PixelSize" command="SetPixelSize" number_of_elements="1" default_values="1.0">
+        <DoubleRangeDomain name="range" min="1e-9"/>
+        <Documentation>Size of one pixel in world units (the output spacing in x and y), greater than 0 (at least 1e-9). Default 1: world units are pixels.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Padding" command="SetPadding" number_of_elements="1" default_values="24">
+        <IntRangeDomain name="range" min="0" max="100000"/>
+        <Documentation>Background pixels around the text's ink on every side, 0 or more. Default 24: room for the driver field's band and blur around the outline.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="WordDuration" command="SetWordDuration" number_of_elements="1" default_values="30.0">
+        <DoubleRangeDomain name="range" min="1e-9"/>
+        <Documentation>Time units each word is shown when Text holds several words separated by |: word k is shown from k x WordDuration on (a request at time t shows the word at or before t; before 0 the first, after the end the last). Must be greater than 0 then; ignored for a single word. Default 30 (a bubble takes a letter in about 20 time units with Bubble Flow's defaults).</Documentation>
+      </DoubleVectorProperty>
+      <IdTypeVectorProperty name="MaximumPixels" command="SetMaximumPixels" number_of_elements="1" default_values="67108864" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1"/>
+        <Documentation>Largest accepted image, in pixels (width times height), at least 1; default 67108864 (64 Mpixel), as Target Image Reader. A text that would make a larger image is refused before anything is rendered; lower FontSize or Padding, or raise this if the machine has the memory.</Documentation>
+      </IdTypeVectorProperty>
+      <DoubleVectorProperty name="TimestepValues" information_only="1" repeatable="1">
+        <TimeStepsInformationHelper/>
+        <Documentation>The start time of each word (0, WordDuration, 2 x WordDuration, ...); empty for a single word.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="TimeRange" information_only="1">
+        <TimeRangeInformationHelper/>
+        <Documentation>The words' time range; empty for a single word. The source's pipeline TIME_RANGE runs from 0 to the end of the last word's display (number of words x WordDuration, what Bubble Flow sees), but ParaView fills this property from the time steps, so it shows 0 to (number of words - 1) x WordDuration.</Documentation>
+      </DoubleVectorProperty>
+      <PropertyGroup label="Text">
+        <Property name="Text"/>
+        <Property name="FontFile"/>
+        <Property name="FontSize"/>
+      </PropertyGroup>
+      <PropertyGroup label="Image">
+        <Property name="PixelSize"/>
+        <Property name="Padding"/>
+        <Property name="MaximumPixels"/>
+      </PropertyGroup>
+      <PropertyGroup label="Time">
+        <Property name="WordDuration"/>
+      </PropertyGroup>
       <Hints>
         <ShowInMenu category="BubbleFlow"/>
       </Hints>

@@ -3,6 +3,7 @@ set(classes
   vtkBubbleSeedSource
   vtkBubbleShapeMetrics
   vtkImageToDriverField
+  vtkTextTargetSource
 )
 
 # The OpenCV <-> vtkImageData bridge exposes cv::Mat in its header: private, never wrapped.

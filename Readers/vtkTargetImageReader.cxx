@@ -11,6 +11,9 @@
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
+#include "vtkInformationIntegerKey.h"
+#include "vtkInformationKeyLookup.h"
+#include "vtkInformationStringKey.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
@@ -25,6 +28,7 @@
 #include <exception>
 #include <limits>
 #include <new>
+#include <string>
 
 vtkStandardNewMacro(vtkTargetImageReader);
 
@@ -40,6 +44,39 @@ bubbleflow::TargetImageOptions MakeOptions(double threshold, bool invert, vtkIdT
   options.InvertMask = invert;
   options.MaxPixels = maxPixels > 0 ? static_cast<std::uint64_t>(maxPixels) : 0;
   return options;
+}
+
+/// What ParaView's file-series wrapper (vtkFileSeriesReader, which reads one
+/// file of the series at a time through SetFileName) tells the reader in its
+/// output information. Its keys are looked up by name, so this module needs
+/// no ParaView library: in a plain VTK pipeline they do not exist and the
+/// reader is not in a series.
+struct SeriesContext
+{
+  bool InSeries = false;     ///< driven by a vtkFileSeriesReader (even for one file)
+  std::string FirstFileName; ///< the file whose size the series has (file 0)
+};
+
+SeriesContext GetSeriesContext(vtkInformation* outInfo)
+{
+  SeriesContext context;
+  if (!outInfo)
+  {
+    return context;
+  }
+  auto* countKey = vtkInformationIntegerKey::SafeDownCast(
+    vtkInformationKeyLookup::Find("FILE_SERIES_NUMBER_OF_FILES", "vtkFileSeriesReader"));
+  auto* firstKey = vtkInformationStringKey::SafeDownCast(
+    vtkInformationKeyLookup::Find("FILE_SERIES_FIRST_FILENAME", "vtkFileSeriesReader"));
+  if (countKey && outInfo->Has(countKey))
+  {
+    context.InSeries = true;
+    if (firstKey && outInfo->Has(firstKey) && outInfo->Get(firstKey))
+    {
+      context.FirstFileName = outInfo->Get(firstKey);
+    }
+  }
+  return context;
 }
 } // namespace
 
@@ -74,15 +111,19 @@ void vtkTargetImageReader::PrintSelf(ostream& os, vtkIndent indent)
 }
 
 //------------------------------------------------------------------------------
-void vtkTargetImageReader::Fail(vtkInformationVector* outputVector, const std::string& message)
+void vtkTargetImageReader::Fail(
+  vtkInformationVector* outputVector, const std::string& message, bool keepWholeExtent)
 {
   vtkErrorMacro(<< message);
   if (vtkInformation* outInfo = outputVector->GetInformationObject(0))
   {
-    // An empty whole extent: nothing to produce, and no second complaint from
-    // the executive about a missing extent.
-    const int empty[6] = { 0, -1, 0, -1, 0, -1 };
-    outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
+    if (!keepWholeExtent)
+    {
+      // An empty whole extent: nothing to produce, and no second complaint
+      // from the executive about a missing extent.
+      const int empty[6] = { 0, -1, 0, -1, 0, -1 };
+      outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), empty, 6);
+    }
     if (vtkDataObject* output = outInfo->Get(vtkDataObject::DATA_OBJECT()))
     {
       output->Initialize();
@@ -174,15 +215,21 @@ int vtkTargetImageReader::RequestData(
     return 0;
   }
   output->Initialize();
+  // In a file series, a failure concerns this file only: keep the series'
+  // whole extent (from its first file) so the other time steps still read.
+  const SeriesContext series = GetSeriesContext(outInfo);
+  const bool keepExtent = series.InSeries;
   if (!this->FileName || !*this->FileName)
   {
     this->Fail(outputVector,
-      "No FileName was set; set FileName to a PNG, JPEG, BMP, TIFF or PGM/PBM target image.");
+      "No FileName was set; set FileName to a PNG, JPEG, BMP, TIFF or PGM/PBM target image.",
+      keepExtent);
     return 0;
   }
   if (!this->CheckProperties())
   {
-    this->Fail(outputVector, "Invalid properties for '" + std::string(this->FileName) + "'.");
+    this->Fail(outputVector, "Invalid properties for '" + std::string(this->FileName) + "'.",
+      keepExtent);
     return 0;
   }
   const std::string fileName = this->FileName;
@@ -194,19 +241,35 @@ int vtkTargetImageReader::RequestData(
     if (!bubbleflow::DecodeTargetImage(fileName,
           MakeOptions(this->Threshold, this->InvertMask != 0, this->MaximumPixels), image, error))
     {
-      this->Fail(outputVector, "Cannot read target image " + error);
+      this->Fail(outputVector, "Cannot read target image " + error, keepExtent);
       return 0;
     }
     this->UpdateProgress(0.7);
 
     int whole[6];
     outInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
-    if (whole[1] - whole[0] + 1 != image.Width || whole[3] - whole[2] + 1 != image.Height)
+    const int wholeWidth = whole[1] - whole[0] + 1;
+    const int wholeHeight = whole[3] - whole[2] + 1;
+    if (wholeWidth != image.Width || wholeHeight != image.Height)
     {
+      if (series.InSeries && !series.FirstFileName.empty() && series.FirstFileName != fileName)
+      {
+        // vtkFileSeriesReader publishes the first file's extent for the whole
+        // series and then reads one file per time step.
+        this->Fail(outputVector,
+          "The images of a series must share their size: '" + series.FirstFileName + "' is " +
+            std::to_string(wholeWidth) + "x" + std::to_string(wholeHeight) + " pixels but '" +
+            fileName + "' is " + std::to_string(image.Width) + "x" +
+            std::to_string(image.Height) + "; resize them to one size (all " +
+            std::to_string(wholeWidth) + "x" + std::to_string(wholeHeight) + ", for example).",
+          keepExtent);
+        return 0;
+      }
       this->Fail(outputVector,
         "Target image '" + fileName +
           "' changed size between reading its header and its pixels (was it rewritten "
-          "meanwhile?); update the pipeline again.");
+          "meanwhile?); update the pipeline again.",
+        keepExtent);
       return 0;
     }
 
@@ -245,17 +308,20 @@ int vtkTargetImageReader::RequestData(
   {
     this->Fail(outputVector,
       "Not enough memory for target image '" + fileName +
-        "'; downscale the image or lower MaximumPixels.");
+        "'; downscale the image or lower MaximumPixels.",
+      keepExtent);
     return 0;
   }
   catch (const std::exception& e)
   {
-    this->Fail(outputVector, "Cannot read target image '" + fileName + "': " + e.what());
+    this->Fail(
+      outputVector, "Cannot read target image '" + fileName + "': " + e.what(), keepExtent);
     return 0;
   }
   catch (...)
   {
-    this->Fail(outputVector, "Cannot read target image '" + fileName + "': unknown error.");
+    this->Fail(
+      outputVector, "Cannot read target image '" + fileName + "': unknown error.", keepExtent);
     return 0;
   }
   return 1;

@@ -32,6 +32,17 @@
  * oversized file) is reported with vtkErrorMacro naming the file and what to
  * do; the request returns 0 and the output is left empty. No exception
  * escapes.
+ *
+ * File series: the reader reads one file. ParaView reads a series of target
+ * images (a list of files, numbered files, or a NAME.png.series JSON file) by
+ * wrapping it in its vtkFileSeriesReader (paraview_plugin.xml), which sets
+ * FileName to the file of the requested time step and publishes the first
+ * file's extent for the whole series. The reader recognises that situation
+ * from the wrapper's FILE_SERIES_* information keys (looked up by name, no
+ * ParaView link): a file whose size differs from the first file's is then an
+ * error naming both files and both sizes ("The images of a series must share
+ * their size: ..."), and a failing file leaves the series' WHOLE_EXTENT in
+ * place so the other time steps still read. Outside a series nothing changes.
  */
 #ifndef vtkTargetImageReader_h
 #define vtkTargetImageReader_h
@@ -108,8 +119,11 @@ private:
 
   /// Checks FileName and the numeric properties; false after reporting an error.
   bool CheckProperties();
-  /// Empties the output and reports the message.
-  void Fail(vtkInformationVector* outputVector, const std::string& message);
+  /// Empties the output and reports the message. Unless keepWholeExtent, the
+  /// output's WHOLE_EXTENT is also emptied (a failed file has no extent); in a
+  /// file series RequestData keeps it, since it is the series' extent.
+  void Fail(vtkInformationVector* outputVector, const std::string& message,
+    bool keepWholeExtent = false);
 };
 
 #endif

@@ -16,6 +16,7 @@ BF_PACKAGES=(
   libglew-dev libgl-dev libx11-dev libxt-dev python3-dev libxml2-dev
   cmake ninja-build g++ clang libclang-rt-14-dev
   ffmpeg x11-apps xdotool
+  fonts-dejavu-core
 )
 
 bf_log() { printf '[bubbleflow] %s\n' "$*" >&2; }

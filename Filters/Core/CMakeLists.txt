@@ -5,7 +5,8 @@ add_library(BubbleFlowCore STATIC
   DriverField.cxx
   LoopChecks.cxx
   SeedPlacement.cxx
-  ShapeMetrics.cxx)
+  ShapeMetrics.cxx
+  TextMask.cxx)
 add_library(BubbleFlow::FiltersCore ALIAS BubbleFlowCore)
 target_include_directories(BubbleFlowCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(BubbleFlowCore PUBLIC opencv_core opencv_imgproc)

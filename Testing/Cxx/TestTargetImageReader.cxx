@@ -18,6 +18,10 @@
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
+#include "vtkInformationIntegerKey.h"
+#include "vtkInformationRequestKey.h"
+#include "vtkInformationStringKey.h"
+#include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkPNGWriter.h"
 #include "vtkPointData.h"
@@ -33,6 +37,7 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace
@@ -521,6 +526,166 @@ TEST(TargetImageReader, RecoversAfterBadFileAndClearsAfterGoodFile)
   EXPECT_EQ(r.Log.Count, 1);
   EXPECT_EQ(r.Output()->GetNumberOfPoints(), 48);
   EXPECT_DOUBLE_EQ(TargetArea(r.Output()), 6.0);
+}
+
+//------------------------------------------------------------------------------
+// File series. ParaView reads a series through its vtkFileSeriesReader
+// (paraview_plugin.xml wraps the reader in it): the wrapper publishes its
+// number of files and its first file in FILE_SERIES_* keys of the output
+// information, runs RequestInformation on the first file with the real output
+// information (so WHOLE_EXTENT is the first file's), and per time step sets
+// FileName, runs RequestInformation into a scratch information and
+// RequestData into the real one. SeriesDriver makes exactly those calls; the
+// keys are made here by name (the reader looks them up by name), since this
+// test links no ParaView library. Python.ReaderSeries runs the real wrapper.
+
+vtkInformationIntegerKey* SeriesCountKey()
+{
+  // Made once and kept for the whole process, as VTK's own keys are.
+  static vtkInformationIntegerKey* key = new vtkInformationIntegerKey("FILE_SERIES_NUMBER_OF_FILES", "vtkFileSeriesReader");
+  return key;
+}
+
+vtkInformationStringKey* SeriesFirstKey()
+{
+  // Made once and kept for the whole process, as VTK's own keys are.
+  static vtkInformationStringKey* key = new vtkInformationStringKey("FILE_SERIES_FIRST_FILENAME", "vtkFileSeriesReader");
+  return key;
+}
+
+struct SeriesDriver
+{
+  ObservedReader R;
+  std::vector<std::string> Files;
+  vtkNew<vtkInformationVector> Outputs;
+  vtkNew<vtkInformation> OutInfo;
+  vtkNew<vtkImageData> Output;
+
+  explicit SeriesDriver(std::vector<std::string> files)
+    : Files(std::move(files))
+  {
+    this->Outputs->Append(this->OutInfo);
+    this->OutInfo->Set(vtkDataObject::DATA_OBJECT(), this->Output);
+    this->OutInfo->Set(SeriesCountKey(), static_cast<int>(this->Files.size()));
+    this->OutInfo->Set(SeriesFirstKey(), this->Files[0].c_str());
+  }
+
+  int Pass(vtkInformationRequestKey* which, vtkInformationVector* outputs)
+  {
+    vtkNew<vtkInformation> request;
+    request->Set(which);
+    return this->R.Reader->ProcessRequest(request, nullptr, outputs);
+  }
+
+  /// The series' RequestInformation: the first file, into the real information.
+  int Information()
+  {
+    this->R.Reader->SetFileName(this->Files[0].c_str());
+    return this->Pass(vtkDemandDrivenPipeline::REQUEST_INFORMATION(), this->Outputs);
+  }
+
+  /// One time step: the file's information into a scratch vector, its data
+  /// into the real output.
+  int Read(std::size_t index)
+  {
+    this->R.Reader->SetFileName(this->Files[index].c_str());
+    vtkNew<vtkInformationVector> scratch;
+    vtkNew<vtkInformation> scratchInfo;
+    scratch->Append(scratchInfo);
+    this->Pass(vtkDemandDrivenPipeline::REQUEST_INFORMATION(), scratch);
+    return this->Pass(vtkDemandDrivenPipeline::REQUEST_DATA(), this->Outputs);
+  }
+
+  std::vector<int> WholeExtent()
+  {
+    std::vector<int> whole(6, 0);
+    this->OutInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole.data());
+    return whole;
+  }
+};
+
+/// w x h white picture with a black block of bw x bh pixels at the top left.
+std::string WriteBlock(const std::string& name, int w, int h, int bw, int bh)
+{
+  return WritePgm(name, w, h, [=](int x, int row) { return (x < bw && row < bh) ? 0 : 255; });
+}
+
+TEST(TargetImageReader, SeriesOfOneSizeReadsEachFile)
+{
+  SeriesDriver s({ WriteBlock("series_a.pgm", 8, 6, 1, 1), WriteBlock("series_b.pgm", 8, 6, 2, 3),
+    WriteBlock("series_c.pgm", 8, 6, 8, 6) });
+  ASSERT_EQ(s.Information(), 1) << s.R.Log.Messages;
+  EXPECT_EQ(s.WholeExtent(), std::vector<int>({ 0, 7, 0, 5, 0, 0 }));
+  // Any order; each time step has its own file's mask.
+  const double areas[3] = { 1.0, 6.0, 48.0 };
+  for (std::size_t index : { 2, 0, 1, 2 })
+  {
+    EXPECT_EQ(s.Read(index), 1) << index << ": " << s.R.Log.Messages;
+    EXPECT_EQ(s.Output->GetNumberOfPoints(), 48) << index;
+    EXPECT_DOUBLE_EQ(TargetArea(s.Output), areas[index]) << index;
+  }
+  EXPECT_EQ(s.R.Log.Count, 0) << s.R.Log.Messages;
+}
+
+TEST(TargetImageReader, SeriesImagesOfDifferentSizesAreAnErrorNamingBoth)
+{
+  const std::string first = WriteBlock("series_size_a.pgm", 8, 6, 2, 2);
+  const std::string other = WriteBlock("series_size_b.pgm", 5, 4, 2, 2);
+  SeriesDriver s({ first, TempPath("series_size_a.pgm"), other });
+  ASSERT_EQ(s.Information(), 1) << s.R.Log.Messages;
+  EXPECT_EQ(s.Read(0), 1);
+  EXPECT_EQ(s.R.Log.Count, 0) << s.R.Log.Messages;
+
+  EXPECT_EQ(s.Read(2), 0);
+  EXPECT_EQ(s.R.Log.Count, 1) << s.R.Log.Messages;
+  for (const std::string& part : { std::string("The images of a series must share their size"),
+         "'" + first + "' is 8x6 pixels", "'" + other + "' is 5x4", std::string("resize them") })
+  {
+    EXPECT_NE(s.R.Log.Messages.find(part), std::string::npos)
+      << "missing \"" << part << "\" in: " << s.R.Log.Messages;
+  }
+  EXPECT_EQ(s.Output->GetNumberOfPoints(), 0) << "no image of the wrong size";
+  // The series keeps its extent: the other time steps still read.
+  EXPECT_EQ(s.WholeExtent(), std::vector<int>({ 0, 7, 0, 5, 0, 0 }));
+  EXPECT_EQ(s.Read(1), 1) << s.R.Log.Messages;
+  EXPECT_EQ(s.Output->GetNumberOfPoints(), 48);
+  EXPECT_DOUBLE_EQ(TargetArea(s.Output), 4.0);
+  EXPECT_EQ(s.R.Log.Count, 1);
+}
+
+TEST(TargetImageReader, SeriesWithABadFileKeepsTheOtherStepsReadable)
+{
+  const std::string good = WriteBlock("series_good.pgm", 8, 6, 3, 2);
+  const std::string missing = TempPath("series_no_such_file.png");
+  const std::string empty = TempPath("series_empty.png");
+  WriteFile(empty, std::string());
+  SeriesDriver s({ good, missing, empty });
+  ASSERT_EQ(s.Information(), 1) << s.R.Log.Messages;
+  EXPECT_EQ(s.Read(1), 0);
+  EXPECT_NE(s.R.Log.Messages.find("does not exist"), std::string::npos) << s.R.Log.Messages;
+  EXPECT_NE(s.R.Log.Messages.find(missing), std::string::npos) << s.R.Log.Messages;
+  EXPECT_EQ(s.Output->GetNumberOfPoints(), 0);
+  EXPECT_EQ(s.Read(2), 0);
+  EXPECT_NE(s.R.Log.Messages.find("empty (0 bytes)"), std::string::npos) << s.R.Log.Messages;
+  EXPECT_EQ(s.WholeExtent(), std::vector<int>({ 0, 7, 0, 5, 0, 0 }));
+  const int errors = s.R.Log.Count;
+  EXPECT_EQ(s.Read(0), 1) << s.R.Log.Messages;
+  EXPECT_DOUBLE_EQ(TargetArea(s.Output), 6.0);
+  EXPECT_EQ(s.R.Log.Count, errors);
+}
+
+TEST(TargetImageReader, OutsideASeriesAFileOfAnotherSizeIsNotASeriesError)
+{
+  // A plain pipeline (no FILE_SERIES_* keys): changing FileName re-runs
+  // RequestInformation, so another size is simply read.
+  ObservedReader r;
+  r.Reader->SetFileName(WriteBlock("plain_a.pgm", 8, 6, 1, 1).c_str());
+  r.Reader->Update();
+  EXPECT_EQ(r.Output()->GetNumberOfPoints(), 48);
+  r.Reader->SetFileName(WriteBlock("plain_b.pgm", 5, 4, 1, 1).c_str());
+  r.Reader->Update();
+  EXPECT_EQ(r.Output()->GetNumberOfPoints(), 20);
+  EXPECT_EQ(r.Log.Count, 0) << r.Log.Messages;
 }
 
 } // namespace

@@ -42,8 +42,10 @@ def run(args):
     seed = simple.FindSource("BubbleSeed1")
     flow = simple.FindSource("BubbleFlow1")
     check(None not in (reader, field, seed, flow), "the state built reader, field, seed and flow")
-    check(os.path.basename(reader.FileName) == "star.png" and os.path.isfile(reader.FileName),
-          "reader reads an existing star.png (%s)" % reader.FileName)
+    # FileName is a list since the reader reads file series (one file here).
+    names = list(reader.FileName)
+    check(len(names) == 1 and os.path.basename(names[0]) == "star.png" and os.path.isfile(names[0]),
+          "reader reads an existing star.png (%s)" % names)
     check(seed.Target is not None and seed.PlaceOnTarget == 1, "the seed is placed on the target")
 
     view = simple.GetActiveView()

@@ -14,6 +14,8 @@ function (bubbleflow_add_python_test name script)
 endfunction ()
 
 bubbleflow_add_python_test(PluginPipeline test_plugin_pipeline.py)
+bubbleflow_add_python_test(TextTarget test_text_target.py)
+bubbleflow_add_python_test(ReaderSeries test_reader_series.py)
 
 if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
   set(mpi_dir "${BUBBLEFLOW_TEST_TEMP_DIR}/mpi")
