@@ -100,7 +100,9 @@
         PlaceOnTarget on, the circle gets the target's area and sits at the
         target's centroid when that lies inside the shape, otherwise at the
         inside point farthest from the outline; Center and Radius are then
-        ignored. Resolution 0 picks one point per 0.75 pixel along the circle.
+        ignored. A target that changes in time (Target Motion, a series) is
+        read at its first time, where the animation starts. Resolution 0
+        picks one point per 0.75 pixel along the circle.
       </Documentation>
       <InputProperty name="Target" port_index="0" command="SetInputConnection" panel_widget="input_selector">
         <ProxyGroupDomain name="groups">
@@ -276,6 +278,100 @@
     </SourceProxy>
 
     <!-- ============================================================ -->
+    <SourceProxy name="TargetMotion" class="vtkTargetMotion" label="Target Motion">
+      <Documentation short_help="Moves a target along keyframed translation, rotation and scale: a target that moves in time."
+                     long_help="Keyframed rigid motion with uniform scale of a target image; the output is the moving target at the animation's time.">
+        Input: a still target image with a TargetMask point array (Target Image
+        Reader). Output at time t: the same image lattice with the target moved
+        to its pose at t. A point y of the still target goes to
+        c + offset(t) + scale(t) R(angle(t)) (y - c): c is the Center (by
+        default the target's area centroid), offset, angle (degrees,
+        counter-clockwise) and scale are interpolated through the keyframes,
+        Linear or Smooth (a C1 monotone cubic spline that eases into and out of
+        its holds and never overshoots a keyframe); before the first and after
+        the last keyframe the pose holds. TargetMask is moved as a bilinear
+        coverage thresholded at 0.5; Intensity and other one-component arrays
+        bilinearly. TargetArea is the still target's times scale squared. The
+        pose (TargetMotionPose, TargetMotionVelocity, TargetMotionCenter) and
+        the keyframes are stamped in the field data. A target moved beyond the
+        image is clipped, with a warning. The pose is continuous: the proxy
+        publishes a time range (the first to the last keyframe) and no time
+        steps, so the animation plays Bubble Flow's frames and computes the
+        target for each one. Connect Target Motion -> Image To Driver Field ->
+        Bubble Flow (DriverField): Bubble Flow recognises the pose and computes
+        the driver field once, then moves it rigidly, with the target's exact
+        velocity for its feed-forward (and without the image border's
+        clipping). Keyframe times must increase strictly; Offsets, Angles and
+        Scales are each empty (no motion of that kind) or one entry per time.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData"/>
+        </DataTypeDomain>
+        <Documentation>The still target: a single-slice image with a TargetMask point array, typically Target Image Reader.</Documentation>
+      </InputProperty>
+      <DoubleVectorProperty name="KeyframeTimes" command="SetKeyframeTime" set_number_command="SetNumberOfKeyframeTimes" use_index="1" repeat_command="1" number_of_elements_per_command="1" number_of_elements="2" default_values="0 40">
+        <Documentation>Times of the keyframes, simulation time units, strictly increasing. The pose holds before the first and after the last. Default 0 and 40 (with no offsets, angles or scales: no motion yet). KeyframeOffsets, KeyframeAngles and KeyframeScales each give one entry per time, or none. Bubble Flow's frames cover the keyframes (its CoverFieldTimeRange).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="KeyframeOffsets" command="SetKeyframeOffset" set_number_command="SetNumberOfKeyframeOffsets" use_index="1" repeat_command="1" number_of_elements_per_command="2" number_of_elements="0">
+        <Documentation>Translation (x, y) of the target at each keyframe, world units (pixels at PixelSize 1): one pair per keyframe time, or none (default: no translation). For example 0 0 and 20 0 with the default times move the target 20 px to the right over 40 time units.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="KeyframeAngles" command="SetKeyframeAngle" set_number_command="SetNumberOfKeyframeAngles" use_index="1" repeat_command="1" number_of_elements_per_command="1" number_of_elements="0">
+        <Documentation>Rotation of the target about Center at each keyframe, degrees, counter-clockwise (360 is a full turn; values are interpolated as numbers, so 0 then 720 turns twice): one per keyframe time, or none (default: no rotation).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="KeyframeScales" command="SetKeyframeScale" set_number_command="SetNumberOfKeyframeScales" use_index="1" repeat_command="1" number_of_elements_per_command="1" number_of_elements="0">
+        <Documentation>Uniform scale of the target about Center at each keyframe, greater than 0 (the target's area scales by its square): one per keyframe time, or none (default: scale 1).</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Interpolation" command="SetInterpolation" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Linear"/>
+          <Entry value="1" text="Smooth"/>
+        </EnumerationDomain>
+        <Documentation>How the pose moves between keyframes. Linear (default): constant speeds between keyframes, which change at each keyframe. Smooth: a C1 monotone cubic spline through the keyframes, easing into and out of the first and last one (no overshoot: a repeated keyframe value holds).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="CenterMode" command="SetCenterMode" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Target centroid"/>
+          <Entry value="1" text="Custom"/>
+        </EnumerationDomain>
+        <Documentation>Centre of rotation and scale. Target centroid (default): the area centroid of the still target's mask. Custom: the Center property.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="Center" command="SetCenter" number_of_elements="3" default_values="0 0 0">
+        <DoubleRangeDomain name="range"/>
+        <Documentation>Centre of rotation and scale with CenterMode Custom, world units (z is ignored).</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="CenterMode" value="1"/>
+        </Hints>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="TimestepValues" information_only="1" repeatable="1">
+        <TimeStepsInformationHelper/>
+        <Documentation>Empty: the pose is continuous, any time is valid (see TimeRange).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="TimeRange" information_only="1">
+        <TimeRangeInformationHelper/>
+        <Documentation>The first and the last keyframe time: the time keeper's animation covers them.</Documentation>
+      </DoubleVectorProperty>
+      <PropertyGroup label="Keyframes">
+        <Property name="KeyframeTimes"/>
+        <Property name="KeyframeOffsets"/>
+        <Property name="KeyframeAngles"/>
+        <Property name="KeyframeScales"/>
+        <Property name="Interpolation"/>
+      </PropertyGroup>
+      <PropertyGroup label="Centre of rotation and scale">
+        <Property name="CenterMode"/>
+        <Property name="Center"/>
+      </PropertyGroup>
+      <Hints>
+        <ShowInMenu category="BubbleFlow"/>
+      </Hints>
+    </SourceProxy>
+
+    <!-- ============================================================ -->
     <SourceProxy name="BubbleFlow" class="vtkBubbleFlowFilter" label="Bubble Flow">
       <Documentation short_help="Simulates soap bubbles (closed loops) in time, steered toward a target shape."
                      long_help="Advances 2D soap bubbles by surface tension with exact area, driven by a target's driver field.">
@@ -287,7 +383,16 @@
         Output: one closed polyline per bubble with point arrays Velocity,
         Curvature and DrivingForce, cell arrays BubbleId, Area and TargetArea,
         and field data SimulationTime and StepCount. Vertices outside the
-        driver field feel no driving force.
+        driver field feel no driving force. A DriverField that changes in time
+        (a file series, Text Target words, Target Motion) is read at each
+        step's own time on the same time axis: fields with time steps are
+        asked for at exactly those times (each file read once) and held or
+        blended (TargetInterpolation); a time range without steps is sampled
+        every FieldSampleInterval; Target Motion's pose is recognised and its
+        field computed once and moved rigidly. The bubble's area follows the
+        field's TargetArea, every change reached smoothly over AreaRampTime.
+        TargetVelocityFeedForward keeps the bubble up with a moving target. By
+        default the frames cover the field's time range (CoverFieldTimeRange).
       </Documentation>
       <InputProperty name="Input" port_index="0" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -310,7 +415,7 @@
         <Hints>
           <Optional/>
         </Hints>
-        <Documentation>Optional: the output of Image To Driver Field for the target shape.</Documentation>
+        <Documentation>Optional: the output of Image To Driver Field for the target shape, still or changing in time (from a file series, Text Target or Target Motion).</Documentation>
       </InputProperty>
 
       <DoubleVectorProperty name="SurfaceTension" command="SetSurfaceTension" number_of_elements="1" default_values="0.5">
@@ -376,6 +481,30 @@
         <Documentation>The simulation times of the output frames.</Documentation>
       </DoubleVectorProperty>
 
+      <IntVectorProperty name="TargetInterpolation" command="SetTargetInterpolation" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Hold"/>
+          <Entry value="1" text="Linear"/>
+        </EnumerationDomain>
+        <Documentation>How a DriverField that changes in time is read between its times. Hold (default): the latest field at or before the step's time (a file series holds each image until the next). Linear: the two bracketing fields blended; blended signed distances morph one shape into the next, and TargetArea is blended too. Linear also gives the target's velocity for TargetVelocityFeedForward. A field moved by Target Motion is exact at every step either way.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="TargetVelocityFeedForward" command="SetTargetVelocityFeedForward" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Damp the bubble's velocity relative to a moving target's own velocity instead of to rest, so a bubble keeps up with its target: without it the bubble lags Attenuation x speed / DrivingStrength behind (1 px at 1 px per time unit with the defaults). The velocity is exact for Target Motion; for other temporal fields with TargetInterpolation Linear it is measured from the field's change in time (the normal velocity of its signed distance); held fields have none. No effect on a still target. Default on (the paper preset turns it off).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="UseTargetMotionPose" command="SetUseTargetMotionPose" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>When the DriverField carries Target Motion's pose (its TargetMotion field data), compute the field once, at the motion's first keyframe, and move it rigidly at every step (exact, nothing recomputed, not clipped by the image border). Off: the field is read like any other temporal field, recomputed at FieldSampleInterval. Default on.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="FieldSampleInterval" command="SetFieldSampleInterval" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="10000"/>
+        <Documentation>For a DriverField that publishes a time range but no time steps (and no Target Motion pose): time units between two fields asked of it, 0 or more; each one re-runs the field's pipeline (the driver field computation). 0 (default) asks once per frame (StepsPerFrame x TimeStep); TimeStep asks every step, far slower. Fields between samples follow TargetInterpolation.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="CoverFieldTimeRange" command="SetCoverFieldTimeRange" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>With a DriverField that changes in time, make the frames reach at least its last time: the number of frames becomes the larger of NumberOfFrames and the field's end time divided by StepsPerFrame x TimeStep (rounded up). Off: exactly NumberOfFrames. Default on.</Documentation>
+      </IntVectorProperty>
+
       <DoubleVectorProperty name="EdgeLength" command="SetEdgeLength" number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0" max="10000"/>
         <Documentation>Target edge length of the curve in world units: every step edges longer than 1.5x are split and shorter than 0.5x collapsed. 0 (default) uses the mean edge length of the input loops. Smaller resolves sharper corners at a higher cost.</Documentation>
@@ -403,6 +532,13 @@
         <Property name="TimeStep"/>
         <Property name="StepsPerFrame"/>
         <Property name="NumberOfFrames"/>
+        <Property name="CoverFieldTimeRange"/>
+      </PropertyGroup>
+      <PropertyGroup label="Moving target">
+        <Property name="TargetInterpolation"/>
+        <Property name="TargetVelocityFeedForward"/>
+        <Property name="UseTargetMotionPose"/>
+        <Property name="FieldSampleInterval"/>
       </PropertyGroup>
       <PropertyGroup label="Remeshing">
         <Property name="EdgeLength"/>

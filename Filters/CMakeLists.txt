@@ -3,11 +3,14 @@ set(classes
   vtkBubbleSeedSource
   vtkBubbleShapeMetrics
   vtkImageToDriverField
+  vtkTargetMotion
   vtkTextTargetSource
 )
 
 # The OpenCV <-> vtkImageData bridge exposes cv::Mat in its header: private, never wrapped.
 set(private_classes
+  vtkBubbleFlowConversion
+  vtkBubbleFlowExecutive
   vtkOpenCVImageBridge
 )
 

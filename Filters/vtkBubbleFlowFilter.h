@@ -16,6 +16,43 @@
  * TargetArea). Without it the bubbles move by surface tension alone. Vertices
  * outside the field's bounds feel no driving force.
  *
+ * A DriverField that changes in time (its pipeline publishes TIME_STEPS or
+ * TIME_RANGE; the flow's time and the field's time are one axis): each step
+ * reads the target at its own simulation time, "the field at time t" of
+ * Filters/Core/TargetField.h, so the solver does not know where it comes
+ * from. VTK forwards time through input port 0 only, so the flow sets
+ * UPDATE_TIME_STEP on port 1 itself and loops with CONTINUE_EXECUTING (as
+ * vtkTemporalStatistics does), asking for one field time per pass (its
+ * executive, vtkBubbleFlowExecutive, ends the loop with an error when the
+ * upstream fails at a time, where VTK 9.2 would repeat the pass forever):
+ *  - with TIME_STEPS (a file series, keyframes) it asks for each step's own
+ *    time, exactly the published value, so a series reads each file once;
+ *    TargetInterpolation Hold takes the latest field at or before t, Linear
+ *    blends the two bracketing fields (blended signed distances morph the
+ *    shape, METHOD.md section 5; DriverField, its gradient and TargetArea
+ *    are blended the same way);
+ *  - with a TIME_RANGE only (a continuous source) it samples the field every
+ *    FieldSampleInterval (default: one frame, StepsPerFrame x TimeStep) and
+ *    holds or blends between samples: re-running the upstream field
+ *    computation every step would cost far more than the steps themselves;
+ *  - with the pose of Target Motion in the field's field data (the
+ *    TargetMotion* arrays, passed on by Image To Driver Field) and
+ *    UseTargetMotionPose on, it asks for the field once, at the field's first
+ *    time, and moves that still field rigidly: the field at time t is it
+ *    sampled at inverse-transformed points, the target area is scaled by
+ *    the pose's scale squared, and nothing is recomputed per frame.
+ * Fields beyond a memory budget are dropped and fetched again when needed;
+ * every field is a pure function of its time, so frames stay bit-identical
+ * whatever the request order. The bubble's area follows the field's
+ * TargetArea; every change (the start, and every jump of a held keyframe)
+ * is reached along a smoothstep over AreaRampTime. With
+ * TargetVelocityFeedForward the attenuation damps the velocity relative to
+ * the target's own, a_att = -Attenuation (v - u_T), which removes the lag
+ * Attenuation u / DrivingStrength behind a target moving at u: u_T is exact
+ * for Target Motion's pose; for other fields blended Linearly it is the
+ * normal velocity of the signed distance's level set, -(d phi/dt) grad phi /
+ * |grad phi|^2 (held fields have no velocity).
+ *
  * Physics (BubbleSolver, METHOD.md): tension sigma kappa N with unit line
  * density, semi-implicit so any TimeStep is stable at any resolution; exact
  * area correction per loop toward an absolute target; the driving
@@ -23,7 +60,9 @@
  * exp(-Attenuation t); remeshing every step to [0.5, 1.5] x EdgeLength.
  *
  * Time: frame k (k = 0 ... NumberOfFrames) is at t_k = k StepsPerFrame
- * TimeStep; the filter advertises TIME_STEPS and TIME_RANGE. A request for
+ * TimeStep; with a temporal DriverField and CoverFieldTimeRange on, the
+ * frames extend at least to the field's last time (rounded up to a frame).
+ * The filter advertises TIME_STEPS and TIME_RANGE. A request for
  * time t returns the last frame at or before t (clamped into range), stamped
  * with DATA_TIME_STEP. The state is cached: a later frame continues from the
  * cache, an earlier one restarts from the nearest snapshot; any parameter or
@@ -65,6 +104,14 @@ public:
     AREA_TARGET = 0, ///< each bubble's area becomes the field's TargetArea
     AREA_INPUT = 1   ///< each bubble keeps its input area
   };
+  enum TargetInterpolationType
+  {
+    HOLD = 0,  ///< a temporal field: the latest field at or before t
+    LINEAR = 1 ///< a temporal field: the two bracketing fields blended
+  };
+
+  /// Largest number of frames CoverFieldTimeRange adds.
+  static constexpr int MaximumCoveredFrames = 1000000;
 
   /// Connect the driver field (port 1). Optional.
   void SetDriverFieldConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
@@ -169,11 +216,55 @@ public:
   vtkBooleanMacro(NormalForceOnly, vtkTypeBool);
   ///@}
 
+  ///@{
+  /// How a temporal DriverField is read between its times
+  /// (TargetInterpolationType). Default HOLD.
+  vtkSetClampMacro(TargetInterpolation, int, HOLD, LINEAR);
+  vtkGetMacro(TargetInterpolation, int);
+  ///@}
+
+  ///@{
+  /// Damp the velocity relative to a moving target's own velocity (see the
+  /// class comment). Default on; no effect on a static field.
+  vtkSetMacro(TargetVelocityFeedForward, vtkTypeBool);
+  vtkGetMacro(TargetVelocityFeedForward, vtkTypeBool);
+  vtkBooleanMacro(TargetVelocityFeedForward, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// With a temporal DriverField, extend the frames to at least the field's
+  /// last time: NumberOfFrames becomes max(NumberOfFrames, ceil(T_end /
+  /// (StepsPerFrame TimeStep))), at most MaximumCoveredFrames. Default on.
+  vtkSetMacro(CoverFieldTimeRange, vtkTypeBool);
+  vtkGetMacro(CoverFieldTimeRange, vtkTypeBool);
+  vtkBooleanMacro(CoverFieldTimeRange, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// Time between two samples of a DriverField that publishes a TIME_RANGE
+  /// but no TIME_STEPS (and no Target Motion pose), time units, >= 0. 0
+  /// (default) samples once per frame (StepsPerFrame x TimeStep); TimeStep
+  /// samples every step (each sample re-runs the field's pipeline).
+  vtkSetClampMacro(FieldSampleInterval, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(FieldSampleInterval, double);
+  ///@}
+
+  ///@{
+  /// Recognise Target Motion's pose in the DriverField's field data and move
+  /// one still field rigidly instead of sampling the field in time. Default
+  /// on. Off: the field is read as any continuous temporal field.
+  vtkSetMacro(UseTargetMotionPose, vtkTypeBool);
+  vtkGetMacro(UseTargetMotionPose, vtkTypeBool);
+  vtkBooleanMacro(UseTargetMotionPose, vtkTypeBool);
+  ///@}
+
 protected:
   vtkBubbleFlowFilter();
   ~vtkBubbleFlowFilter() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
+  /// vtkBubbleFlowExecutive: ends a CONTINUE_EXECUTING loop whose upstream fails.
+  vtkExecutive* CreateDefaultExecutive() override;
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
@@ -192,15 +283,32 @@ protected:
   double CurvatureRefinement = 0.0;
   double BlurAnnealTime = 0.0;
   vtkTypeBool NormalForceOnly = 1;
+  int TargetInterpolation = HOLD;
+  vtkTypeBool TargetVelocityFeedForward = 1;
+  vtkTypeBool CoverFieldTimeRange = 1;
+  double FieldSampleInterval = 0.0;
+  vtkTypeBool UseTargetMotionPose = 1;
 
 private:
   vtkBubbleFlowFilter(const vtkBubbleFlowFilter&) = delete;
   void operator=(const vtkBubbleFlowFilter&) = delete;
 
-  /// Rebuilds the solver from the inputs (frame 0); false after an error.
-  bool ResetSimulation(vtkPolyData* input, vtkImageData* field);
-  /// Writes the solver's current state into output.
-  void BuildOutput(vtkPolyData* output);
+  int Execute(vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector);
+  /// Brings the simulation to `frame` and writes it into output, or asks the
+  /// DriverField input for the next field it needs (CONTINUE_EXECUTING).
+  int Advance(vtkInformation* request, int frame, vtkPolyData* output);
+  /// Rebuilds the simulation from the inputs (frame 0); false after an error.
+  bool ResetSimulation(vtkPolyData* input, vtkImageData* field, bool temporal);
+  /// Takes the temporal field delivered on port 1 (at the time last asked
+  /// for) into the simulation's target; false after an error.
+  bool LoadFieldTime(vtkImageData* field);
+  /// Reads the DriverField input's TIME_STEPS / TIME_RANGE (RequestInformation).
+  void ReadFieldTime(vtkInformation* fieldInfo);
+
+  friend class vtkBubbleFlowExecutive;
+  /// The DriverField input failed for the time last asked for (called by
+  /// the executive): reports it and goes back to the field's first time.
+  void FieldRequestFailed();
 
   struct Internals;
   std::unique_ptr<Internals> Internal;

@@ -12,7 +12,9 @@
  * output. With it and PlaceOnTarget on (default), the circle gets the
  * target's area and sits at the target's centroid when that lies inside the
  * shape, otherwise at the inside point farthest from the outline; Center and
- * Radius are then ignored.
+ * Radius are then ignored. A Target that changes in time (a moving target, a
+ * series) is read at its first time, where the animation starts; the seed
+ * itself publishes no time.
  *
  * Resolution 0 (default) picks one point per 0.75 pixel of the target along
  * the circle (per 0.75 world units without a target), at least 32. Under MPI only piece 0 holds the loop; other
@@ -77,6 +79,9 @@ protected:
   double Radius = 40.0;
   int Resolution = 0;
   vtkTypeBool PlaceOnTarget = 1;
+  /// A Target that changes in time is read at its first time.
+  bool TargetIsTemporal = false;
+  double TargetStartTime = 0.0;
   double PlacedCenter[3] = { 0.0, 0.0, 0.0 };
   double PlacedRadius = 0.0;
 

@@ -15,6 +15,18 @@ Usage (through ./scripts/bench-quality, which builds first):
 
 --plot PATH writes the plot to PATH as well (e.g. Data/Gallery/quality_iou.png,
 the copy README shows).
+
+--tracking instead follows moving targets (Target Motion, METHOD.md section 5):
+each target, still until t = 25 while the bubble takes it, then translated at
+2 px per time unit (20 px right, 40 px back, 20 px right again, t = 25..65)
+or turned at 0.05 rad per time unit (t = 25..45), with the default preset
+(feed-forward on), the default preset without the feed-forward, and the
+paper preset. Rows: IoU with the moving mask during the motion (minimum and
+mean over the frames from 3 time units after the motion starts), the area
+centroid's lag behind the target's (mean, px) against the theory gamma u /
+V_f of a bubble damped on its absolute velocity (and its discrete-time value,
+with the damping rate (1 - exp(-gamma dt)) / dt of a step), and the wall
+time. Writes tracking.json and tracking.md.
 """
 import argparse
 import glob
@@ -161,6 +173,119 @@ def plot_iou(rows, paths, goal=GOALS["iou"][1]):
     plt.close(fig)
 
 
+# Moving targets of --tracking: Target Motion keyframes and the speed (px per
+# time unit) of the translation.
+TRACKING_MOTIONS = {
+    "translate": {"KeyframeTimes": [0, 25, 35, 55, 65],
+                  "KeyframeOffsets": [0, 0, 0, 0, 20, 0, -20, 0, 0, 0], "KeyframeAngles": [],
+                  "speed": 2.0, "start": 25.0, "end": 65.0},
+    "rotate": {"KeyframeTimes": [0, 25, 45], "KeyframeOffsets": [],
+               "KeyframeAngles": [0, 0, math.degrees(1.0)], "speed": 0.0, "start": 25.0, "end": 45.0},
+}
+TRACKING_VARIANTS = (("feed-forward", "default", {}),
+                     ("no feed-forward", "default", {"TargetVelocityFeedForward": 0}),
+                     ("paper", "paper", {}))
+
+
+def run_tracking(path, motion_name, variant):
+    """One moving-target row (see --tracking)."""
+    start = time.time()
+    label, preset, extra = variant
+    motion = TRACKING_MOTIONS[motion_name]
+    keys = {k: motion[k] for k in ("KeyframeTimes", "KeyframeOffsets", "KeyframeAngles")}
+    cfg = bf.PRESETS[preset]
+    reader = simple.TargetImageReader(FileName=os.path.abspath(path))
+    moving = simple.TargetMotion(Input=reader, **keys)
+    field = simple.ImageToDriverField(Input=moving)
+    for k, v in cfg["field"].items():
+        setattr(field, k, v)
+    seed = simple.BubbleSeed(Target=field)
+    flow = simple.BubbleFlow(Input=seed, DriverField=field)
+    for k, v in dict(cfg["flow"], **extra).items():
+        setattr(flow, k, v)
+    # The mask to compare with, from its own Target Motion (one output asked
+    # for two times in one update would give both the last one).
+    mask = simple.TargetMotion(Input=reader, **keys)
+    metrics = simple.BubbleShapeMetrics(Input=flow, Target=mask)
+    # the target's area centroid is Target Motion's centre (CenterMode Target centroid)
+    mask.UpdatePipeline(0.0)
+    centre = servermanager.Fetch(mask).GetFieldData().GetArray("TargetMotionCenter")
+    c0 = (centre.GetValue(0), centre.GetValue(1))
+    ious, lags = [], []
+    for t in flow.TimestepValues:
+        if t < motion["start"] + 3.0 or t > motion["end"]:
+            continue
+        metrics.UpdatePipeline(t)
+        table = servermanager.Fetch(metrics)
+        ious.append(table.GetColumnByName("IoU").GetValue(0))
+        loops = bf.loops_of(bf.fetch(flow, t))
+        if not loops:
+            raise RuntimeError("the simulation stopped at t = %g" % t)
+        (bx, by), _ = bf.area_centroid(loops[0])
+        mask.UpdatePipeline(t)
+        fd = servermanager.Fetch(mask).GetFieldData()
+        pose, vel = fd.GetArray("TargetMotionPose"), fd.GetArray("TargetMotionVelocity")
+        tx, ty = c0[0] + pose.GetValue(0), c0[1] + pose.GetValue(1)
+        vx, vy = vel.GetValue(0), vel.GetValue(1)
+        speed = math.hypot(vx, vy)
+        # lag: behind the target along its motion (translation); distance otherwise
+        lags.append(((tx - bx) * vx + (ty - by) * vy) / speed if speed > 0 else math.hypot(tx - bx, ty - by))
+    # The lag of METHOD.md section 5 (Region force, damping on the absolute
+    # velocity), continuous and with the discrete damping rate of a step.
+    theory = discrete = None
+    settings = dict(cfg["flow"], **extra)
+    if (motion["speed"] > 0 and not settings.get("TargetVelocityFeedForward", 1)
+            and "ForceModel" not in settings):
+        gamma, vf, dt = flow.Attenuation, flow.DrivingStrength, flow.TimeStep
+        theory = gamma * motion["speed"] / vf
+        discrete = (1.0 - math.exp(-gamma * dt)) / dt * motion["speed"] / vf
+    row = {"target": os.path.splitext(os.path.basename(path))[0], "motion": motion_name,
+           "variant": label, "iou_min": min(ious), "iou_mean": sum(ious) / len(ious),
+           "lag_px": sum(lags) / len(lags), "lag_theory_px": theory, "lag_theory_discrete_px": discrete,
+           "wall_time_s": time.time() - start}
+    for proxy in (metrics, mask, flow, seed, field, moving, reader):
+        simple.Delete(proxy)
+    return row
+
+
+def tracking_markdown(rows):
+    lines = ["| target | motion | variant | IoU min | IoU mean | centroid lag px | "
+             "theory gamma u / V_f px | discrete theory px | wall s |",
+             "|" + "---|" * 9]
+    for r in rows:
+        theory = [fmt(r.get(k), "%.2f") if r.get(k) is not None else "-"
+                  for k in ("lag_theory_px", "lag_theory_discrete_px")]
+        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            r["target"], r["motion"], r["variant"], fmt(r.get("iou_min"), "%.4f"),
+            fmt(r.get("iou_mean"), "%.4f"), fmt(r.get("lag_px"), "%.2f"), theory[0], theory[1],
+            fmt(r.get("wall_time_s"), "%.1f")) + (" failed: %s |" % r["failed"] if r.get("failed") else ""))
+    return "\n".join(lines) + "\n"
+
+
+def main_tracking(args):
+    names = args.targets or [os.path.join(bf.ROOT, "Data", "Targets", n + ".png")
+                             for n in ("circle", "ellipse", "square", "star", "heart")]
+    rows = []
+    for path in names:
+        for motion_name in ("translate", "rotate"):
+            for variant in TRACKING_VARIANTS:
+                try:
+                    r = run_tracking(path, motion_name, variant)
+                except RuntimeError as e:
+                    r = {"target": os.path.splitext(os.path.basename(path))[0], "motion": motion_name,
+                         "variant": variant[0], "failed": str(e)}
+                rows.append(r)
+                bf.log("%-8s %-9s %-15s IoU min %s mean %s lag %s px" % (
+                    r["target"], motion_name, variant[0], fmt(r.get("iou_min"), "%.4f"),
+                    fmt(r.get("iou_mean"), "%.4f"), fmt(r.get("lag_px"), "%.2f")))
+    bf.write_json(os.path.join(args.out, "tracking.json"), rows)
+    md = tracking_markdown(rows)
+    with open(os.path.join(args.out, "tracking.md"), "w") as f:
+        f.write(md)
+    sys.stdout.write("\n" + md)
+    return 0
+
+
 def parse_overrides(pairs):
     """PROPERTY=VALUE strings as a dict; numbers become floats."""
     overrides = {}
@@ -184,7 +309,13 @@ def main(argv):
                     help="override an Image To Driver Field property, e.g. --field-set CoarseBlurSigma=12")
     ap.add_argument("--plot", metavar="PATH",
                     help="also write the IoU plot here (it always goes to OUT/quality_iou.png)")
+    ap.add_argument("--tracking", action="store_true",
+                    help="follow moving targets instead (tracking.md: IoU during motion, centroid lag)")
     args = ap.parse_args(argv)
+    if args.tracking:
+        os.makedirs(args.out, exist_ok=True)
+        bf.load_plugin()
+        return main_tracking(args)
     targets = args.targets or sorted(glob.glob(os.path.join(bf.ROOT, "Data", "Targets", "*.png")))
     os.makedirs(args.out, exist_ok=True)
     bf.load_plugin()

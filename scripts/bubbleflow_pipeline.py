@@ -28,12 +28,14 @@ DEFAULT_TARGET = os.path.join(ROOT, "Data", "Targets", "star.png")
 # configuration: the blurred band's gradient as the force, no attenuation,
 # and the target area imposed at once (no ramp). Its DrivingStrength, 10, is
 # the largest of 10, 40 and 100 that does not wrinkle and blow up without
-# attenuation on the suite (40 and 100 stop with a runaway error).
+# attenuation on the suite (40 and 100 stop with a runaway error). The paper
+# damps absolute velocities: no feed-forward of a moving target's velocity.
 PRESETS = {
     "default": {"flow": {}, "field": {}},
     "paper": {
         "flow": {"ForceModel": "Gradient (source paper)", "Attenuation": 0.0,
-                 "DrivingStrength": 10.0, "AreaRampTime": 0.0},
+                 "DrivingStrength": 10.0, "AreaRampTime": 0.0,
+                 "TargetVelocityFeedForward": 0},
         "field": {"BandWidth": 4.0, "BlurSigma": 3.0},
     },
 }

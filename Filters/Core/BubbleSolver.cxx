@@ -1,5 +1,6 @@
 // BubbleFlow: 2D soap bubbles as closed curves. See BubbleSolver.h and METHOD.md.
 #include "BubbleSolver.h"
+#include "TargetField.h"
 
 #include <algorithm>
 #include <cmath>
@@ -35,22 +36,6 @@ inline Vec2 ChordNormal(Vec2 chord)
   return len > 0.0 ? (1.0 / len) * Perp(chord) : Vec2{};
 }
 
-/// Catmull-Rom point between p1 and p2 at parameter u in [0,1].
-inline Vec2 CatmullRom(Vec2 p0, Vec2 p1, Vec2 p2, Vec2 p3, double u)
-{
-  const double u2 = u * u;
-  const double u3 = u2 * u;
-  const double w0 = -0.5 * u3 + u2 - 0.5 * u;
-  const double w1 = 1.5 * u3 - 2.5 * u2 + 1.0;
-  const double w2 = -1.5 * u3 + 2.0 * u2 + 0.5 * u;
-  const double w3 = 0.5 * u3 - 0.5 * u2;
-  return { w0 * p0.x + w1 * p1.x + w2 * p2.x + w3 * p3.x,
-    w0 * p0.y + w1 * p1.y + w2 * p2.y + w3 * p3.y };
-}
-
-/// Largest number of vertices a loop may reach before the run is called a
-/// runaway (protects the session's memory against a blow-up).
-constexpr std::size_t MaxLoopVertices = 20000000;
 /// A loop that remeshes to more than this many times its starting vertex
 /// count (and more than RunawayMinimumVertices) has wrinkled: the flow is
 /// unstable with these parameters, and going on would only eat memory.
@@ -163,67 +148,6 @@ LoopStatus CleanLoop(std::vector<Vec2>& points, double tolerance)
   return LoopStatus::Ok;
 }
 
-bool DriverFieldView::SampleAt(Vec2 p, Sample& s, unsigned want) const
-{
-  const int nx = this->Grid.nx;
-  const int ny = this->Grid.ny;
-  if (nx < 2 || ny < 2)
-  {
-    return false;
-  }
-  const double fx = (p.x - this->Grid.origin[0]) / this->Grid.spacing[0];
-  const double fy = (p.y - this->Grid.origin[1]) / this->Grid.spacing[1];
-  if (!(fx >= 0.0 && fy >= 0.0 && fx <= nx - 1 && fy <= ny - 1))
-  {
-    return false; // outside the field (or NaN): no force
-  }
-  int i0 = static_cast<int>(fx);
-  int j0 = static_cast<int>(fy);
-  i0 = std::min(i0, nx - 2);
-  j0 = std::min(j0, ny - 2);
-  const double tx = fx - i0;
-  const double ty = fy - j0;
-  const std::size_t k00 = static_cast<std::size_t>(j0) * nx + i0;
-  const std::size_t k10 = k00 + 1;
-  const std::size_t k01 = k00 + nx;
-  const std::size_t k11 = k01 + 1;
-  auto lerp2 = [&](const float* a) {
-    return (1.0 - ty) * ((1.0 - tx) * a[k00] + tx * a[k10]) + ty * ((1.0 - tx) * a[k01] + tx * a[k11]);
-  };
-  s.Rho = ((want & WantRho) && this->Field) ? lerp2(this->Field) : 0.0;
-  if ((want & WantGradient) && this->GradientX && this->GradientY)
-  {
-    s.Gradient = { lerp2(this->GradientX), lerp2(this->GradientY) };
-  }
-  else
-  {
-    s.Gradient = { 0.0, 0.0 };
-  }
-  if ((want & WantCoarse) && this->HasCoarse())
-  {
-    s.RhoCoarse = lerp2(this->FieldCoarse);
-    s.GradientCoarse = { lerp2(this->GradientCoarseX), lerp2(this->GradientCoarseY) };
-  }
-  else
-  {
-    s.RhoCoarse = 0.0;
-    s.GradientCoarse = { 0.0, 0.0 };
-  }
-  const float* d = this->SignedDistance;
-  s.Phi = ((want & WantPhi) && d) ? lerp2(d) : 0.0;
-  if ((want & WantPhiGradient) && d)
-  {
-    // Exact gradient of the bilinear interpolant.
-    s.PhiGradient = { ((1.0 - ty) * (d[k10] - d[k00]) + ty * (d[k11] - d[k01])) / this->Grid.spacing[0],
-      ((1.0 - tx) * (d[k01] - d[k00]) + tx * (d[k11] - d[k10])) / this->Grid.spacing[1] };
-  }
-  else
-  {
-    s.PhiGradient = { 0.0, 0.0 };
-  }
-  return true;
-}
-
 bool BubbleSolver::ValidateParameters(const SolverParameters& p, std::string& error)
 {
   struct Rule
@@ -270,6 +194,12 @@ void BubbleSolver::AddLoop(const std::vector<Vec2>& points, double targetArea)
   this->EdgeLength = 0.0; // re-resolved at the next step
 }
 
+void BubbleSolver::AddLoopFollowingTarget(const std::vector<Vec2>& points)
+{
+  this->AddLoop(points, 0.0);
+  this->LoopsData.back().FollowsTarget = true;
+}
+
 void BubbleSolver::Clear()
 {
   this->LoopsData.clear();
@@ -289,6 +219,10 @@ double BubbleSolver::TargetAreaAt(std::size_t k, double t) const
 {
   const BubbleLoop& loop = this->LoopsData[k];
   const double T = this->Params.AreaRampTime;
+  if (loop.FollowsTarget && this->Target)
+  {
+    return this->Target->RampedArea(t, loop.StartArea, T);
+  }
   if (T <= 0.0 || t >= T)
   {
     return loop.TargetArea;
@@ -309,162 +243,207 @@ double BubbleSolver::FineBlurWeightAt(double t) const
   return s * s * (3.0 - 2.0 * s);
 }
 
-void BubbleSolver::RemeshLoop(BubbleLoop& loop) const
+namespace
 {
-  const double h = this->EdgeLength;
-  if (!(h > 0.0))
+/// Bilinear SignedDistance of `v` at world point p (SampleAt's rule); false
+/// outside the grid.
+inline bool LerpDistance(const DriverFieldView& v, Vec2 p, double& phi)
+{
+  const int nx = v.Grid.nx, ny = v.Grid.ny;
+  const double fx = (p.x - v.Grid.origin[0]) / v.Grid.spacing[0];
+  const double fy = (p.y - v.Grid.origin[1]) / v.Grid.spacing[1];
+  if (!(fx >= 0.0 && fy >= 0.0 && fx <= nx - 1 && fy <= ny - 1))
   {
-    return;
+    return false;
   }
-  std::vector<Vec2>& x = loop.X;
-  std::vector<Vec2>& v = loop.V;
-  const double refine = this->Params.CurvatureRefinement;
-
-  // Target length of edge (i, i+1): EdgeLength, or with CurvatureRefinement
-  // c > 0, EdgeLength / (1 + c h kappa) where the curve bends (kappa the
-  // larger curvature of the edge's ends), never below EdgeLength / 8.
-  std::vector<double> target;
-  auto updateTargets = [&]() {
-    if (!(refine > 0.0))
-    {
-      return;
-    }
-    const std::size_t n = x.size();
-    std::vector<double> kappa(n);
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      const Vec2 ep = x[i] - x[(i + n - 1) % n];
-      const Vec2 en = x[(i + 1) % n] - x[i];
-      const double lp = Norm(ep), ln = Norm(en);
-      kappa[i] = (lp > 0.0 && ln > 0.0) ? std::abs(Cross(ep, en)) / (lp * ln) / (0.5 * (lp + ln)) : 0.0;
-    }
-    target.resize(n);
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      const double k = std::max(kappa[i], kappa[(i + 1) % n]);
-      target[i] = std::max(h / 8.0, h / (1.0 + refine * h * k));
-    }
-  };
-  auto edgeTarget = [&](std::size_t i) { return refine > 0.0 ? target[i] : h; };
-
-  // Collapse edges shorter than half their target into their midpoint
-  // (repeat until none).
-  for (int pass = 0; pass < 64; ++pass)
-  {
-    const std::size_t n = x.size();
-    if (n <= 3)
-    {
-      break;
-    }
-    updateTargets();
-    bool any = false;
-    if (refine > 0.0)
-    {
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        const Vec2 e = x[i + 1 == n ? 0 : i + 1] - x[i];
-        const double lo = 0.5 * target[i];
-        any = any || Dot(e, e) < lo * lo;
-      }
-    }
-    else
-    {
-      // The common case, uniform edges: a branch-free scan (every step).
-      const double lo2 = 0.25 * h * h;
-      for (std::size_t i = 0; i + 1 < n; ++i)
-      {
-        const Vec2 e = x[i + 1] - x[i];
-        any |= Dot(e, e) < lo2;
-      }
-      const Vec2 e = x[0] - x[n - 1];
-      any |= Dot(e, e) < lo2;
-    }
-    if (!any)
-    {
-      break;
-    }
-    std::vector<Vec2> nx, nv;
-    nx.reserve(n);
-    nv.reserve(n);
-    std::vector<char> removed(n, 0);
-    std::size_t kept = n;
-    for (std::size_t i = 0; i < n && kept > 3; ++i)
-    {
-      const std::size_t j = (i + 1) % n;
-      if (removed[i] || removed[j])
-      {
-        continue;
-      }
-      if (Norm(x[j] - x[i]) < 0.5 * edgeTarget(i))
-      {
-        // merge j into i; i takes the midpoint
-        x[i] = 0.5 * (x[i] + x[j]);
-        v[i] = 0.5 * (v[i] + v[j]);
-        removed[j] = 1;
-        --kept;
-        ++i; // j is gone; its next edge is checked in the next pass
-      }
-    }
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      if (!removed[i])
-      {
-        nx.push_back(x[i]);
-        nv.push_back(v[i]);
-      }
-    }
-    x.swap(nx);
-    v.swap(nv);
-  }
-
-  // Split edges longer than 1.5 x their target into pieces of at most the
-  // target, new points on a Catmull-Rom spline through the neighbours,
-  // velocities interpolated.
-  updateTargets();
-  const std::size_t n = x.size();
-  // Counted in double: with a tiny EdgeLength, l / h may not fit an integer.
-  double extraCount = 0.0;
-  const double hi2 = 2.25 * h * h;
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    const Vec2 e = x[i + 1 == n ? 0 : i + 1] - x[i];
-    const double l2 = Dot(e, e);
-    if (refine > 0.0 ? l2 > 2.25 * target[i] * target[i] : l2 > hi2)
-    {
-      extraCount += std::ceil(std::sqrt(l2) / edgeTarget(i)) - 1.0;
-    }
-  }
-  if (!(extraCount > 0.0) || static_cast<double>(n) + extraCount > static_cast<double>(MaxLoopVertices))
-  {
-    return;
-  }
-  const std::size_t extra = static_cast<std::size_t>(extraCount);
-  std::vector<Vec2> nx, nv;
-  nx.reserve(n + extra);
-  nv.reserve(n + extra);
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    const std::size_t j = (i + 1) % n;
-    nx.push_back(x[i]);
-    nv.push_back(v[i]);
-    const double l = Norm(x[j] - x[i]);
-    const double he = edgeTarget(i);
-    if (l > 1.5 * he)
-    {
-      const int pieces = static_cast<int>(std::ceil(l / he));
-      const Vec2 p0 = x[(i + n - 1) % n];
-      const Vec2 p3 = x[(j + 1) % n];
-      for (int k = 1; k < pieces; ++k)
-      {
-        const double u = static_cast<double>(k) / pieces;
-        nx.push_back(CatmullRom(p0, x[i], x[j], p3, u));
-        nv.push_back((1.0 - u) * v[i] + u * v[j]);
-      }
-    }
-  }
-  x.swap(nx);
-  v.swap(nv);
+  const int i0 = std::min(static_cast<int>(fx), nx - 2);
+  const int j0 = std::min(static_cast<int>(fy), ny - 2);
+  const double tx = fx - i0, ty = fy - j0;
+  const float* d = v.SignedDistance + static_cast<std::size_t>(j0) * nx + i0;
+  phi = (1.0 - ty) * ((1.0 - tx) * d[0] + tx * d[1]) + ty * ((1.0 - tx) * d[nx] + tx * d[nx + 1]);
+  return true;
 }
+
+inline bool HasDistanceGrid(const DriverFieldView* v)
+{
+  return v && v->SignedDistance && v->Grid.nx >= 2 && v->Grid.ny >= 2;
+}
+
+/// The driving acceleration of one step at a vertex: the force model on the
+/// static field (with the inline Region hot path) or on a target's frame.
+struct DriveSampler
+{
+  const SolverParameters* P{ nullptr };
+  const DriverFieldView* Static{ nullptr }; ///< the static field, or
+  const TargetFrame* Frame{ nullptr };      ///< the target at this step's time
+  bool Active{ false };
+  unsigned Want{ 0 };
+  bool Anneal{ false };
+  double FineWeight{ 1.0 };
+  double InvW{ 0.0 }, RegionScale{ 0.0 };
+  // The Region hot path on the static field, and on a target's frame.
+  bool RegionFast{ false };
+  bool RegionFrame{ false };
+  int Gnx{ 0 }, Gny{ 0 };
+  double Ox{ 0.0 }, Oy{ 0.0 }, Isx{ 0.0 }, Isy{ 0.0 }, MaxX{ 0.0 }, MaxY{ 0.0 };
+  const float* Phi{ nullptr };
+
+  DriveSampler(const SolverParameters& p, const DriverFieldView* field, const TargetFrame* frame,
+    double fineWeight)
+    : P(&p)
+    , Static(frame ? nullptr : field)
+    , Frame(frame)
+    , Active(p.DrivingStrength > 0.0 && (frame != nullptr || field != nullptr))
+    , InvW(1.0 / p.RegionWidth)
+    , RegionScale(p.DrivingStrength * p.RegionWidth)
+  {
+    switch (p.Model)
+    {
+      case ForceModel::Gradient:
+        this->Want = DriverFieldView::WantGradient;
+        break;
+      case ForceModel::LogGradient:
+        this->Want = DriverFieldView::WantRho | DriverFieldView::WantGradient;
+        break;
+      case ForceModel::SignedDistance:
+        this->Want = DriverFieldView::WantPhi | DriverFieldView::WantPhiGradient;
+        break;
+      case ForceModel::Region:
+        this->Want = DriverFieldView::WantPhi; // sampled inline on a static field
+        break;
+    }
+    // Coarse-to-fine anneal of the band blur (Gradient and LogGradient only):
+    // the coarse field is not sampled once the fine weight is 1.
+    const bool bandModel = p.Model == ForceModel::Gradient || p.Model == ForceModel::LogGradient;
+    const bool coarse = frame ? frame->HasCoarse() : (field && field->HasCoarse());
+    this->FineWeight = fineWeight;
+    this->Anneal = this->Active && bandModel && fineWeight < 1.0 && coarse;
+    if (this->Anneal)
+    {
+      this->Want |= DriverFieldView::WantCoarse;
+    }
+    this->RegionFast = this->Active && this->Static && p.Model == ForceModel::Region &&
+      this->Static->SignedDistance != nullptr && this->Static->Grid.nx >= 2 && this->Static->Grid.ny >= 2;
+    this->RegionFrame = this->Active && frame && p.Model == ForceModel::Region &&
+      HasDistanceGrid(frame->Fields[0]) && (!(frame->Weight > 0.0) || HasDistanceGrid(frame->Fields[1]));
+    if (this->RegionFast)
+    {
+      const Grid2D& g = this->Static->Grid;
+      this->Gnx = g.nx;
+      this->Gny = g.ny;
+      this->Ox = g.origin[0];
+      this->Oy = g.origin[1];
+      this->Isx = 1.0 / g.spacing[0];
+      this->Isy = 1.0 / g.spacing[1];
+      this->MaxX = this->Gnx - 1;
+      this->MaxY = this->Gny - 1;
+      this->Phi = this->Static->SignedDistance;
+    }
+  }
+
+  /// The Region force -V_f w s(phi / w) n, s(u) = u / sqrt(1 + u^2), along
+  /// the normal of `chord`: the normal's and the sigmoid's square roots folded
+  /// into one (the sigmoid is linear near the outline, saturates far away,
+  /// and is far cheaper than tanh).
+  Vec2 Region(double phi, Vec2 chord, double lc2) const
+  {
+    const double u = phi * this->InvW;
+    return (-this->RegionScale * u / std::sqrt((1.0 + u * u) * lc2)) * Perp(chord);
+  }
+
+  /// The Region force on a target's frame: the (mapped, blended) distance
+  /// sampled inline.
+  Vec2 RegionOnFrame(Vec2 x, Vec2 chord) const
+  {
+    const TargetFrame& f = *this->Frame;
+    const double lc2 = Dot(chord, chord);
+    const Vec2 y = f.Mapped ? Vec2{ f.A[0] * x.x + f.A[1] * x.y + f.B.x, f.A[2] * x.x + f.A[3] * x.y + f.B.y } : x;
+    double phi = 0.0, phi1 = 0.0;
+    if (!(lc2 > 0.0) || !LerpDistance(*f.Fields[0], y, phi))
+    {
+      return {};
+    }
+    if (f.Weight > 0.0)
+    {
+      if (!LerpDistance(*f.Fields[1], y, phi1))
+      {
+        return {};
+      }
+      phi = (1.0 - f.Weight) * phi + f.Weight * phi1;
+    }
+    return this->Region(f.DistanceScale * phi, chord, lc2);
+  }
+
+  /// The drive at vertex x whose neighbours span `chord` (x_{i+1} - x_{i-1}).
+  Vec2 Drive(Vec2 x, Vec2 chord) const
+  {
+    if (!this->Active)
+    {
+      return {};
+    }
+    if (this->RegionFast)
+    {
+      // The hot path of the default model: phi sampled inline (bilinear, as SampleAt).
+      const double lc2 = Dot(chord, chord);
+      const double fx = (x.x - this->Ox) * this->Isx;
+      const double fy = (x.y - this->Oy) * this->Isy;
+      if (!(fx >= 0.0 && fy >= 0.0 && fx <= this->MaxX && fy <= this->MaxY && lc2 > 0.0))
+      {
+        return {};
+      }
+      const int i0 = std::min(static_cast<int>(fx), this->Gnx - 2);
+      const int j0 = std::min(static_cast<int>(fy), this->Gny - 2);
+      const double tx = fx - i0, ty = fy - j0;
+      const float* d = this->Phi + static_cast<std::size_t>(j0) * this->Gnx + i0;
+      const double phi = (1.0 - ty) * ((1.0 - tx) * d[0] + tx * d[1]) +
+        ty * ((1.0 - tx) * d[this->Gnx] + tx * d[this->Gnx + 1]);
+      return this->Region(phi, chord, lc2);
+    }
+    if (this->RegionFrame)
+    {
+      return this->RegionOnFrame(x, chord);
+    }
+    const SolverParameters& p = *this->P;
+    DriverFieldView::Sample s;
+    const bool sampled = this->Frame ? this->Frame->Sample(x, s, this->Want)
+                                     : (p.Model != ForceModel::Region && this->Static->SampleAt(x, s, this->Want));
+    if (!sampled)
+    {
+      return {}; // outside the field, or Region without a SignedDistance
+    }
+    if (this->Anneal)
+    {
+      const double c = 1.0 - this->FineWeight;
+      s.Rho = c * s.RhoCoarse + this->FineWeight * s.Rho;
+      s.Gradient = c * s.GradientCoarse + this->FineWeight * s.Gradient;
+    }
+    Vec2 a{};
+    switch (p.Model)
+    {
+      case ForceModel::Gradient:
+        a = p.DrivingStrength * s.Gradient;
+        break;
+      case ForceModel::LogGradient:
+        a = (p.DrivingStrength / (std::max(s.Rho, 0.0) + p.LogEpsilon)) * s.Gradient;
+        break;
+      case ForceModel::SignedDistance:
+        a = (-p.DrivingStrength * s.Phi) * s.PhiGradient;
+        break;
+      case ForceModel::Region:
+      {
+        const double lc2 = Dot(chord, chord);
+        return lc2 > 0.0 ? this->Region(s.Phi, chord, lc2) : Vec2{}; // already normal
+      }
+    }
+    if (p.NormalForceOnly)
+    {
+      const Vec2 nrm = ChordNormal(chord);
+      a = Dot(a, nrm) * nrm;
+    }
+    return a;
+  }
+};
+} // namespace
 
 void BubbleSolver::ComputeDrive(BubbleLoop& loop, std::vector<double>* edgeLengths, bool curvature) const
 {
@@ -476,44 +455,11 @@ void BubbleSolver::ComputeDrive(BubbleLoop& loop, std::vector<double>* edgeLengt
   {
     edgeLengths->resize(n);
   }
-  const SolverParameters& p = this->Params;
-  const bool haveField = this->Field != nullptr && p.DrivingStrength > 0.0;
-  unsigned want = 0;
-  switch (p.Model)
-  {
-    case ForceModel::Gradient:
-      want = DriverFieldView::WantGradient;
-      break;
-    case ForceModel::LogGradient:
-      want = DriverFieldView::WantRho | DriverFieldView::WantGradient;
-      break;
-    case ForceModel::SignedDistance:
-      want = DriverFieldView::WantPhi | DriverFieldView::WantPhiGradient;
-      break;
-    case ForceModel::Region:
-      break; // phi is sampled inline below
-  }
-  // Coarse-to-fine anneal of the band blur (Gradient and LogGradient only):
-  // the fine field's weight; the coarse field is not sampled once it is 1.
-  const bool bandModel = p.Model == ForceModel::Gradient || p.Model == ForceModel::LogGradient;
-  const double fineWeight = this->FineBlurWeightAt(this->CurrentTime);
-  const bool anneal = haveField && bandModel && fineWeight < 1.0 && this->Field->HasCoarse();
-  if (anneal)
-  {
-    want |= DriverFieldView::WantCoarse;
-  }
-  const double invW = 1.0 / p.RegionWidth;
-  const bool regionFast = haveField && p.Model == ForceModel::Region &&
-    this->Field->SignedDistance != nullptr && this->Field->Grid.nx >= 2 && this->Field->Grid.ny >= 2;
-  const int gnx = haveField ? this->Field->Grid.nx : 0;
-  const int gny = haveField ? this->Field->Grid.ny : 0;
-  const double ox = haveField ? this->Field->Grid.origin[0] : 0.0;
-  const double oy = haveField ? this->Field->Grid.origin[1] : 0.0;
-  const double isx = haveField ? 1.0 / this->Field->Grid.spacing[0] : 0.0;
-  const double isy = haveField ? 1.0 / this->Field->Grid.spacing[1] : 0.0;
-  const double maxX = gnx - 1, maxY = gny - 1;
-  const float* phiData = haveField ? this->Field->SignedDistance : nullptr;
-  const double regionScale = p.DrivingStrength * p.RegionWidth;
+  TargetFrame frame;
+  const bool haveFrame = this->Target && this->Params.DrivingStrength > 0.0 &&
+    this->Target->FrameAt(this->CurrentTime, frame);
+  const DriveSampler sampler(this->Params, this->Target ? nullptr : this->Field,
+    haveFrame ? &frame : nullptr, this->FineBlurWeightAt(this->CurrentTime));
   Vec2 ePrev = x[0] - x[n - 1];
   double lp = Norm(ePrev);
   for (std::size_t i = 0; i < n; ++i)
@@ -541,60 +487,7 @@ void BubbleSolver::ComputeDrive(BubbleLoop& loop, std::vector<double>* edgeLengt
     }
     ePrev = eNext;
     lp = ln;
-    Vec2 a{};
-    if (regionFast)
-    {
-      // The hot path of the default model: phi sampled inline (bilinear, as
-      // SampleAt), and the normal's and the sigmoid's square roots folded
-      // into one. The sigmoid u / sqrt(1 + u^2) is linear near the outline,
-      // saturates far away, and is far cheaper than tanh.
-      const double lc2 = Dot(chord, chord);
-      const double fx = (x[i].x - ox) * isx;
-      const double fy = (x[i].y - oy) * isy;
-      if (fx >= 0.0 && fy >= 0.0 && fx <= maxX && fy <= maxY && lc2 > 0.0)
-      {
-        const int i0 = std::min(static_cast<int>(fx), gnx - 2);
-        const int j0 = std::min(static_cast<int>(fy), gny - 2);
-        const double tx = fx - i0, ty = fy - j0;
-        const float* d = phiData + static_cast<std::size_t>(j0) * gnx + i0;
-        const double phi = (1.0 - ty) * ((1.0 - tx) * d[0] + tx * d[1]) +
-          ty * ((1.0 - tx) * d[gnx] + tx * d[gnx + 1]);
-        const double u = phi * invW;
-        a = (-regionScale * u / std::sqrt((1.0 + u * u) * lc2)) * Perp(chord); // along the normal
-      }
-      loop.Drive[i] = a;
-      continue;
-    }
-    DriverFieldView::Sample s;
-    if (haveField && p.Model != ForceModel::Region && this->Field->SampleAt(x[i], s, want))
-    {
-      if (anneal)
-      {
-        const double c = 1.0 - fineWeight;
-        s.Rho = c * s.RhoCoarse + fineWeight * s.Rho;
-        s.Gradient = c * s.GradientCoarse + fineWeight * s.Gradient;
-      }
-      switch (p.Model)
-      {
-        case ForceModel::Gradient:
-          a = p.DrivingStrength * s.Gradient;
-          break;
-        case ForceModel::LogGradient:
-          a = (p.DrivingStrength / (std::max(s.Rho, 0.0) + p.LogEpsilon)) * s.Gradient;
-          break;
-        case ForceModel::SignedDistance:
-          a = (-p.DrivingStrength * s.Phi) * s.PhiGradient;
-          break;
-        case ForceModel::Region:
-          break; // the inline path above; without a SignedDistance it has no force
-      }
-      if (p.NormalForceOnly)
-      {
-        const Vec2 nrm = ChordNormal(chord);
-        a = Dot(a, nrm) * nrm;
-      }
-    }
-    loop.Drive[i] = a;
+    loop.Drive[i] = sampler.Drive(x[i], chord);
   }
 }
 
@@ -613,6 +506,15 @@ BubbleSolver::Status BubbleSolver::Step()
   {
     this->Error = err;
     return Status::BadParameters;
+  }
+  TargetFrame frame;
+  for (double t : { this->CurrentTime, this->CurrentTime + this->Params.TimeStep })
+  {
+    if (this->Target && !this->Target->FrameAt(t, frame))
+    {
+      this->Error = "the target's field for t = " + std::to_string(t) + " is not loaded";
+      return Status::MissingField;
+    }
   }
   if (this->EdgeLength <= 0.0)
   {
@@ -636,9 +538,10 @@ BubbleSolver::Status BubbleSolver::Step()
     {
       scale = std::max(scale, Perimeter(l.X));
     }
-    if (this->Field)
+    const Grid2D* grid = this->Target ? this->Target->ReferenceGrid() : (this->Field ? &this->Field->Grid : nullptr);
+    if (grid)
     {
-      const Grid2D& g = this->Field->Grid;
+      const Grid2D& g = *grid;
       scale = std::max(scale, std::abs(g.nx * g.spacing[0]) + std::abs(g.ny * g.spacing[1]));
     }
     this->InitialScale = scale;
@@ -664,9 +567,7 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
   {
     this->RemeshLoop(loop);
   }
-  std::vector<Vec2>& x = loop.X;
-  std::vector<Vec2>& v = loop.V;
-  const std::size_t n = x.size();
+  const std::size_t n = loop.X.size();
   if (n > std::max(RunawayMinimumVertices, RunawayGrowthFactor * loop.InitialVertexCount))
   {
     this->Error = "bubble " + std::to_string(k) + " wrinkled into " + std::to_string(n) +
@@ -683,6 +584,70 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
   std::vector<double>& len = this->ScratchT;
   this->ComputeDrive(loop, &len, false);
 
+  this->SolveTension(loop);
+  double area = 0.0;
+  const double d = this->AreaCorrection(k, area);
+  loop.LastCorrection = d;
+  return this->MoveLoop(loop, d, area);
+}
+
+namespace
+{
+/// Solves the cyclic tridiagonal system (sub-diagonal a, diagonal b,
+/// super-diagonal c, corners a[0] and c[n-1]) for the right-hand sides rx
+/// and ry, by Thomas' algorithm and Sherman-Morrison: the result into xs.
+/// b, rx and ry are overwritten; u and cp are scratch.
+void SolveCyclicTridiagonal(const std::vector<double>& a, std::vector<double>& b,
+  const std::vector<double>& c, std::vector<double>& rx, std::vector<double>& ry,
+  std::vector<double>& u, std::vector<double>& cp, std::vector<Vec2>& xs)
+{
+  const std::size_t n = b.size();
+  const double alpha = c[n - 1]; // row n-1, column 0
+  const double beta = a[0];      // row 0, column n-1
+  const double gamma = -b[0];
+  std::vector<double>& bb = b; // modified in place: b is not needed afterwards
+  bb[0] -= gamma;
+  bb[n - 1] -= alpha * beta / gamma;
+  u.resize(n);
+  u[0] = gamma;
+  // Thomas forward sweep on three right-hand sides.
+  cp.resize(n);
+  cp[0] = c[0] / bb[0];
+  rx[0] /= bb[0];
+  ry[0] /= bb[0];
+  u[0] /= bb[0];
+  for (std::size_t i = 1; i < n; ++i)
+  {
+    const double denom = bb[i] - a[i] * cp[i - 1];
+    const double inv = 1.0 / denom;
+    cp[i] = c[i] * inv;
+    rx[i] = (rx[i] - a[i] * rx[i - 1]) * inv;
+    ry[i] = (ry[i] - a[i] * ry[i - 1]) * inv;
+    u[i] = ((i + 1 == n ? alpha : 0.0) - a[i] * u[i - 1]) * inv;
+  }
+  for (std::size_t i = n - 1; i-- > 0;)
+  {
+    rx[i] -= cp[i] * rx[i + 1];
+    ry[i] -= cp[i] * ry[i + 1];
+    u[i] -= cp[i] * u[i + 1];
+  }
+  const double denom = 1.0 + u[0] + beta * u[n - 1] / gamma;
+  const double fx = (rx[0] + beta * rx[n - 1] / gamma) / denom;
+  const double fy = (ry[0] + beta * ry[n - 1] / gamma) / denom;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    xs[i] = { rx[i] - fx * u[i], ry[i] - fy * u[i] };
+  }
+}
+} // namespace
+
+void BubbleSolver::SolveTension(const BubbleLoop& loop)
+{
+  const SolverParameters& p = this->Params;
+  const std::vector<Vec2>& x = loop.X;
+  const std::vector<Vec2>& v = loop.V;
+  const std::size_t n = x.size();
+  std::vector<double>& len = this->ScratchT;
   const double dt = p.TimeStep;
   const double s = p.SurfaceTension * dt * dt;
 
@@ -728,44 +693,7 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
   xs.resize(n);
   if (s > 0.0)
   {
-    const double alpha = c[n - 1]; // row n-1, column 0
-    const double beta = a[0];      // row 0, column n-1
-    const double gamma = -b[0];
-    std::vector<double>& bb = b; // modified in place: b is not needed afterwards
-    bb[0] -= gamma;
-    bb[n - 1] -= alpha * beta / gamma;
-    std::vector<double>& u = this->ScratchU;
-    u.resize(n);
-    u[0] = gamma;
-    // Thomas forward sweep on three right-hand sides.
-    std::vector<double>& cp = this->ScratchCP;
-    cp.resize(n);
-    cp[0] = c[0] / bb[0];
-    rx[0] /= bb[0];
-    ry[0] /= bb[0];
-    u[0] /= bb[0];
-    for (std::size_t i = 1; i < n; ++i)
-    {
-      const double denom = bb[i] - a[i] * cp[i - 1];
-      const double inv = 1.0 / denom;
-      cp[i] = c[i] * inv;
-      rx[i] = (rx[i] - a[i] * rx[i - 1]) * inv;
-      ry[i] = (ry[i] - a[i] * ry[i - 1]) * inv;
-      u[i] = ((i + 1 == n ? alpha : 0.0) - a[i] * u[i - 1]) * inv;
-    }
-    for (std::size_t i = n - 1; i-- > 0;)
-    {
-      rx[i] -= cp[i] * rx[i + 1];
-      ry[i] -= cp[i] * ry[i + 1];
-      u[i] -= cp[i] * u[i + 1];
-    }
-    const double denom = 1.0 + u[0] + beta * u[n - 1] / gamma;
-    const double fx = (rx[0] + beta * rx[n - 1] / gamma) / denom;
-    const double fy = (ry[0] + beta * ry[n - 1] / gamma) / denom;
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      xs[i] = { rx[i] - fx * u[i], ry[i] - fy * u[i] };
-    }
+    SolveCyclicTridiagonal(a, b, c, rx, ry, this->ScratchU, this->ScratchCP, xs);
   }
   else
   {
@@ -774,7 +702,13 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
       xs[i] = { rx[i], ry[i] };
     }
   }
+}
 
+double BubbleSolver::AreaCorrection(std::size_t k, double& area)
+{
+  const std::vector<Vec2>& xs = this->ScratchXs;
+  const std::size_t n = xs.size();
+  const double dt = this->Params.TimeStep;
   // Exact area correction along unit vertex normals: A(d) = A + B d + C d^2.
   std::vector<Vec2>& nrm = this->ScratchN;
   nrm.resize(n);
@@ -809,8 +743,25 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
   {
     d = dA / B; // first order fallback (folded curve)
   }
-  loop.LastCorrection = d;
+  area = A;
+  return d;
+}
 
+BubbleSolver::Status BubbleSolver::MoveLoop(BubbleLoop& loop, double d, double area)
+{
+  const SolverParameters& p = this->Params;
+  const double dt = p.TimeStep;
+  const std::vector<Vec2>& xs = this->ScratchXs;
+  const std::vector<Vec2>& nrm = this->ScratchN;
+  std::vector<Vec2>& x = loop.X;
+  std::vector<Vec2>& v = loop.V;
+  const std::size_t n = x.size();
+  // Feed-forward: damp the velocity relative to the target's own, exactly
+  // over the step: v = u_T + damp ((x_new - x) / dt - u_T), u_T at x_new and
+  // the end of the step.
+  TargetFrame next;
+  const bool feedForward = this->Target && p.TargetVelocityFeedForward && p.Attenuation > 0.0 &&
+    this->Target->FrameAt(this->CurrentTime + dt, next) && next.HasVelocity();
   const double damp = std::exp(-p.Attenuation * dt);
   const double limit = 1e6 * std::max(this->InitialScale, 1e-300);
   for (std::size_t i = 0; i < n; ++i)
@@ -829,9 +780,13 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
       return Status::Runaway;
     }
     v[i] = (damp / dt) * (xn - x[i]);
+    if (feedForward)
+    {
+      v[i] = v[i] + (1.0 - damp) * next.Velocity(xn);
+    }
     x[i] = xn;
   }
-  if (!std::isfinite(A) || !std::isfinite(d))
+  if (!std::isfinite(area) || !std::isfinite(d))
   {
     this->Error = "the area correction failed (non-finite area); lower TimeStep";
     return Status::NonFinite;

@@ -13,12 +13,18 @@
  *   2. x* = x + dt v*;
  *   3. exact area correction along unit vertex normals (quadratic in the
  *      offset), toward the loop's absolute target area;
- *   4. v = exp(-Attenuation dt) (x_new - x) / dt.
+ *   4. v = exp(-Attenuation dt) (x_new - x) / dt; with a moving target and
+ *      TargetVelocityFeedForward, v = u_T + exp(-Attenuation dt) ((x_new -
+ *      x) / dt - u_T), the exact step of a_att = -Attenuation (v - u_T).
+ * The field is a static DriverFieldView (SetField) or a target that changes
+ * in time (SetTarget, TargetField.h: "the field at time t"), read at each
+ * step's start for the drive and at its end for the area and u_T.
  * Units: lengths in world units, time in simulation time units, line density 1.
  */
 #ifndef bubbleflow_BubbleSolver_h
 #define bubbleflow_BubbleSolver_h
 
+#include "DriverFieldView.h"
 #include "Grid2D.h"
 
 #include <cstdint>
@@ -27,6 +33,8 @@
 
 namespace bubbleflow
 {
+
+class TargetFieldProvider;
 
 /// How the driver field accelerates the curve.
 enum class ForceModel : int
@@ -42,49 +50,6 @@ enum class ForceModel : int
   /// and in where outside; linear (stiffness V_f) within w of the outline,
   /// saturating at V_f w beyond.
   Region = 3,
-};
-
-/// Non-owning view of a driver field (arrays in Grid2D order, may be null).
-struct DriverFieldView
-{
-  Grid2D Grid;
-  const float* Field{ nullptr };          ///< blurred band, max 1
-  const float* GradientX{ nullptr };      ///< d Field / dx
-  const float* GradientY{ nullptr };      ///< d Field / dy
-  const float* SignedDistance{ nullptr }; ///< world units, < 0 inside
-  /// Optional coarse field (the band under a wider blur, max 1) and its
-  /// gradient, blended into Field/Gradient over SolverParameters::BlurAnnealTime.
-  const float* FieldCoarse{ nullptr };
-  const float* GradientCoarseX{ nullptr };
-  const float* GradientCoarseY{ nullptr };
-
-  /// True when the coarse field and both its gradient components are set.
-  bool HasCoarse() const
-  {
-    return this->FieldCoarse && this->GradientCoarseX && this->GradientCoarseY;
-  }
-
-  struct Sample
-  {
-    double Rho{ 0.0 };
-    Vec2 Gradient;
-    double Phi{ 0.0 };
-    Vec2 PhiGradient;
-    double RhoCoarse{ 0.0 };
-    Vec2 GradientCoarse;
-  };
-  /// Which parts of a Sample to compute (bit flags).
-  enum : unsigned
-  {
-    WantRho = 1u,
-    WantGradient = 2u,
-    WantPhi = 4u,
-    WantPhiGradient = 8u,
-    WantCoarse = 16u, ///< RhoCoarse and GradientCoarse (zero without coarse arrays)
-    WantAll = 31u,
-  };
-  /// Bilinear sample at world point p; false (and no force) outside the grid.
-  bool SampleAt(Vec2 p, Sample& s, unsigned want = WantAll) const;
 };
 
 /// The solver's parameters. These defaults are the project's defaults: the
@@ -117,6 +82,12 @@ struct SolverParameters
   /// (a = 1 from t = BlurAnnealTime on). 0 (or no coarse arrays): fine only.
   /// Other models ignore it.
   double BlurAnnealTime{ 0.0 };
+  /// With a target that moves (SetTarget), damp the velocity relative to the
+  /// target's own velocity u_T: a_att = -Attenuation (v - u_T), which removes
+  /// the lag Attenuation u / DrivingStrength behind a target moving at u
+  /// (METHOD.md section 5). Off: damping on the absolute velocity, as the
+  /// source paper. A static field has no velocity: no effect.
+  bool TargetVelocityFeedForward{ true };
 };
 
 struct BubbleLoop
@@ -125,6 +96,8 @@ struct BubbleLoop
   std::vector<Vec2> V;
   double TargetArea{ 0.0 };     ///< absolute target A_0 (reached after the ramp)
   double StartArea{ 0.0 };      ///< area when the loop was added
+  /// The area follows the target's (SetTarget) over time instead of TargetArea.
+  bool FollowsTarget{ false };
   /// Per-vertex outputs of the last step.
   std::vector<double> Curvature;
   std::vector<Vec2> Drive;
@@ -163,6 +136,7 @@ public:
     NonFinite,   ///< a NaN or infinity appeared
     Runaway,     ///< a loop grew beyond any sensible size
     BadParameters,
+    MissingField, ///< the target's field for this time is not loaded
   };
 
   /// Checks the parameters; false with a message a user can act on.
@@ -173,9 +147,18 @@ public:
 
   /// The field must outlive the solver's use of it; nullptr: tension only.
   void SetField(const DriverFieldView* field) { this->Field = field; }
+  /// A target that changes in time (TargetField.h): while set, the drive, the
+  /// areas of loops that follow it and the feed-forward come from it, and the
+  /// static field is ignored. Not owned; it must outlive the solver's use of
+  /// it. Copies of the solver share it. nullptr: none.
+  void SetTarget(const TargetFieldProvider* target) { this->Target = target; }
+  const TargetFieldProvider* GetTarget() const { return this->Target; }
 
   /// Adds a cleaned CCW loop at rest. targetArea <= 0 keeps its own area.
   void AddLoop(const std::vector<Vec2>& points, double targetArea);
+  /// Adds a cleaned CCW loop at rest whose area follows the target's
+  /// (TargetFieldProvider::RampedArea from its own area over AreaRampTime).
+  void AddLoopFollowingTarget(const std::vector<Vec2>& points);
   void Clear();
 
   /// Recomputes each loop's Curvature and Drive at its current positions.
@@ -191,7 +174,8 @@ public:
   const std::string& LastError() const { return this->Error; }
   /// Target area of loop k at the current time (after the ramp: TargetArea).
   double CurrentTargetArea(std::size_t k) const;
-  /// Target area of loop k at time t (smooth ramp from StartArea over AreaRampTime).
+  /// Target area of loop k at time t (smooth ramp from StartArea over
+  /// AreaRampTime; for a loop that follows a target, its RampedArea).
   double TargetAreaAt(std::size_t k, double t) const;
   /// Weight a of the fine field at time t under BlurAnnealTime (1 when off).
   double FineBlurWeightAt(double t) const;
@@ -204,9 +188,17 @@ private:
   /// edge's length there; with `curvature`, the loop's Curvature output.
   void ComputeDrive(BubbleLoop& loop, std::vector<double>* edgeLengths, bool curvature) const;
   Status StepLoop(std::size_t k);
+  /// Semi-implicit tension and drive: the loop's predicted positions x* into ScratchXs.
+  void SolveTension(const BubbleLoop& loop);
+  /// The exact area correction d of loop k along the normals of ScratchXs
+  /// (into ScratchN); `area` is the predicted area A(x*).
+  double AreaCorrection(std::size_t k, double& area);
+  /// x = x* + d n; the velocities from the move, attenuated (feed-forward).
+  Status MoveLoop(BubbleLoop& loop, double d, double area);
 
   SolverParameters Params;
   const DriverFieldView* Field{ nullptr };
+  const TargetFieldProvider* Target{ nullptr };
   std::vector<BubbleLoop> LoopsData;
   double CurrentTime{ 0.0 };
   long long Steps{ 0 };

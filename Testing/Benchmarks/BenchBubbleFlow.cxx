@@ -2,10 +2,13 @@
 // to reach a fixed simulated time as the resolution grows. Not a test: run
 //   build/bin/BenchBubbleFlow --benchmark_counters_tabular=true
 #include "BubbleSolver.h"
+#include "TargetField.h"
 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <memory>
+#include <string>
 #include <vector>
 
 using namespace bubbleflow;
@@ -101,6 +104,67 @@ void BM_Step(benchmark::State& state, bool withField)
   state.counters["N"] = n;
 }
 
+/// The disk's distance as owned arrays, for the targets that change in time.
+std::shared_ptr<FieldArrays> DiskArrays()
+{
+  auto f = std::make_shared<FieldArrays>();
+  f->Grid = Field().View.Grid;
+  f->SignedDistance = Field().Phi;
+  f->TargetArea = 0.0;
+  return f;
+}
+
+/// One step's cost with the target read through a TargetFieldProvider: a
+/// still field moved rigidly (Target Motion's path: one pose and one map per
+/// vertex), or two keyframes blended Linearly (two samples per vertex and
+/// the measured feed-forward velocity).
+void BM_StepTarget(benchmark::State& state, bool rigid)
+{
+  const int n = static_cast<int>(state.range(0));
+  BubbleSolver solver = MakeSolver(n, false);
+  std::unique_ptr<TargetFieldProvider> target;
+  if (rigid)
+  {
+    RigidMotionTrack track;
+    std::string error;
+    const double c = 0.5 * FieldSize;
+    track.Set({ 0.0, 1000.0 }, { { 0.0, 0.0 }, { 20.0, 10.0 } }, { 0.0, 0.1 }, {}, { c, c },
+      MotionInterpolation::Smooth, error);
+    target = std::make_unique<RigidMotionTargetField>(DiskArrays(), 0.0, track);
+  }
+  else
+  {
+    auto keyframes = std::make_unique<KeyframedTargetField>(TimeGrid::List({ 0.0, 1000.0 }),
+      KeyframedTargetField::Interpolation::Linear, std::size_t(1) << 30);
+    keyframes->Insert(0, DiskArrays(), 0.0, 1000.0);
+    keyframes->Insert(1, DiskArrays(), 0.0, 1000.0);
+    target = std::move(keyframes);
+  }
+  solver.SetTarget(target.get());
+  solver.Step();
+  solver.Step();
+  for (auto _ : state)
+  {
+    if (solver.Step() != BubbleSolver::Status::Ok)
+    {
+      state.SkipWithError(solver.LastError().c_str());
+      break;
+    }
+  }
+  state.counters["vertex_steps/s"] = benchmark::Counter(
+    static_cast<double>(n) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["N"] = n;
+}
+
+void BM_StepRigidTarget(benchmark::State& state)
+{
+  BM_StepTarget(state, true);
+}
+void BM_StepKeyframedLinear(benchmark::State& state)
+{
+  BM_StepTarget(state, false);
+}
+
 void BM_StepNoField(benchmark::State& state)
 {
   BM_Step(state, false);
@@ -136,6 +200,8 @@ void BM_TimeToFixedSimulatedTime(benchmark::State& state)
 
 BENCHMARK(BM_StepNoField)->RangeMultiplier(4)->Range(256, 1 << 20)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepWithField)->RangeMultiplier(4)->Range(256, 1 << 20)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepRigidTarget)->RangeMultiplier(4)->Range(256, 1 << 20)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepKeyframedLinear)->RangeMultiplier(4)->Range(256, 1 << 20)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TimeToFixedSimulatedTime)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 BENCHMARK_MAIN();

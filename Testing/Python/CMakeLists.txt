@@ -14,6 +14,7 @@ function (bubbleflow_add_python_test name script)
 endfunction ()
 
 bubbleflow_add_python_test(PluginPipeline test_plugin_pipeline.py)
+bubbleflow_add_python_test(TargetMotion test_target_motion.py)
 bubbleflow_add_python_test(TextTarget test_text_target.py)
 bubbleflow_add_python_test(ReaderSeries test_reader_series.py)
 

@@ -1,0 +1,108 @@
+/**
+ * @file FlowSimulation.h
+ * @brief A bubble simulation over frames, with its time cache (VTK-free).
+ *
+ * Owns what a temporal filter keeps between requests: the solver, the
+ * static field or the target that changes in time (TargetField.h), the
+ * current frame and snapshots every SnapshotInterval frames, so a request
+ * for an earlier frame replays at most that many frames. Frame f is the
+ * state after f x StepsPerFrame steps (time f x StepsPerFrame x TimeStep).
+ * The result of a frame depends only on the inputs, never on the order in
+ * which frames were asked for: the target is pure in time and snapshots are
+ * exact copies.
+ *
+ * A target's fields are loaded by the caller: when a frame needs a field
+ * that is not loaded yet, AdvanceTo stops before that frame and says which
+ * field time it needs (the filter then asks its pipeline for that time and
+ * calls AdvanceTo again).
+ */
+#ifndef bubbleflow_FlowSimulation_h
+#define bubbleflow_FlowSimulation_h
+
+#include "BubbleSolver.h"
+#include "TargetField.h"
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+
+namespace bubbleflow
+{
+
+class FlowSimulation
+{
+public:
+  FlowSimulation() = default;
+  FlowSimulation(const FlowSimulation&) = delete;
+  FlowSimulation& operator=(const FlowSimulation&) = delete;
+
+  /// Starts over: no loops, no field, frame 0, no snapshots.
+  void Reset(const SolverParameters& p, int stepsPerFrame);
+  /// A static driver field (nullptr: none).
+  void SetStaticField(std::shared_ptr<const FieldArrays> field);
+  /// A target that changes in time (replaces the static field); owned.
+  void SetTarget(std::unique_ptr<TargetFieldProvider> target);
+  TargetFieldProvider* Target() const { return this->TargetField.get(); }
+  /// Adds a loop (BubbleSolver::AddLoop / AddLoopFollowingTarget).
+  void AddLoop(const std::vector<Vec2>& points, double targetArea);
+  void AddLoopFollowingTarget(const std::vector<Vec2>& points);
+  /// After the loops: stores frame 0 and sizes the snapshot interval so that
+  /// `numberOfFrames` frames keep about SnapshotBudget vertices.
+  void Start(int numberOfFrames);
+
+  struct Result
+  {
+    enum class State
+    {
+      Done,      ///< the requested frame is the current state
+      NeedField, ///< load the target's field at FieldTime, then call again
+      Aborted,   ///< stopped at a frame boundary by the abort callback
+      Failed,    ///< the solver stopped: Error, at step Step (time Time)
+    };
+    State Status{ State::Done };
+    double FieldTime{ 0.0 };
+    /// The times the next frame covers: fields for them must stay loaded.
+    double WindowStart{ 0.0 }, WindowEnd{ 0.0 };
+    std::string Error;
+    long long Step{ 0 };
+    double Time{ 0.0 };
+  };
+  struct Callbacks
+  {
+    std::function<void(double)> Progress; ///< fraction of the steps done, [0, 1]
+    std::function<bool()> Abort;          ///< true: stop at this frame boundary
+  };
+  /// Brings the state to `frame` (restoring the nearest snapshot at or
+  /// before it when it lies behind the current frame).
+  Result AdvanceTo(int frame, const Callbacks& callbacks = Callbacks());
+
+  int Frame() const { return this->CurrentFrame; }
+  BubbleSolver& Solver() { return this->Solver_; }
+  const BubbleSolver& Solver() const { return this->Solver_; }
+  int StepsPerFrame() const { return this->Steps; }
+  int SnapshotInterval() const { return this->Interval; }
+
+  /// Snapshots are kept every k frames, k growing with the bubble size so
+  /// that they hold about this many vertices in all.
+  static constexpr double SnapshotBudget = 4.0e6;
+
+private:
+  /// Reattaches the field and target to the solver (after a snapshot copy).
+  void Attach(BubbleSolver& solver) const;
+  /// True (with `result` set) when the steps through [t0, t1] need a field.
+  bool NeedsField(double t0, double t1, Result& result) const;
+
+  BubbleSolver Solver_;
+  std::shared_ptr<const FieldArrays> StaticField;
+  DriverFieldView StaticView;
+  std::unique_ptr<TargetFieldProvider> TargetField;
+  int Steps{ 1 };
+  int CurrentFrame{ 0 };
+  int Interval{ 1 };
+  std::map<int, BubbleSolver> Snapshots;
+};
+
+} // namespace bubbleflow
+
+#endif
