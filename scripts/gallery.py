@@ -1,10 +1,12 @@
-"""README's pictures: the target suite, one flow as a strip of frames, and the
-same flow as an animated GIF, all rendered from the plugin's real pipeline.
+"""README's pictures: the target suite, one flow as a strip of frames, the
+same flow as an animated GIF, a moving target and a morph as strips, all
+rendered from the plugin's real pipeline.
 
 Run through ./scripts/gallery (which installs, builds and starts this under
 pvpython and Xvfb). Usage:
   gallery.py [--out DIR] [--targets NAME ...] [--flow NAME]
              [--strip-frames N] [--gif-frames N] [--gif-size PX]
+             [--no-motion] [--no-morph]
 
 Writes into DIR (default Data/Gallery/, the pictures README shows):
   gallery.png  every target of Data/Targets (sorted by name) in a grid: the
@@ -15,15 +17,29 @@ Writes into DIR (default Data/Gallery/, the pictures README shows):
   strip.png    the --flow target (default star) from the seed circle to the
                settled shape, at evenly spaced times, each labelled with t
   flow.gif     the same flow animated (ffmpeg, palettegen + paletteuse)
+  motion.png   star.png moved by Target Motion (the keyframes of
+               Data/Examples/bubbleflow_motion.py: still until t = 30, then
+               50 px up-left and a 45 degree turn by t = 90, Smooth) in
+               MOTION_FRAMES (6) frames evenly spaced over the motion, the
+               gray target the moving mask at each frame's time, each
+               labelled with t and the IoU with the moving mask (skip with
+               --no-motion)
+  morph.png    the keyframed targets of Data/Examples/bubbleflow_morph.png.series
+               (circle, heart, star; TargetInterpolation Linear): the seed, then
+               for each keyframe the end of its hold (settled) and, between
+               two keyframes, the middle of the blend; the gray target is the
+               reader's image at each frame's time; labelled with t and the
+               keyframe (skip with --no-morph)
 
 NAME is a target of Data/Targets (with or without .png) or an image path.
 The layout is fixed (Testing/Pictures/check_gallery.py asserts it): cells of
 CELL px in rows of up to COLUMNS, MARGIN around, GAP between, LABEL below
-each cell, TITLE on top; the strip is the same with STRIP_CELL px frames in
-one row.
+each cell, TITLE on top; the strips (strip.png, motion.png, morph.png) are
+the same with STRIP_CELL px frames in one row.
 """
 import argparse
 import glob
+import json
 import math
 import os
 import shutil
@@ -39,7 +55,26 @@ import demo  # noqa: E402  (make_view: the demo's look, shared on purpose)
 from paraview import servermanager, simple  # noqa: E402
 
 TARGETS_DIR = os.path.join(bf.ROOT, "Data", "Targets")
+EXAMPLES_DIR = os.path.join(bf.ROOT, "Data", "Examples")
 DEFAULT_OUT = os.path.join(bf.ROOT, "Data", "Gallery")
+
+# motion.png: the moving star of Data/Examples/bubbleflow_motion.py (keep
+# the two in step): Target Motion keyframes, the flow's frames, and the
+# frames of the strip (evenly spaced from the start to the end of the move).
+MOTION_TARGET = os.path.join(TARGETS_DIR, "star.png")
+MOTION_KEYFRAMES = {"KeyframeTimes": [0.0, 30.0, 90.0],
+                    "KeyframeOffsets": [0.0, 0.0, 0.0, 0.0, -30.0, 40.0],
+                    "KeyframeAngles": [0.0, 0.0, 45.0],
+                    "KeyframeScales": [1.0, 1.0, 1.0],
+                    "Interpolation": "Smooth"}
+MOTION_FLOW_FRAMES = 120
+MOTION_FRAMES = 6
+# morph.png: the keyframe series of Data/Examples/bubbleflow_morph.py, read
+# by the same reader; the same seed (the circle target would take the seed
+# placed on it as it is) and the same TargetInterpolation.
+MORPH_SERIES = os.path.join(EXAMPLES_DIR, "bubbleflow_morph.png.series")
+MORPH_SEED = {"PlaceOnTarget": 0, "Center": [127.5, 127.5, 0.0], "Radius": 40.0}
+MORPH_FLOW = {"TargetInterpolation": "Linear", "NumberOfFrames": 140}
 
 # Layout in pixels (the checker's contract, see the docstring).
 CELL = 300
@@ -348,6 +383,131 @@ def make_flow(path, out, tmp, strip_frames, gif_frames, gif_size):
             (gif, "%d x %d, %d frames + 1.5 s hold at %d fps" % (gif_size, gif_size, len(ks), rate))]
 
 
+def flow_view(shown, flow, size):
+    """demo.make_view's look (white, the target in gray, the bubble in blue)
+    with `shown` as the gray target: a moving or time-varying one."""
+    return demo.make_view(bf.Pipeline(shown, None, None, flow), size)
+
+
+def metric_at(flow, target, t, column="IoU"):
+    m = simple.BubbleShapeMetrics(Input=flow, Target=target)
+    m.UpdatePipeline(t)
+    table = servermanager.Fetch(m)
+    col = table.GetColumnByName(column)
+    v = col.GetValue(0) if col is not None and col.GetNumberOfTuples() else float("nan")
+    simple.Delete(m)
+    return v
+
+
+def make_motion(out, tmp):
+    """motion.png: Target Image Reader -> Target Motion -> Image To Driver
+    Field -> Bubble Seed -> Bubble Flow, as the motion state builds it."""
+    start = time.time()
+    reader = simple.TargetImageReader(FileName=MOTION_TARGET)
+    motion = simple.TargetMotion(Input=reader, **MOTION_KEYFRAMES)
+    field = simple.ImageToDriverField(Input=motion)
+    seed = simple.BubbleSeed(Target=field)
+    flow = simple.BubbleFlow(Input=seed, DriverField=field, NumberOfFrames=MOTION_FLOW_FRAMES)
+    flow.UpdatePipelineInformation()
+    times = list(flow.TimestepValues)
+    keys = MOTION_KEYFRAMES["KeyframeTimes"]
+    if not times or times[-1] < keys[-1]:
+        raise RuntimeError("the moving-target flow does not cover the motion (frames up to %s)"
+                           % (times[-1] if times else "none"))
+    # The moving mask the IoU is measured against: a second Target Motion
+    # with the same keyframes (one output asked for two times in one update
+    # would give both the last time asked; see test_target_motion.py).
+    moving = simple.TargetMotion(Input=reader, **MOTION_KEYFRAMES)
+    t0, t1 = keys[1], keys[-1]
+    picks = [t0 + (t1 - t0) * i / float(MOTION_FRAMES - 1) for i in range(MOTION_FRAMES)]
+    picks = [min(times, key=lambda x: abs(x - t)) for t in picks]
+    view = flow_view(motion, flow, [STRIP_CELL, STRIP_CELL])
+    zoom(view, STRIP_ZOOM)
+    cells, labels = [], []
+    for k, t in enumerate(picks):
+        flow.UpdatePipeline(t)
+        if not bf.loops_of(bf.fetch(flow, t)):
+            raise RuntimeError("the moving-target simulation stopped before t = %g" % t)
+        cells.append(shoot(view, t, os.path.join(tmp, "motion_%02d.png" % k), STRIP_CELL))
+        iou = metric_at(flow, moving, t)
+        labels.append("t = %g   IoU %.3f" % (t, iou))
+        bf.log("motion: t = %g  IoU with the moving star %.4f" % (t, iou))
+    dest = os.path.join(out, "motion.png")
+    w, h = compose(cells, labels, STRIP_CELL, "Target Motion: the star moves 50 px and turns 45\u00b0 "
+                   "(t = %g ... %g), the bubble keeps its shape" % (t0, t1), dest, len(cells))
+    simple.Delete(view)
+    for proxy in (flow, seed, field, moving, motion, reader):
+        simple.Delete(proxy)
+    bf.log("motion: strip (%.1f s)" % (time.time() - start))
+    return dest, "%d x %d, %d frames" % (w, h, len(cells))
+
+
+def morph_keyframes(series):
+    """[(name, first time, last time)] of a .series file whose keyframes each
+    hold one image over a time span (the same file listed at both ends)."""
+    with open(series) as f:
+        files = json.load(f)["files"]
+    spans = []
+    for e in files:
+        name = target_name(e["name"])
+        if spans and spans[-1][0] == name:
+            spans[-1][2] = float(e["time"])
+        else:
+            spans.append([name, float(e["time"]), float(e["time"])])
+    return [tuple(s) for s in spans]
+
+
+def make_morph(out, tmp):
+    """morph.png: the keyframe series through Target Image Reader -> Image To
+    Driver Field -> Bubble Seed -> Bubble Flow (Linear), as the morph state
+    builds it."""
+    start = time.time()
+    if not os.path.isfile(MORPH_SERIES):
+        raise ValueError("the morph's keyframe series is missing: %s" % MORPH_SERIES)
+    spans = morph_keyframes(MORPH_SERIES)
+    reader = simple.TargetImageReader(FileName=MORPH_SERIES)
+    field = simple.ImageToDriverField(Input=reader)
+    seed = simple.BubbleSeed(Target=field, **MORPH_SEED)
+    flow = simple.BubbleFlow(Input=seed, DriverField=field, **MORPH_FLOW)
+    # The target the IoU is measured against: a second reader of the series
+    # (the flow asks its reader for the keyframes on either side of a step).
+    shapes = simple.TargetImageReader(FileName=MORPH_SERIES)
+    flow.UpdatePipelineInformation()
+    times = list(flow.TimestepValues)
+    if not times or times[-1] < spans[-1][2]:
+        raise RuntimeError("the morph's flow does not cover its keyframes")
+    # The seed, then each keyframe's settled end and the middle of each blend.
+    frames = [(spans[0][1], "t = %g   seed in the %s" % (spans[0][1], spans[0][0]), None)]
+    for k, (name, _, t_end) in enumerate(spans):
+        frames.append((t_end, "t = %g   %s" % (t_end, name), name))
+        if k + 1 < len(spans):
+            mid = 0.5 * (t_end + spans[k + 1][1])
+            frames.append((mid, "t = %g   %s \u2192 %s" % (mid, name, spans[k + 1][0]), None))
+    view = flow_view(reader, flow, [STRIP_CELL, STRIP_CELL])
+    zoom(view, STRIP_ZOOM)
+    cells, labels = [], []
+    for j, (t, label, settled) in enumerate(frames):
+        t = min(times, key=lambda x: abs(x - t))
+        flow.UpdatePipeline(t)
+        if not bf.loops_of(bf.fetch(flow, t)):
+            raise RuntimeError("the morph's simulation stopped before t = %g" % t)
+        cells.append(shoot(view, t, os.path.join(tmp, "morph_%02d.png" % j), STRIP_CELL))
+        if settled:
+            iou = metric_at(flow, shapes, t)
+            label += "   IoU %.3f" % iou
+            bf.log("morph: t = %g  %s  IoU %.4f" % (t, settled, iou))
+        labels.append(label)
+    dest = os.path.join(out, "morph.png")
+    title = "keyframed targets (%s; TargetInterpolation Linear): the bubble morphs" % ", ".join(
+        "%s %g\u2013%g" % s for s in spans)
+    w, h = compose(cells, labels, STRIP_CELL, title, dest, len(cells))
+    simple.Delete(view)
+    for proxy in (flow, seed, field, shapes, reader):
+        simple.Delete(proxy)
+    bf.log("morph: strip (%.1f s)" % (time.time() - start))
+    return dest, "%d x %d, %d frames" % (w, h, len(cells))
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description="Render README's pictures of BubbleFlow.")
     ap.add_argument("--out", default=DEFAULT_OUT, help="output folder (default Data/Gallery/)")
@@ -359,6 +519,8 @@ def main(argv):
     ap.add_argument("--gif-frames", type=int, default=0,
                     help="frames of the GIF (default 0: every time step until the shape settles)")
     ap.add_argument("--gif-size", type=int, default=256, help="GIF size in pixels (default 256)")
+    ap.add_argument("--no-motion", action="store_true", help="do not write motion.png")
+    ap.add_argument("--no-morph", action="store_true", help="do not write morph.png")
     args = ap.parse_args(argv)
     if args.strip_frames < 2:
         return fail("--strip-frames must be at least 2 (got %d)" % args.strip_frames)
@@ -387,6 +549,10 @@ def main(argv):
         bf.load_plugin()
         for path in sorted(set(paths + [flow])):
             check_readable(path)
+        if not args.no_motion:
+            check_readable(MOTION_TARGET)
+        if not args.no_morph:
+            check_readable(MORPH_SERIES)
     except (ValueError, RuntimeError) as e:
         return fail(str(e))
     try:
@@ -401,6 +567,10 @@ def main(argv):
         report(make_gallery(paths, out, tmp))
         for item in make_flow(flow, out, tmp, args.strip_frames, args.gif_frames, args.gif_size):
             report(item)
+        if not args.no_motion:
+            report(make_motion(out, tmp))
+        if not args.no_morph:
+            report(make_morph(out, tmp))
     except (ValueError, RuntimeError) as e:
         return fail(str(e))
     finally:

@@ -1,16 +1,20 @@
 """Pictures.Gallery: runs ./scripts/gallery as a user types it (from the
 current working directory, with the environment ctest gives), then checks
-what a reader of README sees in the pictures it wrote; then checks that a
-missing target fails with a message naming it and writes nothing.
+what a reader of README sees in the pictures it wrote (the gallery, the
+strip, the GIF, the moving-target strip motion.png and the morph strip
+morph.png); then checks that --no-motion and --no-morph skip those two, and
+that a missing target fails with a message naming it and writes nothing.
 
     pvpython check_gallery.py --gallery SOURCE/scripts/gallery --out DIR
         [--targets NAME...] [--flow NAME] [--gif-frames N] [--ffprobe PATH]
+        [--morph-series SERIES]
 
 Needs numpy and matplotlib (pvpython has both) and no display: the gallery
 script starts its own Xvfb. The expected geometry is the fixed layout that
 scripts/gallery.py documents (cells of 300 px in rows of 3, ...).
 """
 import argparse
+import json
 import math
 import os
 import shutil
@@ -24,6 +28,16 @@ CELL, COLUMNS, MARGIN, GAP, LABEL, TITLE = 300, 3, 12, 12, 28, 36
 INSET, INSET_PAD = 84, 4
 STRIP_CELL, STRIP_FRAMES = 220, 6
 GIF_SIZE = 256
+# motion.png: 6 frames over the motion of Data/Examples/bubbleflow_motion.py
+# (star.png 30 px left, 40 px up and turned 45 degrees counter-clockwise);
+# at 220 px per 1.04 x 256 image px that is (-24.8, -33.0) px in the strip.
+MOTION_FRAMES = 6
+MOTION_SHIFT = (-30.0 * STRIP_CELL / (1.04 * 256), -40.0 * STRIP_CELL / (1.04 * 256))
+MOTION_TURN = 45.0
+# morph.png: the seed, then per keyframe of the series its settled end and,
+# before the next one, the middle of the blend: 2 x keyframes frames.
+DEFAULT_SERIES = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
+    os.path.abspath(__file__)))), "Data", "Examples", "bubbleflow_morph.png.series")
 # The rendered colours: bubble [0.05, 0.25, 0.85], target 0.78 gray, white.
 BLUE = np.array([13, 64, 217])
 
@@ -173,6 +187,126 @@ def check_strip(path, flow):
                   "(radius spread %.3f)" % last["spread"])
 
 
+def on_outline(cell):
+    """(fraction of the blue pixels on the gray/white outline, gray pixels
+    touching white directly, blue pixels), as check_gallery judges a cell."""
+    blue, white, gray, _ = masks(cell)
+    on_edge = blue & near(white, 4) & near(gray, 4)
+    bare = gray & near(white, 1)
+    n = int(blue.sum())
+    return on_edge.sum() / float(max(1, n)), int(bare.sum()), n
+
+
+def star_orientation(cell):
+    """The five-fold orientation of the blue curve, degrees counter-clockwise
+    (y up), modulo 72: the phase of the fifth angular harmonic of its pixels'
+    distance to their centroid."""
+    ys, xs = np.nonzero(masks(cell)[0])
+    cx, cy = xs.mean(), ys.mean()
+    c = (np.hypot(xs - cx, ys - cy) * np.exp(5j * np.arctan2(-(ys - cy), xs - cx))).sum()
+    return math.degrees(np.angle(c)) / 5.0
+
+
+def blue_centroid(cell):
+    ys, xs = np.nonzero(masks(cell)[0])
+    return xs.mean(), ys.mean()
+
+
+def check_motion(path):
+    """The moving star: every frame the bubble on the moving target's
+    outline, the same shape throughout, shifted up-left and turned 45
+    degrees from the first frame to the last."""
+    img = read_rgb(path)
+    w, h, cols = grid_size(MOTION_FRAMES, STRIP_CELL, MOTION_FRAMES)
+    if not check(img.shape[:2] == (h, w), "motion.png is %d x %d for %d frames (got %d x %d)"
+                 % (w, h, MOTION_FRAMES, img.shape[1], img.shape[0])):
+        return
+    cells = [cell_of(img, k, STRIP_CELL, cols) for k in range(MOTION_FRAMES)]
+    shapes = []
+    for k, cell in enumerate(cells):
+        gray = masks(cell)[2].sum()
+        frac, bare, n = on_outline(cell)
+        check(n > 300 and gray > 2000, "motion frame %d: blue bubble (%d px) on the gray target "
+              "(%d px)" % (k, n, gray))
+        check(frac > 0.9, "motion frame %d: %.1f %% of the bubble's pixels lie on the moving "
+              "target's outline" % (k, 100 * frac))
+        check(bare < 0.1 * max(1, n), "motion frame %d: the outline is under the bubble (%d gray "
+              "pixels touch white, %d blue)" % (k, bare, n))
+        shapes.append(shape_of(cell))
+    if None in shapes:
+        return
+    spreads = [sh["spread"] for sh in shapes]
+    check(min(spreads) > 0.15, "motion: every frame is a star, not a circle (radius spread %.3f "
+          "... %.3f)" % (min(spreads), max(spreads)))
+    check(max(spreads) - min(spreads) < 0.03 and
+          max(sh["pixels"] for sh in shapes) < 1.2 * min(sh["pixels"] for sh in shapes),
+          "motion: the bubble keeps its shape (radius spread %.3f ... %.3f, %d ... %d px)"
+          % (min(spreads), max(spreads), min(sh["pixels"] for sh in shapes),
+             max(sh["pixels"] for sh in shapes)))
+    (x0, y0), (x1, y1) = blue_centroid(cells[0]), blue_centroid(cells[-1])
+    dx, dy = x1 - x0, y1 - y0
+    check(abs(dx - MOTION_SHIFT[0]) < 5 and abs(dy - MOTION_SHIFT[1]) < 5,
+          "motion: the bubble moved by (%.1f, %.1f) px from the first frame to the last, "
+          "expected (%.1f, %.1f): 50 px of the image up-left" % ((dx, dy) + MOTION_SHIFT))
+    turn = (star_orientation(cells[-1]) - star_orientation(cells[0])) % 72.0
+    check(abs(turn - MOTION_TURN) < 5, "motion: the bubble turned %.1f degrees (expected %g)"
+          % (turn, MOTION_TURN))
+
+
+def series_keyframes(series):
+    """Keyframe names of a .series file, one per run of the same file."""
+    with open(series) as f:
+        names = [os.path.splitext(os.path.basename(e["name"]))[0] for e in json.load(f)["files"]]
+    return [n for i, n in enumerate(names) if i == 0 or names[i - 1] != n]
+
+
+def check_morph(path, series):
+    """The morph: the seed inside the first target, each keyframe's settled
+    frame with the bubble on that target's outline, the frames between two
+    keyframes with the bubble on its way (not on the shown outline)."""
+    keys = series_keyframes(series)
+    n_frames = 2 * len(keys)
+    img = read_rgb(path)
+    w, h, cols = grid_size(n_frames, STRIP_CELL, n_frames)
+    if not check(img.shape[:2] == (h, w), "morph.png is %d x %d for %d frames (%d keyframes: %s; "
+                 "got %d x %d)" % (w, h, n_frames, len(keys), ", ".join(keys), img.shape[1],
+                                   img.shape[0])):
+        return
+    settled = []
+    for k in range(n_frames):
+        cell = cell_of(img, k, STRIP_CELL, cols)
+        gray = masks(cell)[2]
+        frac, bare, n = on_outline(cell)
+        check(n > 300 and gray.sum() > 2000, "morph frame %d: blue bubble (%d px) on a gray "
+              "target (%d px)" % (k, n, gray.sum()))
+        shape = shape_of(cell)
+        if k == 0:
+            check(frac < 0.5 and shape is not None and shape["spread"] < 0.05,
+                  "morph frame 0: the seed circle inside the %s, not on its outline (%.1f %% "
+                  "on it)" % (keys[0], 100 * frac))
+        elif k % 2 == 1:
+            name = keys[k // 2]
+            check(frac > 0.9 and bare < 0.1 * max(1, n), "morph frame %d (%s, settled): %.1f %% "
+                  "of the bubble on the outline, %d gray pixels touch white" % (k, name, 100 * frac,
+                                                                               bare))
+            if shape is not None and name == "circle":
+                check(shape["spread"] < 0.05, "morph frame %d: a circle (radius spread %.3f)"
+                      % (k, shape["spread"]))
+            if shape is not None and name == "star":
+                check(shape["spread"] > 0.15, "morph frame %d: a star (radius spread %.3f)"
+                      % (k, shape["spread"]))
+            settled.append((name, gray | masks(cell)[0]))
+        else:
+            check(frac < 0.8, "morph frame %d (%s -> %s): the bubble is on its way, off the shown "
+                  "target's outline (%.1f %% on it)" % (k, keys[k // 2 - 1], keys[k // 2], 100 * frac))
+    for i in range(len(settled)):
+        for j in range(i + 1, len(settled)):
+            a, b = settled[i][1], settled[j][1]
+            iou = (a & b).sum() / float(max(1, (a | b).sum()))
+            check(iou < 0.9, "morph: the %s and the %s frames show different targets (IoU %.2f)"
+                  % (settled[i][0], settled[j][0], iou))
+
+
 def check_gif(path, ffprobe, frames):
     size = os.path.getsize(path)
     check(size < 2 * 1024 * 1024, "flow.gif is %d KB (< 2 MB)" % (size // 1024))
@@ -197,6 +331,8 @@ def main(argv):
     ap.add_argument("--flow", default="star")
     ap.add_argument("--gif-frames", type=int, default=6)
     ap.add_argument("--ffprobe", default="ffprobe")
+    ap.add_argument("--morph-series", default=DEFAULT_SERIES,
+                    help="the keyframe series morph.png shows (default %(default)s)")
     args = ap.parse_args(argv)
     out = os.path.abspath(args.out)
     shutil.rmtree(out, ignore_errors=True)
@@ -205,11 +341,12 @@ def main(argv):
         "--flow", args.flow, "--gif-frames", str(args.gif_frames)]
     rc, text = run(cmd, 240)
     check(rc == 0, "scripts/gallery succeeded (exit status %s)" % rc)
-    files = {f: os.path.join(out, f) for f in ("gallery.png", "strip.png", "flow.gif")}
+    files = {f: os.path.join(out, f)
+             for f in ("gallery.png", "strip.png", "flow.gif", "motion.png", "morph.png")}
     for f, path in files.items():
         there = os.path.isfile(path) and os.path.getsize(path) > 0
         check(there and ("wrote " + path) in text, "%s written and reported" % f)
-    for f in ("gallery.png", "strip.png"):
+    for f in ("gallery.png", "strip.png", "motion.png", "morph.png"):
         if os.path.isfile(files[f]):
             check(os.path.getsize(files[f]) < 1024 * 1024, "%s is %d KB (< 1 MB)"
                   % (f, os.path.getsize(files[f]) // 1024))
@@ -219,6 +356,20 @@ def main(argv):
         check_strip(files["strip.png"], args.flow)
     if os.path.isfile(files["flow.gif"]):
         check_gif(files["flow.gif"], args.ffprobe, args.gif_frames)
+    if os.path.isfile(files["motion.png"]):
+        check_motion(files["motion.png"])
+    if os.path.isfile(files["morph.png"]):
+        check_morph(files["morph.png"], args.morph_series)
+
+    # --no-motion --no-morph: the other pictures only (one small target).
+    skip_out = out + "-skip"
+    shutil.rmtree(skip_out, ignore_errors=True)
+    rc, text = run([args.gallery, "--out", skip_out, "--targets", "circle", "--flow", "circle",
+                    "--gif-frames", "2", "--no-motion", "--no-morph"], 120)
+    written = sorted(os.listdir(skip_out)) if os.path.isdir(skip_out) else []
+    check(rc == 0 and written == ["flow.gif", "gallery.png", "strip.png"],
+          "--no-motion --no-morph write gallery.png, strip.png and flow.gif only (exit status %s, "
+          "wrote %s)" % (rc, written))
 
     # Bad input: a clear message, a failing exit status, nothing written.
     bad_out = out + "-bad"
