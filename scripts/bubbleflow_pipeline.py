@@ -58,6 +58,11 @@ def load_plugin():
     global _loaded
     if _loaded:
         return
+    if hasattr(simple, "BubbleFlow"):
+        # Already in this process (a satellite rank under mpiexec gets it from
+        # rank 0's session): loading it again only logs "Plugin load failed".
+        _loaded = True
+        return
     path = plugin_path()
     if not os.path.exists(path):
         raise RuntimeError("BubbleFlow plugin not found at %s; run ./scripts/test or set "

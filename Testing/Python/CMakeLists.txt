@@ -37,3 +37,31 @@ if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
     endif ()
   endforeach ()
 endif ()
+
+# scripts/batch.py under mpiexec exactly as README documents it (no extra
+# environment, from a working directory of its own): 1 and 2 ranks give the
+# same table and files, each image is simulated by one rank (image k on rank
+# k mod 2), and bad images on rank 1 fail alone, exit status 1, no hang.
+# batch.py renders final.png, so it runs under Xvfb; the driver is a plain
+# Python (a pvpython driver would be an MPI process itself).
+if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE AND XVFB_RUN)
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  if (Python3_EXECUTABLE)
+    set(mpi_batch_driver "${Python3_EXECUTABLE}")
+  else ()
+    set(mpi_batch_driver "${PVPYTHON_EXECUTABLE}")
+  endif ()
+  set(mpi_batch_targets)
+  foreach (target star heart plus crescent)
+    list(APPEND mpi_batch_targets "${BUBBLEFLOW_DATA_DIR}/Targets/${target}.png")
+  endforeach ()
+  add_test(NAME Python.MpiBatch
+    COMMAND ${XVFB_RUN} -n 191 -a -s "-screen 0 1280x1024x24 -noreset"
+      -e "${BUBBLEFLOW_TEST_TEMP_DIR}/xvfb-mpi-batch.log"
+      ${mpi_batch_driver} "${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_batch.py"
+      --mpiexec "${MPIEXEC_EXECUTABLE}" --pvbatch "${PVBATCH_EXECUTABLE}"
+      --plugin "${BUBBLEFLOW_PLUGIN_FILE}" --work "${BUBBLEFLOW_TEST_TEMP_DIR}/mpi_batch"
+      ${mpi_batch_targets})
+  # Concurrent `xvfb-run -a` calls can pick the same display (GUI tests).
+  set_tests_properties(Python.MpiBatch PROPERTIES TIMEOUT 300 RESOURCE_LOCK bubbleflow_xvfb)
+endif ()
