@@ -1,5 +1,6 @@
 // BubbleFlow: 2D soap bubbles as closed curves. See BubbleSolver.h and METHOD.md.
 #include "BubbleSolver.h"
+#include "LoopChecks.h"
 #include "TargetField.h"
 
 #include <algorithm>
@@ -41,6 +42,9 @@ inline Vec2 ChordNormal(Vec2 chord)
 /// unstable with these parameters, and going on would only eat memory.
 constexpr std::size_t RunawayGrowthFactor = 64;
 constexpr std::size_t RunawayMinimumVertices = 100000;
+
+/// Steps between two self-crossing checks (pinch-off, BubbleSolver.h step 5).
+constexpr long long PinchOffInterval = 4;
 } // namespace
 
 const char* LoopStatusMessage(LoopStatus s)
@@ -205,6 +209,7 @@ void BubbleSolver::Clear()
   this->LoopsData.clear();
   this->CurrentTime = 0.0;
   this->Steps = 0;
+  this->PinchOffs = 0;
   this->EdgeLength = 0.0;
   this->InitialScale = 0.0;
   this->Error.clear();
@@ -588,7 +593,48 @@ BubbleSolver::Status BubbleSolver::StepLoop(std::size_t k)
   double area = 0.0;
   const double d = this->AreaCorrection(k, area);
   loop.LastCorrection = d;
-  return this->MoveLoop(loop, d, area);
+  const Status st = this->MoveLoop(loop, d, area);
+  // Pinch-off (step 5) every PinchOffInterval steps: the check costs about
+  // as much as a step, and an inverted lobe formed in between has had only a
+  // few steps to grow when it is cut off.
+  if (st == Status::Ok && (this->Steps + 1) % PinchOffInterval == 0)
+  {
+    this->PinchOff(k);
+  }
+  return st;
+}
+
+bool BubbleSolver::PinchOff(std::size_t k)
+{
+  BubbleLoop& loop = this->LoopsData[k];
+  if (!LoopCrossesItselfFast(loop.X))
+  {
+    return false;
+  }
+  std::vector<LoopPiece> pieces = SplitAtSelfCrossings(loop.X, loop.V);
+  std::size_t best = pieces.size();
+  for (std::size_t i = 0; i < pieces.size(); ++i)
+  {
+    if (pieces[i].Area > 0.0 && pieces[i].X.size() >= 3 &&
+      (best == pieces.size() || pieces[i].Area > pieces[best].Area))
+    {
+      best = i;
+    }
+  }
+  if (best == pieces.size())
+  {
+    return false; // no piece of positive area: leave the loop as it is
+  }
+  loop.X.swap(pieces[best].X);
+  loop.V.swap(pieces[best].V);
+  if (loop.V.size() != loop.X.size())
+  {
+    loop.V.assign(loop.X.size(), Vec2{});
+  }
+  loop.Curvature.assign(loop.X.size(), 0.0);
+  loop.Drive.assign(loop.X.size(), Vec2{});
+  ++this->PinchOffs;
+  return true;
 }
 
 namespace

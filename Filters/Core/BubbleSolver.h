@@ -15,7 +15,18 @@
  *      offset), toward the loop's absolute target area;
  *   4. v = exp(-Attenuation dt) (x_new - x) / dt; with a moving target and
  *      TargetVelocityFeedForward, v = u_T + exp(-Attenuation dt) ((x_new -
- *      x) / dt - u_T), the exact step of a_att = -Attenuation (v - u_T).
+ *      x) / dt - u_T), the exact step of a_att = -Attenuation (v - u_T);
+ *   5. pinch-off (front tracking), checked every 4th step (the check costs
+ *      about as much as a step): if the loop crosses itself (the two
+ *      sides of a thin protrusion pushed through each other), it is cut and
+ *      reconnected at its crossings (SplitAtSelfCrossings, LoopChecks.h) and
+ *      only the piece of largest positive area is kept, with the bubble's
+ *      identity, target-area bookkeeping (absolute A_0) and the velocities
+ *      of its vertices. Inverted lobes (negative area, winding number -1,
+ *      which the region force would inflate without bound) and every other
+ *      positive piece (a film pinched off outside the target, droplets) are
+ *      dropped; the next step's exact area correction restores the bubble's
+ *      area. A loop that never crosses itself is untouched (bit for bit).
  * The field is a static DriverFieldView (SetField) or a target that changes
  * in time (SetTarget, TargetField.h: "the field at time t"), read at each
  * step's start for the drive and at its end for the area and u_T.
@@ -181,6 +192,12 @@ public:
   double FineBlurWeightAt(double t) const;
   /// The edge length used for remeshing (resolved from the first loops).
   double ResolvedEdgeLength() const { return this->EdgeLength; }
+  /// How many times a loop crossed itself and was pinched off (step 5) so far.
+  long long PinchOffCount() const { return this->PinchOffs; }
+  /// Step 5 on loop k alone: cuts it at its self-crossings and keeps the
+  /// piece of largest positive area (velocities carried, other per-vertex
+  /// outputs resized). False (loop untouched) if it does not cross itself.
+  bool PinchOff(std::size_t k);
 
 private:
   void RemeshLoop(BubbleLoop& loop) const;
@@ -202,6 +219,7 @@ private:
   std::vector<BubbleLoop> LoopsData;
   double CurrentTime{ 0.0 };
   long long Steps{ 0 };
+  long long PinchOffs{ 0 };
   double EdgeLength{ 0.0 };
   double InitialScale{ 0.0 };
   std::string Error;

@@ -47,6 +47,38 @@ struct LoopIntersection
  */
 bool LoopSelfIntersects(const std::vector<Vec2>& x, LoopIntersection* where = nullptr);
 
+/**
+ * The same answer as LoopSelfIntersects (without the crossing pair), tuned
+ * to run after every solver step: edge bounding boxes hashed into a uniform
+ * grid of about twice the mean edge length, bucketed by a counting sort (O(N),
+ * no comparison sort), buffers reused per thread. Pairs sharing a bucket are
+ * tested with the same exact predicates.
+ */
+bool LoopCrossesItselfFast(const std::vector<Vec2>& x);
+
+/// One simple piece of a loop cut at its self-crossings (SplitAtSelfCrossings).
+struct LoopPiece
+{
+  std::vector<Vec2> X;
+  std::vector<Vec2> V; ///< per-vertex values carried along with X (velocities)
+  double Area{ 0.0 };  ///< signed area: > 0 counter-clockwise, < 0 an inverted lobe
+};
+
+/**
+ * Front-tracking pinch-off: cuts the closed loop x at a crossing pair of
+ * edges (LoopSelfIntersects) and reconnects it there, so a figure-eight
+ * becomes two loops that share the crossing point, and repeats on each piece
+ * until every piece is simple (or `maxCuts` cuts were made; the remaining
+ * pieces are returned as they are). `v` holds one value per vertex (may be
+ * empty); the crossing point gets the mean of the values interpolated along
+ * its two edges. Consecutive repeated points are dropped; pieces with fewer
+ * than 3 points are dropped. Each cut strictly shortens both pieces, so the
+ * loop of n vertices yields at most n pieces. A loop that does not cross
+ * itself comes back as one piece, unchanged.
+ */
+std::vector<LoopPiece> SplitAtSelfCrossings(
+  const std::vector<Vec2>& x, const std::vector<Vec2>& v, std::size_t maxCuts = 100000);
+
 } // namespace bubbleflow
 
 #endif
