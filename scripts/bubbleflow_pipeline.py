@@ -194,3 +194,228 @@ def write_json(path, obj):
 def log(msg):
     sys.stdout.write("[bubbleflow] %s\n" % msg)
     sys.stdout.flush()
+
+
+# --- Targets in time: morphs through keyframed images, moving targets -------
+#
+# Both build the same chain with a temporal target in front of the field:
+#
+#   morph:  TargetImageReader(NAME.png.series) -> ImageToDriverField -> BubbleFlow
+#   motion: TargetImageReader -> TargetMotion -> ImageToDriverField -> BubbleFlow
+#
+# and keep the proxies that look at the target at other times apart from the
+# ones the flow reads (one output asked for two times gives both the last).
+
+# The single-target goals a keyframe is judged by (README, Shape control).
+KEYFRAME_GOALS = {"iou": 0.97, "hausdorff_px": 3.0}
+
+# Morph timing, time units: each keyframe is held for MORPH_HOLD, then
+# blended into the next over MORPH_BLEND (Linear; Hold switches at the next
+# keyframe's start). 40 covers the area ramp (AreaRampTime 20) and the
+# settling; with these values every ordered pair of the nine shipped targets
+# (72) meets the goals at the end of the second hold, with Hold and Linear.
+MORPH_HOLD = 40.0
+MORPH_BLEND = 10.0
+
+# Target Motion demo path: a capture phase (the seed grows into the still
+# target, IoU >= 0.95 by t = 24 on the whole suite), then keyframes 40 apart:
+# 30 px right, 60 px left while turning 45 degrees, 30 px right back to the
+# middle. Smooth interpolation: 1.1 px per time unit on average, at most
+# 2.25 (the middle leg), 1.1 degrees per time unit. 256-pixel targets stay
+# inside their image all the way (the star's tips are 99 px from its
+# centroid).
+MOTION_CAPTURE = 30.0
+MOTION_KEYFRAMES = {
+    "times": [0.0, 40.0, 80.0, 120.0],          # after the capture phase
+    "offsets": [0.0, 0.0, 30.0, 0.0, -30.0, 0.0, 0.0, 0.0],
+    "angles": [0.0, 0.0, 45.0, 45.0],
+    "scales": [1.0, 1.0, 1.0, 1.0],
+}
+
+
+class TemporalPipeline(Pipeline):
+    """A Pipeline whose target changes in time. `reader` is the temporal
+    target the field is computed from (the series reader, or Target Motion
+    for a motion); `source` the still image reader(s); `keyframes` a list of
+    dicts (index, time, ...) at which the bubble is judged."""
+
+    def __init__(self, reader, field, seed, flow, keyframes, kind):
+        Pipeline.__init__(self, reader, field, seed, flow)
+        self.keyframes = keyframes
+        self.kind = kind
+        self.extra = {}
+
+
+def frame_interval(flow):
+    """Simulation time between two frames of a Bubble Flow proxy."""
+    return flow.StepsPerFrame * flow.TimeStep
+
+
+def frame_time_at_or_before(times, t, eps=1e-9):
+    """The last frame time <= t (the first frame when none)."""
+    best = times[0]
+    for s in times:
+        if s <= t + eps:
+            best = s
+    return best
+
+
+def morph_keyframes(images, hold=MORPH_HOLD, blend=MORPH_BLEND):
+    """Keyframe k of a morph through `images`: shown from start = k (hold +
+    blend) to end = start + hold, then blended into k + 1 over `blend`.
+    `time` (the end of the hold) is where the bubble is judged."""
+    out = []
+    for k, image in enumerate(images):
+        start = k * (hold + blend)
+        out.append({"index": k, "image": os.path.abspath(image), "start": start,
+                    "end": start + hold, "time": start + hold})
+    return out
+
+
+def morph_series_entries(keyframes, blend=MORPH_BLEND):
+    """The `files` of a NAME.png.series for the keyframes: each image at the
+    start and at the end of its hold (so Linear holds it and blends only
+    between holds; Hold switches at the next keyframe's start)."""
+    files = []
+    for i, kf in enumerate(keyframes):
+        files.append({"name": kf["image"], "time": kf["start"]})
+        if blend > 0 or i == len(keyframes) - 1:
+            files.append({"name": kf["image"], "time": kf["end"]})
+    return files
+
+
+def write_morph_series(path, images, hold=MORPH_HOLD, blend=MORPH_BLEND):
+    """Writes the .series file (ParaView's file-series JSON, absolute image
+    names) of a morph and returns its keyframes."""
+    keyframes = morph_keyframes(images, hold, blend)
+    with open(path, "w") as f:
+        json.dump({"file-series-version": "1.0", "files": morph_series_entries(keyframes, blend)},
+                  f, indent=1)
+        f.write("\n")
+    return keyframes
+
+
+def build_temporal_pipeline(target, seed_target, preset="default", interpolation=None,
+                            flow_overrides=None, field_overrides=None, end_time=None):
+    """Image To Driver Field -> Bubble Flow on a temporal `target` proxy (a
+    series reader, Target Motion, Text Target, ...), the seed placed on
+    `seed_target` (a still image proxy: the first keyframe; None: the field
+    itself, read at its first time). The frames reach
+    `end_time` (default: the field's time range, CoverFieldTimeRange).
+    Returns (field, seed, flow)."""
+    load_plugin()
+    cfg = PRESETS[preset]
+    field = simple.ImageToDriverField(Input=target)
+    # explicit: the array domain may pick another array of a temporal input
+    field.MaskArray = ["POINTS", "TargetMask"]
+    for k, v in dict(cfg["field"], **(field_overrides or {})).items():
+        setattr(field, k, v)
+    seed = simple.BubbleSeed(Target=seed_target if seed_target is not None else field)
+    flow = simple.BubbleFlow(Input=seed, DriverField=field)
+    if interpolation is not None:
+        flow.TargetInterpolation = interpolation
+    for k, v in dict(cfg["flow"], **(flow_overrides or {})).items():
+        setattr(flow, k, v)
+    if end_time is not None:
+        flow.NumberOfFrames = int(math.ceil(end_time / frame_interval(flow) - 1e-9))
+    flow.UpdatePipelineInformation()  # TimestepValues for the frames just set
+    return field, seed, flow
+
+
+def build_morph_pipeline(images, series_path, hold=MORPH_HOLD, blend=MORPH_BLEND,
+                         interpolation="Linear", preset="default", flow_overrides=None,
+                         field_overrides=None):
+    """A morph through `images` (two or more, one size): writes the series
+    file at `series_path` (NAME.png.series), reads it with Target Image
+    Reader, and runs the flow through it with TargetInterpolation
+    `interpolation` ("Hold" or "Linear"). The seed is placed on the first
+    image. p.keyframes[k]["target"] is a reader of image k alone (the
+    metrics' target at the end of its hold); p.extra["display"] a second
+    reader of the series, for pictures."""
+    load_plugin()
+    keyframes = write_morph_series(series_path, images, hold, blend)
+    reader = simple.TargetImageReader(FileName=os.path.abspath(series_path))
+    alone = [simple.TargetImageReader(FileName=kf["image"]) for kf in keyframes]
+    field, seed, flow = build_temporal_pipeline(reader, alone[0], preset, interpolation,
+                                                flow_overrides, field_overrides,
+                                                end_time=keyframes[-1]["end"])
+    for kf, r in zip(keyframes, alone):
+        kf["target"] = r
+    p = TemporalPipeline(reader, field, seed, flow, keyframes, "morph")
+    p.extra["series"] = os.path.abspath(series_path)
+    p.extra["display"] = simple.TargetImageReader(FileName=os.path.abspath(series_path))
+    return p
+
+
+def build_motion_pipeline(image_path, times=None, offsets=None, angles=None, scales=None,
+                          interpolation="Smooth", preset="default", flow_overrides=None,
+                          field_overrides=None, capture=MOTION_CAPTURE):
+    """A target moved by Target Motion: `times` (absolute; default
+    MOTION_KEYFRAMES' times after `capture`), `offsets` (x, y per keyframe),
+    `angles` (degrees), `scales`. p.extra["mask"] is a second Target Motion
+    with the same keyframes (the moving mask for metrics and pictures)."""
+    load_plugin()
+    if times is None:
+        times = [capture + t for t in MOTION_KEYFRAMES["times"]]
+        offsets = MOTION_KEYFRAMES["offsets"] if offsets is None else offsets
+        angles = MOTION_KEYFRAMES["angles"] if angles is None else angles
+        scales = MOTION_KEYFRAMES["scales"] if scales is None else scales
+    track = {"KeyframeTimes": list(times), "KeyframeOffsets": list(offsets or []),
+             "KeyframeAngles": list(angles or []), "KeyframeScales": list(scales or []),
+             "Interpolation": interpolation}
+    reader = simple.TargetImageReader(FileName=os.path.abspath(image_path))
+    motion = simple.TargetMotion(Input=reader, **track)
+    field, seed, flow = build_temporal_pipeline(motion, None, preset, None, flow_overrides,
+                                                field_overrides, end_time=times[-1])
+    keyframes = []
+    for k, t in enumerate(times):
+        kf = {"index": k, "time": float(t)}
+        if offsets:
+            kf["offset"] = [float(offsets[2 * k]), float(offsets[2 * k + 1])]
+        if angles:
+            kf["angle_deg"] = float(angles[k])
+        if scales:
+            kf["scale"] = float(scales[k])
+        keyframes.append(kf)
+    p = TemporalPipeline(motion, field, seed, flow, keyframes, "motion")
+    p.extra["image"] = reader
+    p.extra["mask"] = simple.TargetMotion(Input=reader, **track)
+    p.extra["track"] = track
+    return p
+
+
+def metrics_against(flow, target, t):
+    """Bubble Shape Metrics of `flow` at time t against any target image
+    proxy (a reader of one keyframe, a second Target Motion, ...), a dict."""
+    m = simple.BubbleShapeMetrics(Input=flow, Target=target)
+    m.UpdatePipeline(t)
+    table = servermanager.Fetch(m)
+    out = {}
+    for i in range(table.GetNumberOfColumns()):
+        col = table.GetColumn(i)
+        out[table.GetColumnName(i)] = col.GetValue(0) if col.GetNumberOfTuples() else float("nan")
+    simple.Delete(m)
+    return out
+
+
+def keyframe_result(m, goals=KEYFRAME_GOALS):
+    """metrics_against's dict as a keyframe's metrics, with the goals met."""
+    iou = m.get("IoU", float("nan"))
+    hd = m.get("HausdorffDistance", float("nan"))
+    met = {"iou": bool(iou >= goals["iou"]), "hausdorff_px": bool(hd <= goals["hausdorff_px"])}
+    return {"iou": iou, "hausdorff_px": hd, "mean_distance_px": m.get("MeanDistance"),
+            "area_error": m.get("AreaError"), "max_corner_gap_px": m.get("MaxCornerGap"),
+            "goals_met": met, "met": all(met.values())}
+
+
+def motion_pose(mask, t):
+    """Target Motion's pose at time t: (centre of the moved target, offset,
+    angle in radians, scale); the centre is where the still target's Center
+    (its area centroid by default) has moved to."""
+    img = fetch(mask, t)
+    fd = img.GetFieldData()
+    pose = fd.GetArray("TargetMotionPose")
+    center = fd.GetArray("TargetMotionCenter")
+    o = (pose.GetValue(0), pose.GetValue(1))
+    c = (center.GetValue(0) + o[0], center.GetValue(1) + o[1])
+    return c, o, pose.GetValue(2), pose.GetValue(3)

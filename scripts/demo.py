@@ -1,20 +1,39 @@
 """The main job: a target image in, the bubble's animation out.
 
 Run through ./scripts/demo (which installs, builds and starts this under
-pvpython and Xvfb). Usage: demo.py [TARGET_IMAGE] [--out DIR] [--preset NAME]
+pvpython and Xvfb). Usage:
+
+    demo.py [TARGET_IMAGE] [--out DIR] [--preset NAME]
+    demo.py --morph A.png,B.png[,C.png...] [--hold T] [--blend T] [--interpolation hold|linear]
+    demo.py --motion [TARGET_IMAGE] [--interpolation smooth|linear]
+
+--morph: the bubble morphs through keyframed targets (each held for --hold
+time units, blended into the next over --blend; a NAME.png.series file in the
+output folder gives the reader those times), judged at the end of each hold
+against that keyframe's own image. --motion: a target (default star.png)
+moved along a keyframed path by Target Motion after a capture phase, judged
+at each keyframe and tracked every frame (IoU with the moving mask, centroid
+lag). Both write the default demo's outputs, with metrics per keyframe.
 """
 import argparse
+import math
 import os
+import re
 import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bubbleflow_pipeline as bf  # noqa: E402
 
-from paraview import simple  # noqa: E402
+from paraview import servermanager, simple  # noqa: E402
 
 
-def make_view(p, size):
+def make_view(p, size, target_proxy=None, array="TargetMask", rgb_points=None):
+    """The picture: `target_proxy` (default p.reader) in gray on white, coloured
+    by point array `array` through `rgb_points`, behind the blue bubble."""
+    target_proxy = p.reader if target_proxy is None else target_proxy
+    if rgb_points is None:
+        rgb_points = [0.0, 1.0, 1.0, 1.0, 1.0, 0.78, 0.78, 0.78]
     view = simple.CreateView("RenderView")
     view.ViewSize = size
     view.OrientationAxesVisibility = 0
@@ -26,13 +45,13 @@ def make_view(p, size):
     view.InteractionMode = "2D"
 
     # The target in light gray on white, behind the bubble.
-    target = simple.Show(p.reader, view)
+    target = simple.Show(target_proxy, view)
     target.Representation = "Slice"
-    simple.ColorBy(target, ("POINTS", "TargetMask"))
-    lut = simple.GetColorTransferFunction("TargetMask")
-    lut.RGBPoints = [0.0, 1.0, 1.0, 1.0, 1.0, 0.78, 0.78, 0.78]
+    simple.ColorBy(target, ("POINTS", array))
+    lut = simple.GetColorTransferFunction(array)
+    lut.RGBPoints = rgb_points
     lut.AutomaticRescaleRangeMode = "Never"
-    lut.RescaleTransferFunction(0.0, 1.0)
+    lut.RescaleTransferFunction(rgb_points[0], rgb_points[-4])
     target.SetScalarBarVisibility(view, False)
     target.Position = [0.0, 0.0, -1.0]
 
@@ -46,7 +65,7 @@ def make_view(p, size):
 
     simple.Render(view)
     view.ResetCamera(False)
-    info = p.reader.GetDataInformation()
+    info = target_proxy.GetDataInformation()
     b = info.GetBounds()
     cx, cy = 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3])
     view.CameraPosition = [cx, cy, 1000.0]
@@ -57,21 +76,437 @@ def make_view(p, size):
     return view
 
 
-def main(argv):
-    ap = argparse.ArgumentParser(description="Run BubbleFlow on a target image.")
-    ap.add_argument("target", nargs="?", default=bf.DEFAULT_TARGET,
-                    help="target image (PNG, JPEG, BMP, TIFF, PGM, PBM); default %(default)s")
+def parse_args(argv):
+    ap = argparse.ArgumentParser(
+        prog="demo",
+        description="Run BubbleFlow on a target image, through a morph of several (--morph) "
+                    "or on a moving target (--motion).")
+    ap.add_argument("target", nargs="?", default=None,
+                    help="target image (PNG, JPEG, BMP, TIFF, PGM, PBM); default %s" % bf.DEFAULT_TARGET)
     ap.add_argument("--out", default=os.path.join(bf.ROOT, "out"), help="output folder (default out/)")
     ap.add_argument("--preset", default="default", choices=sorted(bf.PRESETS))
     ap.add_argument("--size", type=int, default=512, help="picture size in pixels")
+    ap.add_argument("--morph", metavar="A.png,B.png[,...]",
+                    help="morph through these targets (two or more images of one size, comma-separated)")
+    ap.add_argument("--motion", nargs="?", const="", default=None, metavar="TARGET",
+                    help="move TARGET (default star.png) along a keyframed path with Target Motion")
+    ap.add_argument("--hold", type=float, default=None,
+                    help="--morph: time units each keyframe is held (default %g)" % bf.MORPH_HOLD)
+    ap.add_argument("--blend", type=float, default=None,
+                    help="--morph: time units of the blend from one hold to the next (default %g)"
+                         % bf.MORPH_BLEND)
+    ap.add_argument("--interpolation", default=None,
+                    help="--morph: hold or linear (default linear); --motion: smooth or linear "
+                         "(default smooth)")
     args = ap.parse_args(argv)
 
+    if args.morph is not None and args.motion is not None:
+        ap.error("--morph and --motion are two different demos: give one of them")
+    if args.morph is None and (args.hold is not None or args.blend is not None):
+        ap.error("--hold and --blend set the timing of a --morph")
+    if args.morph is not None:
+        if args.target is not None:
+            ap.error("--morph takes its images as one comma-separated list "
+                     "(--morph A.png,B.png,C.png), got the extra argument '%s'" % args.target)
+        args.images = [x.strip() for x in args.morph.split(",")]
+        if any(not x for x in args.images):
+            ap.error("--morph '%s' has an empty name in its comma-separated list" % args.morph)
+        if len(args.images) < 2:
+            ap.error("--morph needs at least 2 target images, comma-separated "
+                     "(--morph A.png,B.png), got 1: '%s'" % args.morph)
+        args.interpolation = (args.interpolation or "linear").lower()
+        if args.interpolation not in ("hold", "linear"):
+            ap.error("--interpolation for --morph is hold or linear, got '%s'" % args.interpolation)
+        args.hold = bf.MORPH_HOLD if args.hold is None else args.hold
+        args.blend = bf.MORPH_BLEND if args.blend is None else args.blend
+        if not (args.hold > 0 and math.isfinite(args.hold)):
+            ap.error("--hold must be a number of time units > 0, got %g" % args.hold)
+        if not (args.blend >= 0 and math.isfinite(args.blend)):
+            ap.error("--blend must be a number of time units >= 0, got %g" % args.blend)
+        if args.blend == 0 and args.interpolation == "linear":
+            ap.error("--blend 0 leaves nothing to blend: give --blend > 0 or --interpolation hold")
+    elif args.motion is not None:
+        if args.motion and args.target is not None and args.motion != args.target:
+            ap.error("give the --motion target once (--motion TARGET), got '%s' and '%s'"
+                     % (args.motion, args.target))
+        args.target = args.motion or args.target or bf.DEFAULT_TARGET
+        args.interpolation = (args.interpolation or "smooth").lower()
+        if args.interpolation not in ("smooth", "linear"):
+            ap.error("--interpolation for --motion is smooth or linear, got '%s'" % args.interpolation)
+    else:
+        if args.interpolation is not None:
+            ap.error("--interpolation applies to --morph (hold, linear) and --motion (smooth, linear)")
+        args.target = bf.DEFAULT_TARGET if args.target is None else args.target
+    if args.size < 16:
+        ap.error("--size must be at least 16 pixels, got %d" % args.size)
+    return args
+
+
+def still_field(image, preset):
+    """Image To Driver Field of a still image with the preset's field settings
+    (field.vti of the temporal demos: the first keyframe's field)."""
+    field = simple.ImageToDriverField(Input=image)
+    field.MaskArray = ["POINTS", "TargetMask"]
+    for k, v in bf.PRESETS[preset]["field"].items():
+        setattr(field, k, v)
+    return field
+
+
+def metrics_row(metrics, t):
+    """The one-row table of a Bubble Shape Metrics proxy at time t, a dict."""
+    metrics.UpdatePipeline(t)
+    table = servermanager.Fetch(metrics)
+    out = {}
+    for i in range(table.GetNumberOfColumns()):
+        col = table.GetColumn(i)
+        out[table.GetColumnName(i)] = col.GetValue(0) if col.GetNumberOfTuples() else float("nan")
+    return out
+
+
+def prepare_out(out):
+    """The output folder with frames/, without a previous run's frames and
+    bubble/*.vtp (a longer run before would leave extra ones behind)."""
+    os.makedirs(os.path.join(out, "frames"), exist_ok=True)
+    for sub, pattern in (("frames", r"frame_\d{4,}\.png$"), ("bubble", r"bubble_\d+_\d+\.vtp$")):
+        folder = os.path.join(out, sub)
+        if os.path.isdir(folder):
+            for name in os.listdir(folder):
+                if re.match(pattern, name):
+                    os.remove(os.path.join(folder, name))
+    return out
+
+
+def render_frame(view, flow, t, out, k, size):
+    """Frame k at time t: the picture, and the bubble's loops (None: stopped)."""
+    view.ViewTime = t
+    flow.UpdatePipeline(t)
+    # SaveScreenshot renders the view itself (an extra Render would draw twice)
+    simple.SaveScreenshot(os.path.join(out, "frames", "frame_%04d.png" % k), view,
+                          ImageResolution=[size, size])
+    loops = bf.loops_of(bf.fetch(flow, t))
+    if not loops:
+        sys.stderr.write("demo: the simulation stopped at t = %g (see the error above)\n" % t)
+        return None
+    return loops
+
+
+def write_movie(frames, movie, rate=15):
+    """bubble.avi from the frames already drawn (FFMPEG, as SaveAnimation
+    writes it; the frames are not rendered a second time)."""
+    from vtkmodules.vtkIOFFMPEG import vtkFFMPEGWriter
+    from vtkmodules.vtkIOImage import vtkPNGReader
+    writer = vtkFFMPEGWriter()
+    writer.SetFileName(movie)
+    writer.SetRate(rate)
+    reader = vtkPNGReader()
+    for k, frame in enumerate(frames):
+        reader.SetFileName(frame)
+        reader.Modified()
+        reader.Update()
+        if k == 0:
+            writer.SetInputConnection(reader.GetOutputPort())
+            writer.Start()
+        writer.Write()
+    writer.End()
+    if writer.GetError() or not os.path.isfile(movie) or os.path.getsize(movie) == 0:
+        raise RuntimeError("vtkFFMPEGWriter failed on %s" % movie)
+
+
+def write_series_outputs(view, flow, out, size, nframes):
+    """final.png, bubble.pvd (+ bubble/*.vtp) and bubble.avi (the frames
+    frame_0000.png ... in order). Returns the movie's name or None."""
+    t0 = time.time()
+    simple.SaveScreenshot(os.path.join(out, "final.png"), view, ImageResolution=[size, size])
+    simple.SaveData(os.path.join(out, "bubble.pvd"), proxy=flow, WriteTimeSteps=1,
+                    DataMode="Binary")
+    movie = os.path.join(out, "bubble.avi")
+    try:
+        write_movie([os.path.join(out, "frames", "frame_%04d.png" % k) for k in range(nframes)],
+                    movie, rate=15)
+    except Exception as e:  # keep the rest of the outputs
+        sys.stderr.write("demo: could not write the animation: %s\n" % e)
+        return None
+    bf.log("wrote final.png, bubble.pvd and bubble.avi in %.1f s" % (time.time() - t0))
+    return os.path.basename(movie)
+
+
+def goal_words(result):
+    missed = [k for k, ok in sorted(result["goals_met"].items()) if not ok]
+    return "goals met" if not missed else "missed: " + ", ".join(missed)
+
+
+def run_morph(args):
+    """--morph A,B,C: the bubble through keyframed targets (a .series file)."""
+    images = [os.path.abspath(x) for x in args.images]
+    for given in args.images:
+        problem = bf.check_image(given)
+        if problem:
+            sys.stderr.write("demo: %s\n" % problem)
+            return 2
+    out = prepare_out(os.path.abspath(args.out))
+    start = time.time()
+
+    ext = os.path.splitext(images[0])[1].lower() or ".png"
+    series = os.path.join(out, "morph%s.series" % ext)
+    interpolation = {"hold": "Hold", "linear": "Linear"}[args.interpolation]
+    p = bf.build_morph_pipeline(images, series, args.hold, args.blend, interpolation,
+                                preset=args.preset)
+    for kf in p.keyframes:
+        kf["target"].UpdatePipeline()
+        if kf["target"].GetDataInformation().GetNumberOfPoints() == 0:
+            sys.stderr.write("demo: could not read '%s' as an image (see the error above)\n"
+                             % kf["image"])
+            return 2
+    # Through the series, keyframe by keyframe: images of different sizes are
+    # refused by the reader (its error names both files and sizes).
+    for kf in p.keyframes:
+        p.reader.UpdatePipeline(kf["start"])
+        if p.reader.GetDataInformation().GetNumberOfPoints() == 0:
+            sys.stderr.write("demo: the morph cannot use keyframe %d, '%s' (see the reader's error "
+                             "above; the images of a morph must share their size)\n"
+                             % (kf["index"], kf["image"]))
+            return 2
+    field0 = still_field(p.keyframes[0]["target"], args.preset)
+    field0.UpdatePipeline()
+    if field0.GetDataInformation().GetNumberOfPoints() == 0:
+        sys.stderr.write("demo: no driver field for '%s' (see the error above)\n" % images[0])
+        return 2
+    simple.SaveData(os.path.join(out, "field.vti"), proxy=field0, DataMode="Binary")
+
+    times = p.times
+    bf.log("morph through %s (%s, hold %g, blend %g), %d frames to t = %g"
+           % (", ".join(os.path.basename(x) for x in images), interpolation, args.hold, args.blend,
+              len(times), times[-1]))
+
+    # The picture's target is the temporal target as the flow sees it: the
+    # held image, or with Linear the blended signed distance (its zero level
+    # is the morphing outline) of a second reader of the same series.
+    display = p.extra["display"]
+    if interpolation == "Linear":
+        display_field = simple.ImageToDriverField(Input=display)
+        display_field.MaskArray = ["POINTS", "TargetMask"]  # (its array domain may pick another)
+        shown = simple.TemporalInterpolator(Input=display_field)
+        view = make_view(p, [args.size, args.size], shown, "SignedDistance",
+                         [-0.5, 0.78, 0.78, 0.78, 0.5, 1.0, 1.0, 1.0])
+    else:
+        view = make_view(p, [args.size, args.size], display)
+
+    judged = {}
+    for kf in p.keyframes:
+        kf["frame_time"] = bf.frame_time_at_or_before(times, kf["time"])
+        judged.setdefault(kf["frame_time"], []).append(kf)
+    centroids = []
+    every = max(1, len(times) // 10)
+    for k, t in enumerate(times):
+        loops = render_frame(view, p.flow, t, out, k, args.size)
+        if loops is None:
+            return 1
+        centroids.append(bf.area_centroid(loops[0])[0])
+        for kf in judged.get(t, []):
+            kf["result"] = bf.keyframe_result(bf.metrics_against(p.flow, kf["target"], t))
+            r = kf["result"]
+            bf.log("keyframe %d (%s) at t = %g: IoU %.4f, Hausdorff %.2f px, area error %.2e: %s"
+                   % (kf["index"], os.path.basename(kf["image"]), t, r["iou"], r["hausdorff_px"],
+                      r["area_error"], goal_words(r)))
+        if k % every == 0 or k == len(times) - 1:
+            bf.log("frame %d/%d  t = %.2f  %.1f s" % (k, len(times) - 1, t, time.time() - start))
+    movie = write_series_outputs(view, p.flow, out, args.size, len(times))
+
+    keyframes = []
+    for kf in p.keyframes:
+        # jitter: RMS centroid speed over the last quarter of the hold
+        window = [(c, t) for c, t in zip(centroids, times)
+                  if kf["end"] - 0.25 * args.hold - 1e-9 <= t <= kf["frame_time"] + 1e-9]
+        pixel = kf["target"].PixelSize
+        entry = {"index": kf["index"], "target": kf["image"], "start": kf["start"],
+                 "end": kf["end"], "time": kf["frame_time"],
+                 "jitter_px_per_time": bf.jitter([c for c, _ in window], [t for _, t in window],
+                                                 fraction=1.0) / pixel}
+        entry.update(kf["result"])
+        keyframes.append(entry)
+    last = keyframes[-1]
+    metrics = {
+        "mode": "morph",
+        "targets": images,
+        "series": os.path.basename(series),
+        "interpolation": args.interpolation,
+        "hold": args.hold,
+        "blend": args.blend,
+        "preset": args.preset,
+        "frames": len(times),
+        "simulated_time": times[-1],
+        "goals": {"iou_min": bf.KEYFRAME_GOALS["iou"],
+                  "hausdorff_px_max": bf.KEYFRAME_GOALS["hausdorff_px"]},
+        "keyframes": keyframes,
+        "all_goals_met": all(kf["met"] for kf in keyframes),
+        # the last keyframe's, as the default demo reports its one target
+        "iou": last["iou"],
+        "hausdorff_px": last["hausdorff_px"],
+        "mean_distance_px": last["mean_distance_px"],
+        "area_error": last["area_error"],
+        "max_corner_gap_px": last["max_corner_gap_px"],
+        "jitter_px_per_time": last["jitter_px_per_time"],
+        "wall_time_s": time.time() - start,
+        "animation": movie,
+    }
+    bf.write_json(os.path.join(out, "metrics.json"), metrics)
+    bf.log("done in %.1f s: %d of %d keyframes meet the goals (IoU >= %g, Hausdorff <= %g px) -> %s"
+           % (metrics["wall_time_s"], sum(kf["met"] for kf in keyframes), len(keyframes),
+              bf.KEYFRAME_GOALS["iou"], bf.KEYFRAME_GOALS["hausdorff_px"], out))
+    return 0
+
+
+def run_motion(args):
+    """--motion [TARGET]: a target moved along a keyframed path by Target Motion."""
     problem = bf.check_image(args.target)
     if problem:
         sys.stderr.write("demo: %s\n" % problem)
         return 2
-    out = os.path.abspath(args.out)
-    os.makedirs(os.path.join(out, "frames"), exist_ok=True)
+    out = prepare_out(os.path.abspath(args.out))
+    start = time.time()
+
+    interpolation = {"smooth": "Smooth", "linear": "Linear"}[args.interpolation]
+    p = bf.build_motion_pipeline(args.target, interpolation=interpolation, preset=args.preset)
+    image, mask = p.extra["image"], p.extra["mask"]
+    image.UpdatePipeline()
+    if image.GetDataInformation().GetNumberOfPoints() == 0:
+        sys.stderr.write("demo: could not read '%s' as an image (see the error above)\n" % args.target)
+        return 2
+    field0 = still_field(image, args.preset)
+    field0.UpdatePipeline()
+    if field0.GetDataInformation().GetNumberOfPoints() == 0:
+        sys.stderr.write("demo: no driver field for '%s' (see the error above)\n" % args.target)
+        return 2
+    # the field the flow moves: the target at the first keyframe (still here)
+    simple.SaveData(os.path.join(out, "field.vti"), proxy=field0, DataMode="Binary")
+
+    times = p.times
+    capture = p.keyframes[0]["time"]
+    bf.log("target %s moving (%s) from t = %g to %g, %d frames"
+           % (os.path.basename(args.target), interpolation, capture, p.keyframes[-1]["time"],
+              len(times)))
+    view = make_view(p, [args.size, args.size], mask)
+    probe = simple.BubbleShapeMetrics(Input=p.flow, Target=mask)
+
+    judged = {}
+    for kf in p.keyframes:
+        kf["frame_time"] = bf.frame_time_at_or_before(times, kf["time"])
+        judged.setdefault(kf["frame_time"], []).append(kf)
+    track = {"time": [], "iou": [], "centroid_lag_px": []}
+    lags, target_centres = [], []
+    every = max(1, len(times) // 10)
+    pixel = image.PixelSize
+    for k, t in enumerate(times):
+        loops = render_frame(view, p.flow, t, out, k, args.size)
+        if loops is None:
+            return 1
+        (bx, by), _ = bf.area_centroid(loops[0])
+        row = metrics_row(probe, t)
+        (cx, cy), offset, angle, scale = bf.motion_pose(mask, t)
+        lag = (bx - cx, by - cy)
+        lags.append(lag)
+        target_centres.append((cx, cy))
+        track["time"].append(t)
+        track["iou"].append(row.get("IoU"))
+        track["centroid_lag_px"].append(math.hypot(*lag) / pixel)
+        for kf in judged.get(t, []):
+            r = bf.keyframe_result(row)
+            r["centroid_lag_px"] = math.hypot(*lag) / pixel
+            kf["result"] = r
+            bf.log("keyframe %d at t = %g (offset %.1f, %.1f, angle %.1f deg): IoU %.4f, Hausdorff "
+                   "%.2f px, centroid lag %.3f px: %s"
+                   % (kf["index"], t, offset[0], offset[1], math.degrees(angle), r["iou"],
+                      r["hausdorff_px"], r["centroid_lag_px"], goal_words(r)))
+        if k % every == 0 or k == len(times) - 1:
+            bf.log("frame %d/%d  t = %.2f  IoU %.4f  lag %.3f px  %.1f s"
+                   % (k, len(times) - 1, t, row.get("IoU"), math.hypot(*lag), time.time() - start))
+    simple.Delete(probe)
+    movie = write_series_outputs(view, p.flow, out, args.size, len(times))
+
+    after = [i for i, t in enumerate(times) if t >= capture - 1e-9]
+    worst_iou = min(after, key=lambda i: track["iou"][i])
+    worst_lag = max(after, key=lambda i: track["centroid_lag_px"][i])
+    speeds = [math.hypot(target_centres[i][0] - target_centres[i - 1][0],
+                         target_centres[i][1] - target_centres[i - 1][1]) / (times[i] - times[i - 1])
+              for i in range(1, len(times)) if times[i] > times[i - 1]]
+    tracking = {
+        "from_time": capture,
+        "to_time": times[-1],
+        "min_iou": track["iou"][worst_iou],
+        "min_iou_time": times[worst_iou],
+        "max_centroid_lag_px": track["centroid_lag_px"][worst_lag],
+        "max_centroid_lag_time": times[worst_lag],
+        "mean_centroid_lag_px": sum(track["centroid_lag_px"][i] for i in after) / len(after),
+        "max_target_speed_px_per_time": (max(speeds) if speeds else 0.0) / pixel,
+        "goals": {"iou_min": bf.KEYFRAME_GOALS["iou"], "centroid_lag_px_max": 0.5},
+    }
+    tracking["goals_met"] = {"iou": bool(tracking["min_iou"] >= bf.KEYFRAME_GOALS["iou"]),
+                             "centroid_lag_px": bool(tracking["max_centroid_lag_px"] <= 0.5)}
+    tracking["met"] = all(tracking["goals_met"].values())
+    keyframes = []
+    for kf in p.keyframes:
+        entry = {k: v for k, v in kf.items() if k in ("index", "offset", "angle_deg", "scale")}
+        entry["time"] = kf["frame_time"]
+        entry.update(kf["result"])
+        keyframes.append(entry)
+    # jitter relative to the target: RMS speed of the centroid lag over the
+    # last 20 % of the frames (the target itself moves until the end)
+    n = len(times)
+    first = max(1, int(math.floor(n * 0.8)))
+    rel = [math.hypot(lags[i][0] - lags[i - 1][0], lags[i][1] - lags[i - 1][1]) / (times[i] - times[i - 1])
+           for i in range(first, n) if times[i] > times[i - 1]]
+    final = keyframes[-1]
+    metrics = {
+        "mode": "motion",
+        "target": os.path.abspath(args.target),
+        "interpolation": args.interpolation,
+        "preset": args.preset,
+        "capture_time": capture,
+        "track_keyframes": {k: v for k, v in p.extra["track"].items()},
+        "frames": n,
+        "simulated_time": times[-1],
+        "goals": {"iou_min": bf.KEYFRAME_GOALS["iou"],
+                  "hausdorff_px_max": bf.KEYFRAME_GOALS["hausdorff_px"]},
+        "keyframes": keyframes,
+        "tracking": tracking,
+        "track": track,
+        "all_goals_met": all(kf["met"] for kf in keyframes) and tracking["met"],
+        "iou": final["iou"],
+        "hausdorff_px": final["hausdorff_px"],
+        "mean_distance_px": final["mean_distance_px"],
+        "area_error": final["area_error"],
+        "max_corner_gap_px": final["max_corner_gap_px"],
+        "jitter_px_per_time": (math.sqrt(sum(v * v for v in rel) / len(rel)) if rel else 0.0) / pixel,
+        "wall_time_s": time.time() - start,
+        "animation": movie,
+    }
+    bf.write_json(os.path.join(out, "metrics.json"), metrics)
+    bf.log("done in %.1f s: %d of %d keyframes meet the goals; tracking after t = %g: min IoU %.4f, "
+           "max centroid lag %.3f px -> %s"
+           % (metrics["wall_time_s"], sum(kf["met"] for kf in keyframes), len(keyframes), capture,
+              tracking["min_iou"], tracking["max_centroid_lag_px"], out))
+    return 0
+
+
+def main(argv):
+    try:
+        args = parse_args(argv)
+    except SystemExit as e:  # argparse's usage errors (exit status 2) and --help (0)
+        return e.code if isinstance(e.code, int) else 2
+    if args.morph is not None:
+        return run_morph(args)
+    if args.motion is not None:
+        return run_motion(args)
+    return run_single(args)
+
+
+def run_single(args):
+    """The default demo: one still target."""
+    problem = bf.check_image(args.target)
+    if problem:
+        sys.stderr.write("demo: %s\n" % problem)
+        return 2
+    out = prepare_out(os.path.abspath(args.out))
     start = time.time()
 
     p = bf.build_pipeline(args.target, preset=args.preset)

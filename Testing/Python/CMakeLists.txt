@@ -17,6 +17,9 @@ bubbleflow_add_python_test(PluginPipeline test_plugin_pipeline.py)
 bubbleflow_add_python_test(TargetMotion test_target_motion.py)
 bubbleflow_add_python_test(TextTarget test_text_target.py)
 bubbleflow_add_python_test(ReaderSeries test_reader_series.py)
+bubbleflow_add_python_test(MorphGoals test_morph_goals.py)
+bubbleflow_add_python_test(Morph test_morph.py)
+bubbleflow_add_python_test(DemoModes test_demo_modes.py)
 
 if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
   set(mpi_dir "${BUBBLEFLOW_TEST_TEMP_DIR}/mpi")
@@ -65,3 +68,7 @@ if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE AND XVFB_RUN)
   # Concurrent `xvfb-run -a` calls can pick the same display (GUI tests).
   set_tests_properties(Python.MpiBatch PROPERTIES TIMEOUT 300 RESOURCE_LOCK bubbleflow_xvfb)
 endif ()
+
+# scripts/demo starts its own xvfb-run -a; concurrent xvfb-run calls can
+# pick the same display, so the demo test never runs beside another X test.
+set_tests_properties(Python.DemoModes PROPERTIES RESOURCE_LOCK bubbleflow_xvfb)

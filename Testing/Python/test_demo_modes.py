@@ -1,0 +1,290 @@
+"""The two temporal demos as README documents them, run from a working
+directory of their own with the user's environment (no plugin or Python path
+from the test; scripts/demo starts its own Xvfb and pvpython and checks the
+build):
+
+    <source>/scripts/demo --morph circle.png,star.png,heart.png --out DIR
+    <source>/scripts/demo --motion --out DIR
+
+then looks at what they wrote: every output of the default demo (bubble.pvd
+and one .vtp per frame, field.vti, frames/frame_NNNN.png one per frame,
+final.png, bubble.avi with as many frames, metrics.json), the morph's .series
+file, one metrics entry per keyframe with the goals met (IoU >= 0.97,
+Hausdorff <= 3 px; for the motion also the tracking summary: IoU >= 0.97 with
+the moving mask after the capture phase, centroid lag <= 0.5 px), and that
+the frames show the temporal target with the blue bubble (in the morph the
+picture at the end of each hold overlaps that keyframe's image best; in the
+motion the gray area follows the offsets).
+
+A build tree other than <source>/build is passed to the demo as BF_BUILD
+(as Testing/Pictures does), so it runs this tree's plugin.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+import numpy as np
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkIOImage import vtkPNGReader
+
+SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DEMO = os.path.join(SOURCE, "scripts", "demo")
+TARGETS = os.path.join(SOURCE, "Data", "Targets")
+WORK = os.path.join(os.environ.get("BUBBLEFLOW_TEST_TEMP_DIR", "/tmp"), "demo_modes")
+
+failures = []
+
+
+def check(cond, what):
+    print(("ok:   " if cond else "FAIL: ") + what)
+    sys.stdout.flush()
+    if not cond:
+        failures.append(what)
+    return cond
+
+
+def user_environment():
+    """ctest's environment without what this test's registration adds."""
+    env = dict(os.environ)
+    plugin = env.pop("BUBBLEFLOW_PLUGIN", None)
+    for name in ("BUBBLEFLOW_TEST_TEMP_DIR", "PYTHONPATH", "BUBBLEFLOW_BUILD"):
+        env.pop(name, None)
+    if plugin:
+        # BUILD/lib/paraview-5.11/plugins/BubbleFlow/BubbleFlow.so
+        build = plugin
+        for _ in range(5):
+            build = os.path.dirname(build)
+        if os.path.realpath(build) != os.path.realpath(os.path.join(SOURCE, "build")):
+            env["BF_BUILD"] = build
+    return env
+
+
+def run_demo(args, out):
+    """Runs scripts/demo ARGS --out OUT from a directory of its own; returns
+    (exit status, output, seconds). One retry when Xvfb could not start
+    (concurrent xvfb-run -a calls can race for a display)."""
+    cwd = os.path.join(WORK, "cwd")
+    os.makedirs(cwd, exist_ok=True)
+    cmd = [DEMO] + args + ["--out", out]
+    print("$ cd %s && %s" % (cwd, " ".join(cmd)))
+    sys.stdout.flush()
+    for attempt in range(2):
+        shutil.rmtree(out, ignore_errors=True)
+        start = time.time()
+        proc = subprocess.run(cmd, cwd=cwd, env=user_environment(), stdout=subprocess.PIPE,
+                              stderr=subprocess.STDOUT, universal_newlines=True, timeout=240)
+        seconds = time.time() - start
+        text = proc.stdout
+        if proc.returncode != 0 and "Xvfb failed to start" in text and attempt == 0:
+            print("Xvfb did not start, once more")
+            continue
+        break
+    lines = [ln for ln in text.splitlines() if "swscaler" not in ln]
+    print("\n".join(lines[-25:]))
+    return proc.returncode, text, seconds
+
+
+def read_png(path):
+    r = vtkPNGReader()
+    r.SetFileName(path)
+    r.Update()
+    img = r.GetOutput()
+    nx, ny, _ = img.GetDimensions()
+    a = vtk_to_numpy(img.GetPointData().GetScalars())
+    return a.reshape(ny, nx, -1)[:, :, :3].astype(int)
+
+
+def gray_and_blue(path):
+    """Pixel masks of the target's light gray (0.78) and the bubble's blue."""
+    px = read_png(path)
+    r, g, b = px[:, :, 0], px[:, :, 1], px[:, :, 2]
+    gray = (abs(r - 199) <= 12) & (abs(g - 199) <= 12) & (abs(b - 199) <= 12)
+    blue = (b >= 150) & (r <= 120) & (b - r >= 80)
+    return gray, blue
+
+
+def avi_frames(path):
+    ffprobe = shutil.which("ffprobe")
+    if not ffprobe:
+        return None
+    out = subprocess.run([ffprobe, "-v", "error", "-count_frames", "-select_streams", "v:0",
+                          "-show_entries", "stream=nb_read_frames", "-of", "csv=p=0", path],
+                         stdout=subprocess.PIPE, universal_newlines=True).stdout.strip()
+    try:
+        return int(out.split(",")[0])
+    except ValueError:
+        return -1
+
+
+def check_outputs(label, out, metrics):
+    """The default demo's outputs, one frame per simulated frame."""
+    n = metrics.get("frames", 0)
+    for name in ("bubble.pvd", "field.vti", "final.png", "bubble.avi", "metrics.json"):
+        path = os.path.join(out, name)
+        check(os.path.isfile(path) and os.path.getsize(path) > 0, "%s: %s written" % (label, name))
+    frames = sorted(f for f in os.listdir(os.path.join(out, "frames")) if f.endswith(".png")) \
+        if os.path.isdir(os.path.join(out, "frames")) else []
+    check(len(frames) == n and n > 0 and frames[-1] == "frame_%04d.png" % (n - 1),
+          "%s: frames/ has one picture per frame (%d, metrics say %d)" % (label, len(frames), n))
+    vtps = [f for f in os.listdir(os.path.join(out, "bubble")) if f.endswith(".vtp")] \
+        if os.path.isdir(os.path.join(out, "bubble")) else []
+    check(len(vtps) == n, "%s: bubble/ has one .vtp per frame (%d)" % (label, len(vtps)))
+    if os.path.isfile(os.path.join(out, "bubble.pvd")):
+        with open(os.path.join(out, "bubble.pvd")) as f:
+            check(f.read().count("<DataSet ") == n, "%s: bubble.pvd lists %d time steps" % (label, n))
+    check(metrics.get("animation") == "bubble.avi", "%s: metrics name the animation" % label)
+    count = avi_frames(os.path.join(out, "bubble.avi"))
+    if count is None:
+        print("(no ffprobe: the AVI's frames are not counted)")
+    else:
+        check(count == n, "%s: bubble.avi has %s frames, one per frame (%d)" % (label, count, n))
+    gray, blue = gray_and_blue(os.path.join(out, "final.png"))
+    check(gray.sum() > 10000 and blue.sum() > 1000,
+          "%s: final.png shows the gray target (%d px) and the blue bubble (%d px)"
+          % (label, gray.sum(), blue.sum()))
+    return frames
+
+
+def load_metrics(label, out):
+    path = os.path.join(out, "metrics.json")
+    if not check(os.path.isfile(path), "%s: metrics.json exists" % label):
+        return {}
+    with open(path) as f:
+        return json.load(f)
+
+
+def check_keyframe_goals(label, keyframes):
+    for kf in keyframes:
+        check(kf.get("iou", 0) >= 0.97 and kf.get("hausdorff_px", 1e9) <= 3.0 and kf.get("met") is True,
+              "%s: keyframe %s at t = %s meets the goals (IoU %.4f, Hausdorff %.2f px)"
+              % (label, kf.get("index"), kf.get("time"), kf.get("iou", float("nan")),
+                 kf.get("hausdorff_px", float("nan"))))
+
+
+def covered(frame):
+    """The picture's target and bubble (gray or blue pixels)."""
+    gray, blue = gray_and_blue(frame)
+    return gray | blue
+
+
+def target_in_picture(image, size=512):
+    """A 256x256 target image's shape (dark pixels) where the demo's view
+    draws it: the camera spans the image's bounds (0..255) plus 2 %."""
+    px = read_png(image)
+    shape = px.mean(axis=2) < 128
+    span = 255 * 1.02
+    u = 127.5 + (np.arange(size) + 0.5 - 0.5 * size) * (span / size)
+    idx = np.rint(u).astype(int)
+    ok = (idx >= 0) & (idx < shape.shape[0])
+    out = np.zeros((size, size), dtype=bool)
+    sub = shape[np.ix_(idx[ok], idx[ok])]
+    out[np.ix_(np.nonzero(ok)[0], np.nonzero(ok)[0])] = sub
+    return out
+
+
+def iou(a, b):
+    return (a & b).sum() / float((a | b).sum())
+
+
+shutil.rmtree(WORK, ignore_errors=True)
+os.makedirs(WORK)
+walls = {}
+
+# --- ./scripts/demo --morph ---------------------------------------------------
+names = ("circle", "star", "heart")
+images = [os.path.join(TARGETS, n + ".png") for n in names]
+out = os.path.join(WORK, "morph")
+rc, text, walls["morph"] = run_demo(["--morph", ",".join(images)], out)
+check(rc == 0, "--morph: exit status 0 (got %d)" % rc)
+m = load_metrics("--morph", out)
+if m:
+    check(m.get("mode") == "morph" and m.get("interpolation") == "linear",
+          "--morph: metrics say mode morph, interpolation linear (the default)")
+    check(m.get("targets") == images, "--morph: metrics list the three targets in order")
+    kfs = m.get("keyframes", [])
+    check(len(kfs) == 3, "--morph: one metrics entry per keyframe (%d)" % len(kfs))
+    check([kf.get("time") for kf in kfs] == [40.0, 90.0, 140.0],
+          "--morph: judged at the end of each hold (t = 40, 90, 140), got %s"
+          % [kf.get("time") for kf in kfs])
+    check([kf.get("target") for kf in kfs] == images, "--morph: each entry names its target")
+    check_keyframe_goals("--morph", kfs)
+    check(m.get("all_goals_met") is True, "--morph: all_goals_met")
+    check(m.get("frames") == 141 and m.get("simulated_time") == 140.0,
+          "--morph: 141 frames to t = 140 (hold 40, blend 10)")
+    series = os.path.join(out, m.get("series") or "missing")
+    if check(os.path.isfile(series), "--morph: the .series file is in the output folder"):
+        with open(series) as f:
+            files = json.load(f).get("files", [])
+        check([(os.path.basename(e["name"]), e["time"]) for e in files] ==
+              [("circle.png", 0), ("circle.png", 40), ("star.png", 50), ("star.png", 90),
+               ("heart.png", 100), ("heart.png", 140)],
+              "--morph: the .series holds each target from its start to the end of its hold: %s"
+              % files)
+    frames = check_outputs("--morph", out, m)
+    if len(frames) == 141 and len(kfs) == 3:
+        # the picture at the end of each hold shows that keyframe's target:
+        # it overlaps that image best (the line adds a rim: IoU about 0.95)
+        shapes = [target_in_picture(x) for x in images]
+        for k, kf in enumerate(kfs):
+            seen = covered(os.path.join(out, "frames", "frame_%04d.png" % int(kf["time"])))
+            scores = [iou(seen, sh) for sh in shapes]
+            others = max(sc for j, sc in enumerate(scores) if j != k)
+            check(scores[k] >= 0.9 and scores[k] >= others + 0.05,
+                  "--morph: frame at t = %g shows %s (picture IoU %s)"
+                  % (kf["time"], names[k], ", ".join("%s %.3f" % (n, sc) for n, sc in zip(names, scores))))
+        mid = covered(os.path.join(out, "frames", "frame_0045.png"))
+        scores = [iou(mid, sh) for sh in shapes[:2]]
+        check(max(scores) < 0.9, "--morph: mid-blend (t = 45) the picture is neither circle nor star "
+              "(picture IoU %.3f, %.3f)" % tuple(scores))
+
+# --- ./scripts/demo --motion ----------------------------------------------------
+out = os.path.join(WORK, "motion")
+rc, text, walls["motion"] = run_demo(["--motion"], out)
+check(rc == 0, "--motion: exit status 0 (got %d)" % rc)
+m = load_metrics("--motion", out)
+if m:
+    check(m.get("mode") == "motion" and m.get("interpolation") == "smooth" and
+          os.path.basename(m.get("target", "")) == "star.png",
+          "--motion: metrics say mode motion, smooth, star.png (the default)")
+    kfs = m.get("keyframes", [])
+    check(len(kfs) == 4, "--motion: one metrics entry per keyframe (%d)" % len(kfs))
+    check([kf.get("time") for kf in kfs] == [30.0, 70.0, 110.0, 150.0],
+          "--motion: keyframes at 30, 70, 110, 150 (after a capture phase of 30), got %s"
+          % [kf.get("time") for kf in kfs])
+    check_keyframe_goals("--motion", kfs)
+    tr = m.get("tracking", {})
+    check(tr.get("from_time") == 30.0, "--motion: tracking from the end of the capture phase")
+    check(tr.get("min_iou", 0) >= 0.97, "--motion: min IoU with the moving mask after capture %.4f >= 0.97"
+          % tr.get("min_iou", float("nan")))
+    check(tr.get("max_centroid_lag_px", 1e9) <= 0.5, "--motion: max centroid lag %.3f px <= 0.5"
+          % tr.get("max_centroid_lag_px", float("nan")))
+    check(1.0 <= tr.get("max_target_speed_px_per_time", 0) <= 2.5,
+          "--motion: the target moves slowly (at most %.2f px per time unit)"
+          % tr.get("max_target_speed_px_per_time", float("nan")))
+    check(m.get("all_goals_met") is True, "--motion: all_goals_met")
+    check(len(m.get("track", {}).get("iou", [])) == m.get("frames"), "--motion: IoU tracked every frame")
+    frames = check_outputs("--motion", out, m)
+    if len(frames) == m.get("frames") and len(kfs) == 4:
+        # the gray target moves with the offsets: the 512-px picture spans the
+        # 256-px image's bounds (255 wide) plus 2 %
+        per_px = 512 / (255 * 1.02)
+        xs = []
+        for kf in kfs:
+            gray, blue = gray_and_blue(os.path.join(out, "frames", "frame_%04d.png" % int(kf["time"])))
+            cov = gray | blue
+            xs.append(np.nonzero(cov)[1].mean())
+        shifts = [(x - xs[0]) / per_px for x in xs]
+        want = [kf["offset"][0] for kf in kfs]
+        print("--motion: covered area's x centre moved %s image px (offsets %s)"
+              % (["%.1f" % s for s in shifts], want))
+        check(all(abs(s - w) <= 2.0 for s, w in zip(shifts, want)),
+              "--motion: the frames show the moving target (shifts within 2 px of the offsets)")
+
+print("wall times: %s" % ", ".join("%s %.1f s" % kv for kv in sorted(walls.items())))
+if failures:
+    print("%d check(s) failed" % len(failures))
+    sys.exit(1)
+print("all demo mode checks passed")
