@@ -45,6 +45,11 @@ constexpr std::size_t RunawayMinimumVertices = 100000;
 
 /// Steps between two self-crossing checks (pinch-off, BubbleSolver.h step 5).
 constexpr long long PinchOffInterval = 4;
+// Cuts per pinch-off check. A loop squeezed by a new target crosses itself
+// at a few places per check; a tangled loop (fuzzed input) could cross
+// itself at thousands, each cut costing a self-intersection search. The
+// rest waits for the next check, so the cost per step stays bounded.
+constexpr std::size_t PinchOffMaxCuts = 8;
 } // namespace
 
 const char* LoopStatusMessage(LoopStatus s)
@@ -611,7 +616,7 @@ bool BubbleSolver::PinchOff(std::size_t k)
   {
     return false;
   }
-  std::vector<LoopPiece> pieces = SplitAtSelfCrossings(loop.X, loop.V);
+  std::vector<LoopPiece> pieces = SplitAtSelfCrossings(loop.X, loop.V, PinchOffMaxCuts);
   std::size_t best = pieces.size();
   for (std::size_t i = 0; i < pieces.size(); ++i)
   {
