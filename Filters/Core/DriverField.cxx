@@ -1,19 +1,35 @@
 #include "DriverField.h"
 
 #include <opencv2/core.hpp>
+#include <opencv2/core/hal/hal.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <new>
 #include <sstream>
+#include <type_traits>
+#include <vector>
 
 namespace bubbleflow
 {
 
+/// Rectangles of the sparse blur: computed (Spans) and zero (Gaps).
+struct BandCover
+{
+  std::vector<cv::Rect> Spans, Gaps;
+};
+
 struct DriverFieldScratch
 {
-  cv::Mat Inside, Outside, Band, Dilated, Eroded, Padded, Distance, DistanceIn, DistanceOut;
+  BandCover Cover;
+  cv::Mat Inside, Band, Dilated, Eroded, Padded, PaddedBand, PaddedDistance;
+  cv::Mat Columns; ///< rows to the nearest pixel of the other class, same column (CV_16U or CV_32S)
 };
 
 namespace
@@ -42,47 +58,327 @@ cv::Mat WrapFloat(std::vector<float>& values, const Grid2D& grid)
   return cv::Mat(grid.ny, grid.nx, CV_32F, values.data());
 }
 
-// Band and signed distance from two exact Euclidean distance transforms.
-void BandFromDistances(const Grid2D& grid, const cv::Mat& inside, bool allInside,
-  double bandRadiusPixels, DriverFieldScratch& s, cv::Mat& band, float* signedDistance)
+// ---------------------------------------------------------------------------
+// Exact signed Euclidean distance transform, both signs in one pass pair.
+//
+// For every pixel the squared distance D2 from its centre to the nearest
+// pixel centre of the other class (inside vs outside), in integers: exact,
+// the same numbers as the two cv::distanceTransform(DIST_MASK_PRECISE) calls
+// (one per class) this replaces, at a fraction of their cost (BenchDriverField
+// times both).
+//  1. Columns: G(x, y) = rows from (x, y) to the nearest pixel of the other
+//     class in column x (NoPixel if the column has none). One array serves
+//     both signs: from a pixel of class c, the vertical distance in column x'
+//     to the other class is G(x', y) if (x', y) has class c, else 0.
+//  2. Rows: D2(x, y) = min over x' of (x - x')^2 + g(x')^2, the lower envelope
+//     of parabolas (Felzenszwalb & Huttenlocher), kept as a convex hull with
+//     integer cross-multiplied tests (no division while building it; one
+//     per surviving site to find where it hands over). Split the row into runs
+//     of one class [a, b]: for x in the run, a site x' beyond the run is never
+//     nearer than the run's bounding pixel a - 1 or b + 1 (other class, g = 0,
+//     strictly between), so each run is its own small envelope over its
+//     pixels (height G) and its one or two bounding pixels (height 0). Every
+//     pixel is a site once and a query once; rows are independent (threads).
+// The band test and the signed distance are written in the same row loop.
+
+/// Largest image side for 64-bit hull tests (products < 2^62); larger sides
+/// use 128-bit products and an integer division (slower, as exact).
+constexpr int kMaximumNarrowSidePixels = 1 << 20;
+__extension__ typedef __int128 WideInt; // GCC and Clang on 64-bit targets
+
+template <typename T>
+constexpr T NoPixel()
 {
-  cv::Mat distIn;  // inside pixels: distance to the nearest outside pixel centre
-  cv::Mat distOut; // outside pixels: distance to the nearest inside pixel centre
-  if (allInside)
+  return std::numeric_limits<T>::max();
+}
+
+// Phase 1 for columns [x0, x1): forward then backward scan of the 0/1 mask.
+// T holds every finite G (< ny) and NoPixel<T>() (>= ny).
+template <typename T>
+void ColumnDistances(const cv::Mat& inside, cv::Mat& g, int x0, int x1)
+{
+  const int ny = inside.rows;
+  constexpr T none = NoPixel<T>();
   {
-    // No outside pixel: the ring just beyond the image counts as outside.
-    cv::copyMakeBorder(inside, s.Padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
-    cv::distanceTransform(s.Padded, s.Distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-    distIn = s.Distance(cv::Rect(1, 1, grid.nx, grid.ny));
+    T* gr = g.ptr<T>(0);
+    for (int x = x0; x < x1; ++x)
+    {
+      gr[x] = none;
+    }
+  }
+  for (int y = 1; y < ny; ++y)
+  {
+    const std::uint8_t* m = inside.ptr<std::uint8_t>(y);
+    const std::uint8_t* mp = inside.ptr<std::uint8_t>(y - 1);
+    const T* gp = g.ptr<T>(y - 1);
+    T* gr = g.ptr<T>(y);
+    for (int x = x0; x < x1; ++x)
+    {
+      const T up = gp[x] == none ? none : static_cast<T>(gp[x] + 1);
+      gr[x] = m[x] != mp[x] ? T(1) : up;
+    }
+  }
+  for (int y = ny - 2; y >= 0; --y)
+  {
+    const std::uint8_t* m = inside.ptr<std::uint8_t>(y);
+    const std::uint8_t* mn = inside.ptr<std::uint8_t>(y + 1);
+    const T* gn = g.ptr<T>(y + 1);
+    T* gr = g.ptr<T>(y);
+    for (int x = x0; x < x1; ++x)
+    {
+      const T below = gn[x] == none ? none : static_cast<T>(gn[x] + 1);
+      gr[x] = std::min(gr[x], m[x] != mn[x] ? T(1) : below);
+    }
+  }
+}
+
+/// Pixels written at a time by the row pass's fill (it may write up to
+/// kFillChunk - 1 entries past the row: RowWork::D2 has that slack).
+constexpr int kFillChunk = 8;
+
+// Work arrays of one thread's rows.
+struct RowWork
+{
+  std::vector<std::int64_t> Sites, Offsets; ///< hull sites s and s^2 + h^2
+  std::vector<float> D2;                    ///< squared distances of the row (+ slack)
+  explicit RowWork(int nx)
+    : Sites(nx + 2)
+    , Offsets(nx + 2)
+    , D2(nx + kFillChunk)
+  {
+  }
+};
+
+// Phase 2 for one row of a 0/1 mask: the squared distance of every pixel to
+// the nearest pixel centre of the other class, in w.D2 (float: exact below
+// 2^24, correctly rounded above).
+template <typename T, typename Product>
+void RowDistances(const std::uint8_t* m, const T* g, int nx, RowWork& w)
+{
+  std::int64_t* sites = w.Sites.data();
+  std::int64_t* c = w.Offsets.data();
+  float* d2 = w.D2.data();
+  int a = 0;
+  while (a < nx)
+  {
+    // The run [a, b] of m[a]'s class (the mask is 0/1).
+    const void* other = std::memchr(m + a, m[a] ^ 1, static_cast<std::size_t>(nx - a));
+    const int b = other ? static_cast<int>(static_cast<const std::uint8_t*>(other) - m) - 1 : nx - 1;
+    // Lower envelope of (x - s)^2 + h^2 = x^2 - 2 s x + c, c = s^2 + h^2, as a
+    // stack of sites in increasing s (top two in registers). Site j after i
+    // is nearer for x > X(i, j) = (c_j - c_i) / (2 (s_j - s_i)); the top q is
+    // dropped for a new site u when X(q, u) <= X(p, q) (p below q): q is then
+    // never strictly the nearest. Integer products, exact (Product is 64-bit
+    // up to kMaximumNarrowSidePixels, 128-bit beyond).
+    int n = 0;
+    std::int64_t sq = 0, cq = 0, sp = 0, cp = 0;
+    auto add = [&](std::int64_t u, std::int64_t h2) {
+      const std::int64_t cu = u * u + h2;
+      while (n >= 2 &&
+        static_cast<Product>(cu - cq) * (sq - sp) <= static_cast<Product>(cq - cp) * (u - sq))
+      {
+        --n;
+        sq = sp;
+        cq = cp;
+        if (n >= 2)
+        {
+          sp = sites[n - 2];
+          cp = c[n - 2];
+        }
+      }
+      sites[n] = u;
+      c[n] = cu;
+      ++n;
+      sp = sq;
+      cp = cq;
+      sq = u;
+      cq = cu;
+    };
+    if (a > 0)
+    {
+      add(a - 1, 0);
+    }
+    constexpr T none = NoPixel<T>();
+    for (int x = a; x <= b; ++x)
+    {
+      if (g[x] != none)
+      {
+        add(x, static_cast<std::int64_t>(g[x]) * g[x]);
+      }
+    }
+    if (b + 1 < nx)
+    {
+      add(b + 1, 0);
+    }
+    // Site k is the nearest on [x, floor(X(k, k + 1)) + 1): fill it in chunks
+    // (no data-dependent branch per pixel; a chunk may run past the segment,
+    // the next segment or the slack takes the excess).
+    int x = a;
+    for (int k = 0; k < n; ++k)
+    {
+      int end = b + 1;
+      if (k + 1 < n)
+      {
+        const std::int64_t num = c[k + 1] - c[k];
+        const std::int64_t den = 2 * (sites[k + 1] - sites[k]);
+        std::int64_t first;
+        if (std::is_same<Product, std::int64_t>::value)
+        {
+          // Double quotient, floored by truncation and a fix for negatives
+          // (no libm call). Exact: within the run's range (|X| <= 2^20) a
+          // non-integer X is >= 1 / den >= 2^-21 from an integer, and the
+          // rounding error is below 2^-32; |X| < 2^42 elsewhere. (The wide
+          // path's integers are exact for any side below 2^26.)
+          const double q = static_cast<double>(num) / static_cast<double>(den);
+          first = static_cast<std::int64_t>(q);
+          first += q < static_cast<double>(first) ? 0 : 1;
+        }
+        else
+        {
+          first = num / den; // den > 0; floor for negative num
+          first += (num % den != 0 && num < 0) ? 0 : 1;
+        }
+        end = first < x ? x : (first > b + 1 ? b + 1 : static_cast<int>(first));
+      }
+      const double s = static_cast<double>(sites[k]);
+      const double h2 = static_cast<double>(c[k] - sites[k] * sites[k]);
+      for (int x0 = x; x0 < end; x0 += kFillChunk)
+      {
+        for (int i = 0; i < kFillChunk; ++i)
+        {
+          const double dx = (x0 + i) - s;
+          d2[x0 + i] = static_cast<float>(dx * dx + h2); // exact in double
+        }
+      }
+      x = std::max(x, end);
+    }
+    a = b + 1;
+  }
+}
+
+// The band's squared pixel-centre distance limit: the same integer test as
+// the disk of BandFromMorphology, so both paths give the same band.
+std::int64_t BandLimitSquared(double bandRadiusPixels)
+{
+  const double radius = bandRadiusPixels + kBandTolerancePixels;
+  return static_cast<std::int64_t>(std::floor(radius * radius));
+}
+
+// Band (0/1) and, if `sd` is given (CV_32F, the mask's size), the signed
+// distance times h, of a 0/1 mask with pixels of both classes.
+template <typename T, typename Product>
+void SignedDistanceAndBand(const cv::Mat& inside, double bandRadiusPixels, float h,
+  DriverFieldScratch& s, cv::Mat& band, cv::Mat* sd)
+{
+  const int nx = inside.cols;
+  const int ny = inside.rows;
+  s.Columns.create(ny, nx, cv::DataType<T>::type);
+  band.create(ny, nx, CV_8U);
+  const int threads = std::max(1, cv::getNumThreads());
+  // Phase 1 in strips of whole columns, phase 2 in blocks of rows (a few
+  // per thread, for a thread slowed by other work on the machine).
+  const int strips = std::max(1, std::min(4 * threads, nx / 64));
+  cv::parallel_for_(
+    cv::Range(0, strips),
+    [&](const cv::Range& r) {
+      for (int k = r.start; k < r.end; ++k)
+      {
+        const int x0 = static_cast<int>(static_cast<std::int64_t>(nx) * k / strips);
+        const int x1 = static_cast<int>(static_cast<std::int64_t>(nx) * (k + 1) / strips);
+        ColumnDistances<T>(inside, s.Columns, x0, x1);
+      }
+    },
+    strips);
+  // The band test on the float squared distance is exact while the limit is
+  // below 2^24 (a band radius under 4096 pixels); beyond, a distance can only
+  // round onto the limit from within one part in 2^24 of it.
+  const float bandLimit2 = static_cast<float>(BandLimitSquared(bandRadiusPixels));
+  const float twoH = 2.0f * h;
+  cv::parallel_for_(
+    cv::Range(0, ny),
+    [&](const cv::Range& r) {
+      RowWork work(nx);
+      const float* d2 = work.D2.data();
+      const float limit = bandLimit2; // locals: the byte stores cannot alias them (vectorised)
+      const float hLocal = h, twoHLocal = twoH;
+      const int width = nx;
+      for (int y = r.start; y < r.end; ++y)
+      {
+        const std::uint8_t* m = inside.ptr<std::uint8_t>(y);
+        RowDistances<T, Product>(m, s.Columns.ptr<T>(y), nx, work);
+        std::uint8_t* b = band.ptr<std::uint8_t>(y);
+        for (int x = 0; x < width; ++x)
+        {
+          b[x] = d2[x] <= limit ? 1 : 0;
+        }
+        if (sd)
+        {
+          // Pixel-centre distance less the half pixel to the outline, < 0
+          // inside: (dist - 0.5) (h - 2 h m) is (dist - 0.5) h outside and
+          // the same float as (0.5 - dist) h inside (m is 0/1).
+          float* out = sd->ptr<float>(y);
+          cv::hal::sqrt32f(d2, out, nx); // vectorised (std::sqrt is not, for errno)
+          for (int x = 0; x < width; ++x)
+          {
+            out[x] = (out[x] - 0.5f) * (hLocal - twoHLocal * static_cast<float>(m[x]));
+          }
+        }
+      }
+    },
+    std::min(ny, 8 * threads));
+}
+
+// Picks the column type (16-bit while it holds every row distance) and the
+// hull's product width.
+void SignedDistanceAndBandAnySize(const cv::Mat& inside, double bandRadiusPixels, float h,
+  DriverFieldScratch& s, cv::Mat& band, cv::Mat* sd)
+{
+  const bool narrow = std::max(inside.cols, inside.rows) <= kMaximumNarrowSidePixels;
+  const bool shortColumns = inside.rows < NoPixel<std::uint16_t>();
+  if (narrow && shortColumns)
+  {
+    SignedDistanceAndBand<std::uint16_t, std::int64_t>(inside, bandRadiusPixels, h, s, band, sd);
+  }
+  else if (narrow)
+  {
+    SignedDistanceAndBand<std::int32_t, std::int64_t>(inside, bandRadiusPixels, h, s, band, sd);
+  }
+  else if (shortColumns)
+  {
+    SignedDistanceAndBand<std::uint16_t, WideInt>(inside, bandRadiusPixels, h, s, band, sd);
   }
   else
   {
-    cv::distanceTransform(inside, s.DistanceIn, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-    cv::compare(inside, 0, s.Outside, cv::CMP_EQ);
-    cv::distanceTransform(s.Outside, s.DistanceOut, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-    distIn = s.DistanceIn;
-    distOut = s.DistanceOut;
+    SignedDistanceAndBand<std::int32_t, WideInt>(inside, bandRadiusPixels, h, s, band, sd);
   }
+}
 
-  band.create(grid.ny, grid.nx, CV_8U);
-  const float limit = static_cast<float>(bandRadiusPixels - 0.5 + kBandTolerancePixels);
+// Band and signed distance (conventions in DriverField.h).
+void BandFromDistances(const Grid2D& grid, const cv::Mat& inside, bool allInside,
+  double bandRadiusPixels, DriverFieldScratch& s, cv::Mat& band, float* signedDistance)
+{
   const float h = static_cast<float>(grid.spacing[0]);
-  for (int j = 0; j < grid.ny; ++j)
+  if (!allInside)
   {
-    const std::uint8_t* m = inside.ptr<std::uint8_t>(j);
-    const float* dIn = distIn.ptr<float>(j);
-    const float* dOut = allInside ? nullptr : distOut.ptr<float>(j);
-    std::uint8_t* b = band.ptr<std::uint8_t>(j);
-    float* sd = signedDistance ? signedDistance + static_cast<std::size_t>(j) * grid.nx : nullptr;
-    for (int i = 0; i < grid.nx; ++i)
+    cv::Mat sd;
+    if (signedDistance)
     {
-      const float d = m[i] ? 0.5f - dIn[i] : dOut[i] - 0.5f;
-      b[i] = std::abs(d) <= limit ? 1 : 0;
-      if (sd)
-      {
-        sd[i] = d * h;
-      }
+      sd = cv::Mat(grid.ny, grid.nx, CV_32F, signedDistance);
     }
+    SignedDistanceAndBandAnySize(inside, bandRadiusPixels, h, s, band, signedDistance ? &sd : nullptr);
+    return;
+  }
+  // No outside pixel: the ring just beyond the image counts as outside.
+  cv::copyMakeBorder(inside, s.Padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  s.PaddedDistance.create(s.Padded.size(), CV_32F);
+  SignedDistanceAndBandAnySize(
+    s.Padded, bandRadiusPixels, h, s, s.PaddedBand, signedDistance ? &s.PaddedDistance : nullptr);
+  const cv::Rect roi(1, 1, grid.nx, grid.ny);
+  s.PaddedBand(roi).copyTo(band);
+  if (signedDistance)
+  {
+    cv::Mat sd(grid.ny, grid.nx, CV_32F, signedDistance);
+    s.PaddedDistance(roi).copyTo(sd);
   }
 }
 
@@ -132,42 +428,228 @@ bool CheckSigmaFitsImage(
   return true;
 }
 
+// ---------------------------------------------------------------------------
+// Sparse blur: the band is a thin ring along the outline and the Gaussian
+// kernel is cut at its half-width, so the blurred field and its gradient are
+// exactly zero farther than half-width + 1 pixels (the reach) from every band
+// pixel. The image is cut into strips of kStripRows rows; in each strip the
+// columns within the reach of a band pixel of the strip's rows +- reach form
+// the spans, where blur and gradient are computed; the rest (the gaps) is
+// written with zeros. OpenCV filters a rectangle of a larger image reading
+// the real pixels around it (no BORDER_ISOLATED), so a span's values are the
+// whole-image call's.
+
+/// Rows per strip of the sparse blur.
+constexpr int kStripRows = 32;
+/// Spans of one strip closer than this (pixels) are merged (fewer calls).
+constexpr int kSpanMergePixels = 32;
+
+void CoverBand(const cv::Mat& band, int reach, BandCover& cover)
+{
+  const int nx = band.cols;
+  const int ny = band.rows;
+  const int strips = (ny + kStripRows - 1) / kStripRows;
+  std::vector<std::vector<cv::Rect>> spans(strips), gaps(strips);
+  cv::parallel_for_(cv::Range(0, strips), [&](const cv::Range& r) {
+    std::vector<std::uint64_t> words(nx / 8 + 1);
+    std::vector<std::uint8_t> any(nx);
+    for (int i = r.start; i < r.end; ++i)
+    {
+      const int y0 = i * kStripRows;
+      const int y1 = std::min(ny, y0 + kStripRows);
+      // any[x] = a band pixel in column x within the strip's rows +- reach
+      // (OR of the rows, 8 bytes at a time).
+      std::fill(words.begin(), words.end(), std::uint64_t(0));
+      for (int y = std::max(0, y0 - reach); y < std::min(ny, y1 + reach); ++y)
+      {
+        const std::uint8_t* row = band.ptr<std::uint8_t>(y);
+        for (int w = 0; w < nx / 8; ++w)
+        {
+          std::uint64_t v;
+          std::memcpy(&v, row + 8 * w, sizeof(v));
+          words[w] |= v;
+        }
+        for (int x = nx / 8 * 8; x < nx; ++x)
+        {
+          words[nx / 8] |= static_cast<std::uint64_t>(row[x]) << (8 * (x % 8));
+        }
+      }
+      std::memcpy(any.data(), words.data(), static_cast<std::size_t>(nx));
+      int start = -1, end = -1; // the span being grown
+      auto flush = [&](int next) {
+        if (start >= 0)
+        {
+          spans[i].emplace_back(start, y0, end - start, y1 - y0);
+        }
+        const int gapEnd = next < 0 ? nx : next;
+        const int gapStart = start >= 0 ? end : 0;
+        if (gapEnd > gapStart)
+        {
+          gaps[i].emplace_back(gapStart, y0, gapEnd - gapStart, y1 - y0);
+        }
+      };
+      for (int x = 0; x < nx;)
+      {
+        const void* hit = std::memchr(any.data() + x, 1, static_cast<std::size_t>(nx - x));
+        if (!hit)
+        {
+          break;
+        }
+        const int s = static_cast<int>(static_cast<const std::uint8_t*>(hit) - any.data());
+        const void* miss = std::memchr(any.data() + s, 0, static_cast<std::size_t>(nx - s));
+        x = miss ? static_cast<int>(static_cast<const std::uint8_t*>(miss) - any.data()) : nx;
+        const int a = std::max(0, s - reach);
+        const int b = std::min(nx, x + reach);
+        if (start >= 0 && a <= end + kSpanMergePixels)
+        {
+          end = b;
+        }
+        else
+        {
+          flush(a);
+          start = a;
+          end = b;
+        }
+      }
+      flush(-1);
+    }
+  });
+  cover.Spans.clear();
+  cover.Gaps.clear();
+  for (int i = 0; i < strips; ++i)
+  {
+    cover.Spans.insert(cover.Spans.end(), spans[i].begin(), spans[i].end());
+    cover.Gaps.insert(cover.Gaps.end(), gaps[i].begin(), gaps[i].end());
+  }
+}
+
+// Sobel ksize 3 with BORDER_REPLICATE on `rect` of `f`, times `scale`:
+// gx = [-1 0 1] x [1 2 1]^T, gy = [1 2 1] x [-1 0 1]^T (8x the derivative).
+void SobelRect(const cv::Mat& f, const cv::Rect& rect, double scale, cv::Mat& gx, cv::Mat& gy)
+{
+  const int nx = f.cols;
+  const int ny = f.rows;
+  const float k = static_cast<float>(scale);
+  for (int y = rect.y; y < rect.y + rect.height; ++y)
+  {
+    const float* r0 = f.ptr<float>(std::max(y - 1, 0));
+    const float* r1 = f.ptr<float>(y);
+    const float* r2 = f.ptr<float>(std::min(y + 1, ny - 1));
+    float* ox = gx.ptr<float>(y);
+    float* oy = gy.ptr<float>(y);
+    auto at = [&](int x) {
+      const int l = std::max(x - 1, 0);
+      const int r = std::min(x + 1, nx - 1);
+      ox[x] = ((r0[r] - r0[l]) + 2.0f * (r1[r] - r1[l]) + (r2[r] - r2[l])) * k;
+      oy[x] = ((r2[l] + 2.0f * r2[x] + r2[r]) - (r0[l] + 2.0f * r0[x] + r0[r])) * k;
+    };
+    const int x0 = rect.x;
+    const int x1 = rect.x + rect.width;
+    const int inner0 = std::max(x0, 1);
+    const int inner1 = std::min(x1, nx - 1);
+    for (int x = x0; x < std::min(inner0, x1); ++x)
+    {
+      at(x);
+    }
+    for (int x = inner0; x < inner1; ++x) // no clamping: vectorised
+    {
+      ox[x] = ((r0[x + 1] - r0[x - 1]) + 2.0f * (r1[x + 1] - r1[x - 1]) + (r2[x + 1] - r2[x - 1])) * k;
+      oy[x] = ((r2[x - 1] + 2.0f * r2[x] + r2[x + 1]) - (r0[x - 1] + 2.0f * r0[x] + r0[x + 1])) * k;
+    }
+    for (int x = std::max(inner1, inner0); x < x1; ++x)
+    {
+      at(x);
+    }
+  }
+}
+
 // The 0/1 band blurred with sigmaPixels, normalised to a maximum of 1, and its
-// Sobel gradient per world unit (conventions in DriverField.h).
-bool BlurBand(const cv::Mat& band, const Grid2D& grid, double sigmaPixels,
+// Sobel gradient per world unit (conventions in DriverField.h), computed on
+// the band's cover only.
+bool BlurBand(const cv::Mat& band, const Grid2D& grid, double sigmaPixels, BandCover& cover,
   std::vector<float>& fieldValues, std::vector<float>& gradientX, std::vector<float>& gradientY,
   std::string& error)
 {
+  // Vectors grown from empty are zero already: the gaps need no writing.
+  const bool zeroed = fieldValues.empty() && gradientX.empty() && gradientY.empty();
   cv::Mat field = WrapFloat(fieldValues, grid);
-  if (sigmaPixels < kMinimumBlurSigmaPixels)
-  {
-    band.convertTo(field, CV_32F);
-  }
-  else
-  {
-    // The slack keeps the support unchanged when sigma / spacing rounds just
-    // above an integer third (scale invariance: (3 * 0.1) / 0.1 is 3.0000000000000004).
-    const int kernelSize = 2 * static_cast<int>(std::ceil(3.0 * sigmaPixels - 1e-9)) + 1;
-    const cv::Mat kernel = cv::getGaussianKernel(kernelSize, sigmaPixels, CV_32F);
-    // 8-bit band in, float out: no separate conversion pass.
-    cv::sepFilter2D(band, field, CV_32F, kernel, kernel, cv::Point(-1, -1), 0.0,
-      cv::BORDER_REPLICATE);
-  }
-  double maximum = 0.0;
-  cv::minMaxIdx(field, nullptr, &maximum);
-  if (!(maximum > 0.0))
+  cv::Mat gx = WrapFloat(gradientX, grid);
+  cv::Mat gy = WrapFloat(gradientY, grid);
+  const bool blur = sigmaPixels >= kMinimumBlurSigmaPixels;
+  // The slack keeps the support unchanged when sigma / spacing rounds just
+  // above an integer third (scale invariance: (3 * 0.1) / 0.1 is 3.0000000000000004).
+  const int kernelSize = blur ? 2 * static_cast<int>(std::ceil(3.0 * sigmaPixels - 1e-9)) + 1 : 1;
+  const cv::Mat kernel = blur ? cv::getGaussianKernel(kernelSize, sigmaPixels, CV_32F) : cv::Mat();
+  CoverBand(band, kernelSize / 2 + 1, cover);
+
+  // 1. Blur (8-bit band in, float out: no conversion pass) and its maximum;
+  //    zeros in the gaps.
+  const int spans = static_cast<int>(cover.Spans.size());
+  const int jobs = spans + (zeroed ? 0 : static_cast<int>(cover.Gaps.size()));
+  std::vector<float> maxima(spans, 0.0f);
+  cv::parallel_for_(cv::Range(0, jobs), [&](const cv::Range& r) {
+    for (int k = r.start; k < r.end; ++k)
+    {
+      if (k < spans)
+      {
+        const cv::Rect& rect = cover.Spans[k];
+        cv::Mat out = field(rect);
+        if (blur)
+        {
+          cv::sepFilter2D(band(rect), out, CV_32F, kernel, kernel, cv::Point(-1, -1), 0.0,
+            cv::BORDER_REPLICATE);
+        }
+        else
+        {
+          band(rect).convertTo(out, CV_32F);
+        }
+        double m = 0.0;
+        cv::minMaxIdx(out, nullptr, &m);
+        maxima[k] = static_cast<float>(m); // exact: a float's value
+      }
+      else
+      {
+        const cv::Rect& rect = cover.Gaps[k - spans];
+        for (int y = rect.y; y < rect.y + rect.height; ++y)
+        {
+          std::fill_n(field.ptr<float>(y) + rect.x, rect.width, 0.0f);
+          std::fill_n(gx.ptr<float>(y) + rect.x, rect.width, 0.0f);
+          std::fill_n(gy.ptr<float>(y) + rect.x, rect.width, 0.0f);
+        }
+      }
+    }
+  }, jobs);
+  const float maximum = maxima.empty() ? 0.0f : *std::max_element(maxima.begin(), maxima.end());
+  if (!(maximum > 0.0f))
   {
     error = "the driver field is zero everywhere (internal error: empty band)";
     return false;
   }
-  field *= 1.0 / maximum;
 
-  // Sobel ksize 3 is 8x the per-pixel derivative; 1/(8h) gives per world unit.
+  // 2. Normalise; 3. gradient (Sobel ksize 3 is 8x the per-pixel derivative;
+  // 1/(8h) gives per world unit). Two steps, not one: a span's gradient reads
+  // its neighbours' normalised values.
+  cv::parallel_for_(cv::Range(0, spans), [&](const cv::Range& r) {
+    for (int k = r.start; k < r.end; ++k)
+    {
+      const cv::Rect& rect = cover.Spans[k];
+      for (int y = rect.y; y < rect.y + rect.height; ++y)
+      {
+        float* v = field.ptr<float>(y) + rect.x;
+        for (int x = 0; x < rect.width; ++x)
+        {
+          v[x] /= maximum; // a division: the maximum becomes exactly 1
+        }
+      }
+    }
+  }, spans);
   const double gradientScale = 1.0 / (8.0 * grid.spacing[0]);
-  cv::Mat gx = WrapFloat(gradientX, grid);
-  cv::Mat gy = WrapFloat(gradientY, grid);
-  cv::Sobel(field, gx, CV_32F, 1, 0, 3, gradientScale, 0.0, cv::BORDER_REPLICATE);
-  cv::Sobel(field, gy, CV_32F, 0, 1, 3, gradientScale, 0.0, cv::BORDER_REPLICATE);
+  cv::parallel_for_(cv::Range(0, spans), [&](const cv::Range& r) {
+    for (int k = r.start; k < r.end; ++k)
+    {
+      SobelRect(field, cover.Spans[k], gradientScale, gx, gy);
+    }
+  }, spans);
   return true;
 }
 
@@ -248,26 +730,33 @@ bool Compute(const Grid2D& grid, const std::uint8_t* mask, const DriverFieldPara
   }
   DriverFieldScratch& scratch = *result.Scratch;
 
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](Clock::time_point from) {
+    return std::chrono::duration<double>(Clock::now() - from).count();
+  };
+  Clock::time_point start = Clock::now();
+
   // 0/1 inside mask, and the inside count.
   cv::Mat& inside = scratch.Inside;
   inside.create(grid.ny, grid.nx, CV_8U);
-  std::size_t count = 0;
-  {
-    std::uint8_t* dst = inside.ptr<std::uint8_t>();
-    const std::size_t n = grid.Size();
-    for (std::size_t p = 0; p < n; ++p)
-    {
-      const std::uint8_t v = mask[p] != 0 ? 1 : 0;
-      dst[p] = v;
-      count += v;
-    }
-  }
+  std::atomic<std::size_t> insideCount{ 0 };
+  cv::parallel_for_(cv::Range(0, grid.ny), [&](const cv::Range& r) {
+    // min(v, 1) is 1 for any nonzero byte (vectorised by OpenCV).
+    const cv::Mat src(r.size(), grid.nx, CV_8U,
+      const_cast<std::uint8_t*>(mask) + static_cast<std::size_t>(r.start) * grid.nx);
+    cv::Mat dst = inside.rowRange(r.start, r.end);
+    cv::min(src, cv::Scalar(1), dst);
+    insideCount += static_cast<std::size_t>(cv::countNonZero(dst));
+  }, std::min(grid.ny, 4 * std::max(1, cv::getNumThreads())));
+  const std::size_t count = insideCount;
   if (count == 0)
   {
     error = "the target mask has no inside pixels; check Threshold/InvertMask";
     return false;
   }
   const bool allInside = count == grid.Size();
+  result.Seconds.Mask = seconds(start);
+  start = Clock::now();
 
   cv::Mat& band = scratch.Band;
   if (params.ComputeSignedDistance)
@@ -288,14 +777,18 @@ bool Compute(const Grid2D& grid, const std::uint8_t* mask, const DriverFieldPara
     }
   }
 
-  if (!BlurBand(band, grid, sigmaPixels, result.Field, result.GradientX, result.GradientY, error))
+  result.Seconds.Band = seconds(start);
+  start = Clock::now();
+
+  if (!BlurBand(band, grid, sigmaPixels, scratch.Cover, result.Field, result.GradientX,
+        result.GradientY, error))
   {
     return false;
   }
   if (coarse)
   {
-    if (!BlurBand(band, grid, coarseSigmaPixels, result.FieldCoarse, result.GradientCoarseX,
-          result.GradientCoarseY, error))
+    if (!BlurBand(band, grid, coarseSigmaPixels, scratch.Cover, result.FieldCoarse,
+          result.GradientCoarseX, result.GradientCoarseY, error))
     {
       return false;
     }
@@ -307,6 +800,7 @@ bool Compute(const Grid2D& grid, const std::uint8_t* mask, const DriverFieldPara
     result.GradientCoarseY.clear();
   }
 
+  result.Seconds.Blur = seconds(start);
   result.InsideCount = count;
   result.TargetArea = static_cast<double>(count) * grid.PixelArea();
   return true;

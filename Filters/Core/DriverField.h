@@ -9,7 +9,10 @@
  *  - its gradient per world unit;
  *  - the signed distance to the outline in world units (negative inside,
  *    positive outside, zero half-way between an inside and an outside pixel
- *    centre), used by the distance and region force models.
+ *    centre), used by the distance and region force models; exact at every
+ *    pixel, not only near the outline: the SignedDistance model, the morphs
+ *    between keyframes (blended phi) and the feed-forward of a changing
+ *    target (phi's time derivative) read it far from the outline too.
  * All lengths are world units (pixel spacing included).
  *
  * Definitions (pixel units, h = spacing):
@@ -17,7 +20,19 @@
  *    outside pixel. For an outside pixel, d = (distance to the nearest inside
  *    pixel centre) - 0.5; for an inside pixel, d = -((distance to the nearest
  *    outside pixel centre) - 0.5). SignedDistance = d * h. Distances are exact
- *    Euclidean (cv::distanceTransform, DIST_L2, DIST_MASK_PRECISE).
+ *    Euclidean: the squared distance to the nearest pixel centre of the other
+ *    class is an exact integer, its square root correctly rounded to float
+ *    (error against the exact distance: 0 for squared distances below 2^24,
+ *    one part in 2^24 beyond), so SignedDistance is bit-identical to two
+ *    cv::distanceTransform(DIST_L2, DIST_MASK_PRECISE) calls (one per class;
+ *    the tests check it on random masks, the shipped targets and disks, and
+ *    against brute force). Computed by one separable transform for both
+ *    signs (column distances to the other class, then one lower envelope of
+ *    parabolas per run of one class in each row): 7x (1024^2) to 11x (2048^2)
+ *    faster than the two OpenCV calls on one thread, and threaded with
+ *    OpenCV's pool; sides up to 2^20 use 64-bit arithmetic, larger ones
+ *    128-bit. (OpenCV's own exact transform gives wrong values on rows of
+ *    about 2^20 pixels; this one does not.)
  *  - Pixels outside the image do not exist for the distances (a shape cut by
  *    the image border has no outline along the border), except when the mask
  *    has no outside pixel at all: then the ring just beyond the image border
@@ -42,8 +57,15 @@
  *  - With ComputeSignedDistance false the band comes from an exact
  *    morphological test (dilate/erode with the disk of the band radius) when
  *    the band radius is small (kMaximumMorphologyRadiusPixels), which skips
- *    the two distance transforms (the most expensive part). Field and
- *    gradients are identical either way; SignedDistance is then left empty.
+ *    the distance transform (the most expensive part). Field and gradients
+ *    are identical either way (the same integer test: squared pixel-centre
+ *    distance <= radius^2); SignedDistance is then left empty.
+ *  - The blur and gradient are computed only where they can be nonzero:
+ *    within the kernel's half-width + 1 pixel of a band pixel (strips of
+ *    rows, spans of columns); elsewhere they are exactly 0, as the
+ *    whole-image filter gives there. Field values are bit-identical to
+ *    cv::sepFilter2D of the whole band; the gradient is the same Sobel
+ *    computed by a plain 3x3 loop (equal to cv::Sobel within float rounding).
  *  - Coarse field (optional, CoarseBlurSigma > 0): the same band blurred with
  *    CoarseBlurSigma instead of BlurSigma, with the same kernel size rule,
  *    border, normalisation (maximum 1) and gradient scaling, in FieldCoarse,
@@ -82,7 +104,8 @@ struct DriverFieldParameters
   /// Standard deviation of the optional coarse blur of the band, world units
   /// (>= 0, at most the image's larger side); 0 computes no coarse field.
   double CoarseBlurSigma{ 0.0 };
-  /// Fill DriverFieldResult::SignedDistance (costs two distance transforms).
+  /// Fill DriverFieldResult::SignedDistance (costs one exact distance
+  /// transform, about twice the rest of the field).
   bool ComputeSignedDistance{ true };
 };
 
@@ -100,6 +123,13 @@ struct DriverFieldResult
   std::vector<float> GradientCoarseY; ///< d FieldCoarse / dy per world unit (empty if off)
   std::size_t InsideCount{ 0 };      ///< mask pixels inside
   double TargetArea{ 0.0 };          ///< InsideCount * pixel area
+  /// Wall seconds of the last call's stages (for benchmarks): the 0/1 mask
+  /// and its count, the band (and signed distance), the blur and gradient
+  /// (fine and coarse together).
+  struct StageSeconds
+  {
+    double Mask{ 0.0 }, Band{ 0.0 }, Blur{ 0.0 };
+  } Seconds;
   /// Working images kept for the next call with this result (repeated calls
   /// at one size then allocate nothing); reset() it to free the memory.
   std::shared_ptr<DriverFieldScratch> Scratch;

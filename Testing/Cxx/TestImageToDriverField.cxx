@@ -18,6 +18,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -390,6 +391,57 @@ TEST(ImageToDriverField, ErrorsAreReportedNotThrown)
   filter->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, quiet);
   // The executive refuses the missing connection before RequestData; nothing throws.
   EXPECT_NO_THROW(filter->Update());
+}
+
+TEST(ImageToDriverField, SignedDistanceIsExactFarFromTheOutline)
+{
+  // An irregular target (a ring, a bar and a lone pixel) at spacing 0.25 with
+  // an origin: SignedDistance at every point equals the brute-force distance
+  // to the nearest pixel centre of the other class less half a pixel, far
+  // from the outline too (the SignedDistance model and morphs read it there).
+  constexpr int nx = 90, ny = 70;
+  const double h = 0.25;
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(nx, ny, 1);
+  image->SetSpacing(h, h, 1.0);
+  image->SetOrigin(-3.0, 5.0, 0.0);
+  vtkNew<vtkUnsignedCharArray> mask;
+  mask->SetName("TargetMask");
+  mask->SetNumberOfTuples(nx * ny);
+  std::vector<bool> inside(nx * ny);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+    {
+      const double r = std::hypot(i - 30.3, j - 33.8);
+      const bool in = (r <= 20.0 && r >= 9.0) || (i >= 60 && i <= 64 && j >= 10 && j <= 60) ||
+        (i == 80 && j == 5);
+      inside[j * nx + i] = in;
+      mask->SetValue(j * nx + i, in ? 1 : 0);
+    }
+  image->GetPointData()->AddArray(mask);
+  vtkNew<vtkImageToDriverField> filter;
+  filter->SetInputData(image);
+  filter->SetBlurSigma(0.75);
+  filter->SetBandWidth(1.0);
+  filter->Update();
+  vtkDataArray* phi = filter->GetOutput()->GetPointData()->GetArray("SignedDistance");
+  ASSERT_NE(phi, nullptr);
+  double worst = 0.0, farthest = 0.0;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+    {
+      const bool in = inside[j * nx + i];
+      double best2 = std::numeric_limits<double>::infinity();
+      for (int b = 0; b < ny; ++b)
+        for (int a = 0; a < nx; ++a)
+          if (inside[b * nx + a] != in)
+            best2 = std::min(best2, double(a - i) * (a - i) + double(b - j) * (b - j));
+      const double exact = (in ? -1.0 : 1.0) * (std::sqrt(best2) - 0.5) * h;
+      worst = std::max(worst, std::abs(phi->GetTuple1(j * nx + i) - exact));
+      farthest = std::max(farthest, std::abs(exact));
+    }
+  EXPECT_GT(farthest, 5.0); // world units: 20+ pixels from the outline
+  EXPECT_LT(worst, 1e-5);
 }
 
 } // namespace
