@@ -1,6 +1,7 @@
 # VTK-free core: safe target image decoding with OpenCV.
 add_library(BubbleFlowReadersCore STATIC
-  TargetImageDecoder.cxx)
+  TargetImageDecoder.cxx
+  TargetImageHeaderParser.cxx)
 add_library(BubbleFlow::ReadersCore ALIAS BubbleFlowReadersCore)
 target_include_directories(BubbleFlowReadersCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(BubbleFlowReadersCore PUBLIC opencv_core opencv_imgproc opencv_imgcodecs)
