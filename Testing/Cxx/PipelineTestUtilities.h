@@ -5,7 +5,10 @@
 #include "vtkAlgorithm.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCommand.h"
+#include "vtkDoubleArray.h"
 #include "vtkExecutive.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
@@ -13,6 +16,7 @@
 #include "vtkUnsignedCharArray.h"
 
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -78,6 +82,40 @@ inline vtkSmartPointer<vtkImageData> DiskMask(int n, double cx, double cy, doubl
     }
   }
   img->GetPointData()->SetScalars(mask);
+  return img;
+}
+
+/// n x n target image as Target Image Reader makes one, of `inside(i, j)`
+/// at pixel (i, j): TargetMask (unsigned char 0/1, the active scalars),
+/// Intensity (float, 0 inside, 1 outside), field data TargetArea (pixels).
+inline vtkSmartPointer<vtkImageData> TargetImage(
+  int n, const std::function<bool(double, double)>& inside)
+{
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(n, n, 1);
+  vtkNew<vtkUnsignedCharArray> mask;
+  mask->SetName("TargetMask");
+  mask->SetNumberOfTuples(static_cast<vtkIdType>(n) * n);
+  vtkNew<vtkFloatArray> intensity;
+  intensity->SetName("Intensity");
+  intensity->SetNumberOfTuples(static_cast<vtkIdType>(n) * n);
+  double count = 0;
+  for (int j = 0; j < n; ++j)
+  {
+    for (int i = 0; i < n; ++i)
+    {
+      const bool in = inside(i, j);
+      mask->SetValue(static_cast<vtkIdType>(j) * n + i, in ? 1 : 0);
+      intensity->SetValue(static_cast<vtkIdType>(j) * n + i, in ? 0.0f : 1.0f);
+      count += in ? 1 : 0;
+    }
+  }
+  img->GetPointData()->SetScalars(mask);
+  img->GetPointData()->AddArray(intensity);
+  vtkNew<vtkDoubleArray> area;
+  area->SetName("TargetArea");
+  area->InsertNextValue(count);
+  img->GetFieldData()->AddArray(area);
   return img;
 }
 } // namespace bubbleflow_test

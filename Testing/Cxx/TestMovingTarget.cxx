@@ -42,37 +42,7 @@ namespace
 constexpr double Pi = 3.14159265358979323846;
 using bubbleflow::Vec2;
 using bubbleflow_test::MessageCatcher;
-
-/// n x n target image (TargetMask, Intensity, TargetArea) of `inside(x, y)`.
-vtkSmartPointer<vtkImageData> MaskImage(int n, const std::function<bool(double, double)>& inside)
-{
-  auto img = vtkSmartPointer<vtkImageData>::New();
-  img->SetDimensions(n, n, 1);
-  vtkNew<vtkUnsignedCharArray> mask;
-  mask->SetName("TargetMask");
-  mask->SetNumberOfTuples(static_cast<vtkIdType>(n) * n);
-  vtkNew<vtkFloatArray> intensity;
-  intensity->SetName("Intensity");
-  intensity->SetNumberOfTuples(static_cast<vtkIdType>(n) * n);
-  double count = 0;
-  for (int j = 0; j < n; ++j)
-  {
-    for (int i = 0; i < n; ++i)
-    {
-      const bool in = inside(i, j);
-      mask->SetValue(static_cast<vtkIdType>(j) * n + i, in ? 1 : 0);
-      intensity->SetValue(static_cast<vtkIdType>(j) * n + i, in ? 0.0f : 1.0f);
-      count += in ? 1 : 0;
-    }
-  }
-  img->GetPointData()->SetScalars(mask);
-  img->GetPointData()->AddArray(intensity);
-  vtkNew<vtkDoubleArray> area;
-  area->SetName("TargetArea");
-  area->InsertNextValue(count);
-  img->GetFieldData()->AddArray(area);
-  return img;
-}
+using bubbleflow_test::TargetImage;
 
 /// A five-pointed star (one tip up) of outer radius ro and inner ri about (cx, cy).
 bool InStar(double x, double y, double cx, double cy, double ro, double ri)
@@ -264,7 +234,7 @@ std::vector<double> Flatten(vtkPolyData* pd)
 TEST(MovingTarget, TranslatingStarIsTracked)
 {
   const double cx = 70, cy = 128;
-  MovingPipeline p(MaskImage(256, [&](double x, double y) { return InStar(x, y, cx, cy, 50, 22); }));
+  MovingPipeline p(TargetImage(256, [&](double x, double y) { return InStar(x, y, cx, cy, 50, 22); }));
   p.SetKeyframes({ 0, 25, 75 }, { { 0, 0 }, { 0, 0 }, { 100, 0 } }, {});
   double worstIoU = 1, worstGap = 0;
   Vec2 still;
@@ -310,7 +280,7 @@ namespace
 double MeanLag(double u, bool feedForward, bool usePose, int interpolation, double& spread, double dt)
 {
   const double cx = 60, cy = 128, r = 30;
-  MovingPipeline p(MaskImage(256, [&](double x, double y) { return std::hypot(x - cx, y - cy) <= r; }));
+  MovingPipeline p(TargetImage(256, [&](double x, double y) { return std::hypot(x - cx, y - cy) <= r; }));
   // capture until 25, then move for 60 time units
   p.SetKeyframes({ 0, 25, 85 }, { { 0, 0 }, { 0, 0 }, { 60 * u, 0 } }, {});
   p.Flow->SetTargetVelocityFeedForward(feedForward);
@@ -388,7 +358,7 @@ TEST(MovingTarget, FeedForwardRemovesTheLag)
 TEST(MovingTarget, RotatingEllipseIsTracked)
 {
   const double c = 128;
-  MovingPipeline p(MaskImage(256, [&](double x, double y) {
+  MovingPipeline p(TargetImage(256, [&](double x, double y) {
     const double u = (x - c) / 45, v = (y - c) / 22;
     return u * u + v * v <= 1;
   }));
@@ -416,7 +386,7 @@ TEST(MovingTarget, RotatingEllipseIsTracked)
 TEST(MovingTarget, RotationWithoutFeedForwardLags)
 {
   const double c = 128;
-  MovingPipeline p(MaskImage(256, [&](double x, double y) {
+  MovingPipeline p(TargetImage(256, [&](double x, double y) {
     const double u = (x - c) / 45, v = (y - c) / 22;
     return u * u + v * v <= 1;
   }));
@@ -488,7 +458,7 @@ protected:
     }
     const double r = this->Radii[k];
     vtkSmartPointer<vtkImageData> img =
-      MaskImage(this->Size, [&](double x, double y) { return std::hypot(x - this->Cx, y - this->Cy) <= r; });
+      TargetImage(this->Size, [&](double x, double y) { return std::hypot(x - this->Cx, y - this->Cy) <= r; });
     vtkImageData* output = vtkImageData::GetData(info);
     output->ShallowCopy(img);
     if (this->BrokenPose)
@@ -605,7 +575,7 @@ TEST(MovingTarget, FramesAreIdenticalWhateverTheRequestOrder)
     std::vector<std::vector<double>> frames(21);
     if (rigid)
     {
-      MovingPipeline p(MaskImage(200, [](double x, double y) { return InStar(x, y, 80, 100, 40, 18); }));
+      MovingPipeline p(TargetImage(200, [](double x, double y) { return InStar(x, y, 80, 100, 40, 18); }));
       p.SetKeyframes({ 0, 8, 20 }, { { 0, 0 }, { 0, 0 }, { 30, 10 } }, { 0, 0, 40 });
       p.Motion->SetInterpolation(vtkTargetMotion::SMOOTH);
       p.Flow->SetNumberOfFrames(20);
@@ -697,7 +667,7 @@ TEST(MovingTarget, BrokenPoseIsAnError)
 // output as a static field, bit-identical to the still image's.
 TEST(MovingTarget, NoKeyframesIsTheStaticTarget)
 {
-  auto still = MaskImage(128, [](double x, double y) { return InStar(x, y, 64, 60, 40, 18); });
+  auto still = TargetImage(128, [](double x, double y) { return InStar(x, y, 64, 60, 40, 18); });
   MovingPipeline moving(still);
   vtkNew<vtkTrivialProducer> image;
   image->SetOutput(still);
@@ -719,7 +689,7 @@ TEST(MovingTarget, NoKeyframesIsTheStaticTarget)
 // the field's last time.
 TEST(MovingTarget, SamplingOfAContinuousField)
 {
-  auto still = MaskImage(128, [](double x, double y) { return std::hypot(x - 50, y - 64) <= 15; });
+  auto still = TargetImage(128, [](double x, double y) { return std::hypot(x - 50, y - 64) <= 15; });
   struct Case
   {
     bool Pose;

@@ -37,33 +37,10 @@ using bubbleflow_test::MessageCatcher;
 /// TargetMask (uchar), Intensity (float, 0 inside), TargetArea.
 vtkSmartPointer<vtkImageData> Ellipse(int n, double cx, double cy, double a, double b)
 {
-  auto img = vtkSmartPointer<vtkImageData>::New();
-  img->SetDimensions(n, n, 1);
-  vtkNew<vtkUnsignedCharArray> mask;
-  mask->SetName("TargetMask");
-  mask->SetNumberOfTuples(static_cast<vtkIdType>(n) * n);
-  vtkNew<vtkFloatArray> intensity;
-  intensity->SetName("Intensity");
-  intensity->SetNumberOfTuples(static_cast<vtkIdType>(n) * n);
-  double count = 0;
-  for (int j = 0; j < n; ++j)
-  {
-    for (int i = 0; i < n; ++i)
-    {
-      const double u = (i - cx) / a, v = (j - cy) / b;
-      const bool in = u * u + v * v <= 1.0;
-      mask->SetValue(static_cast<vtkIdType>(j) * n + i, in);
-      intensity->SetValue(static_cast<vtkIdType>(j) * n + i, in ? 0.0f : 1.0f);
-      count += in;
-    }
-  }
-  img->GetPointData()->SetScalars(mask);
-  img->GetPointData()->AddArray(intensity);
-  vtkNew<vtkDoubleArray> area;
-  area->SetName("TargetArea");
-  area->InsertNextValue(count);
-  img->GetFieldData()->AddArray(area);
-  return img;
+  return bubbleflow_test::TargetImage(n, [=](double i, double j) {
+    const double u = (i - cx) / a, v = (j - cy) / b;
+    return u * u + v * v <= 1.0;
+  });
 }
 
 struct Moments
