@@ -31,24 +31,14 @@ Pictures of every stage are left in DIR.
 """
 import argparse
 import os
-import shutil
 import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import xgui  # noqa: E402
-from xdisplay import wait_for_display  # noqa: E402
 
-failures = []
-
-
-def check(cond, what):
-    print(("ok:   " if cond else "FAIL: ") + what)
-    sys.stdout.flush()
-    if not cond:
-        failures.append(what)
-    return cond
+check = xgui.check
 
 
 def start(args, out):
@@ -166,22 +156,7 @@ def main(argv):
     ap.add_argument("--out", required=True, help="scratch folder (emptied first)")
     ap.add_argument("--baseline", required=True)
     ap.add_argument("--threshold", type=float, required=True)
-    args = ap.parse_args(argv)
-    if not wait_for_display():
-        return 1
-    out = os.path.abspath(args.out)
-    shutil.rmtree(out, ignore_errors=True)
-    os.makedirs(out)
-    try:
-        drive(args, out)
-    except Exception as e:  # a broken harness is a failed test, with the reason
-        import traceback
-        traceback.print_exc()
-        failures.append("exception: %s" % e)
-    for f in failures:
-        print("FAIL:", f)
-    print("PASSED" if not failures else "FAILED (%d checks; pictures in %s)" % (len(failures), out))
-    return 1 if failures else 0
+    return xgui.run_checked(drive, ap.parse_args(argv))
 
 
 if __name__ == "__main__":

@@ -362,3 +362,38 @@ class Gui(object):
             os.killpg(self.proc.pid, signal.SIGKILL)
             self.proc.wait()
 
+
+# ----------------------------------------------------------------- verdicts
+failures = []
+
+
+def check(cond, what):
+    """Prints one check; a failed one is remembered for run_checked()."""
+    print(("ok:   " if cond else "FAIL: ") + what)
+    sys.stdout.flush()
+    if not cond:
+        failures.append(what)
+    return cond
+
+
+def run_checked(drive, args):
+    """The GUI tests' frame: an X display, an emptied args.out, drive(args,
+    out), then the list of failed checks; returns the exit status."""
+    from xdisplay import wait_for_display
+    if not wait_for_display():
+        return 1
+    out = os.path.abspath(args.out)
+    import shutil
+    shutil.rmtree(out, ignore_errors=True)
+    os.makedirs(out)
+    try:
+        drive(args, out)
+    except Exception as e:  # a broken harness is a failed test, with the reason
+        import traceback
+        traceback.print_exc()
+        failures.append("exception: %s" % e)
+    for f in failures:
+        print("FAIL:", f)
+    print("PASSED" if not failures else "FAILED (%d checks; pictures in %s)" % (len(failures), out))
+    return 1 if failures else 0
+
