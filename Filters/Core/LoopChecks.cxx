@@ -180,12 +180,22 @@ bool LoopSelfIntersects(const std::vector<Vec2>& input, LoopIntersection* where)
       // The part of the segment within column c: x in [xa, xb].
       const double xa = std::max(x0, static_cast<double>(c));
       const double xb = std::min(x1, static_cast<double>(c + 1));
+      // The padded columns can lie just outside the segment (xb < xa), where
+      // a steep slope would extrapolate far beyond it; the rows are therefore
+      // clamped to the segment's own y range, which keeps the entries within
+      // about |dx| + |dy| cells per edge whatever the slope.
+      const double ylo = std::min(ay, by), yhi = std::max(ay, by);
       double ya = ay, yb = by;
-      if (bx != ax)
+      if (bx != ax && xb > xa)
       {
         const double slope = (by - ay) / (bx - ax);
-        ya = ay + slope * (xa - ax);
-        yb = ay + slope * (xb - ax);
+        ya = std::clamp(ay + slope * (xa - ax), ylo, yhi);
+        yb = std::clamp(ay + slope * (xb - ax), ylo, yhi);
+      }
+      else
+      {
+        ya = ylo;
+        yb = yhi;
       }
       const auto r0 = static_cast<std::int64_t>(std::floor(std::min(ya, yb) - pad));
       const auto r1 = static_cast<std::int64_t>(std::floor(std::max(ya, yb) + pad));

@@ -154,6 +154,30 @@ TEST(LoopChecks, ExtremeCoordinates)
   EXPECT_TRUE(LoopSelfIntersects(FigureEight(64, 3.0 * big)));
 }
 
+// Found by FuzzBubbleSolver: nearly vertical edges a hair right of a grid
+// column boundary (x ~ 1e-50, dx ~ 1e-58). The padded column range then
+// included a column the segment does not reach, and extrapolating its steep
+// line there spanned ~1e54 grid rows (gigabytes of bucket entries).
+TEST(LoopChecks, SteepEdgesBesideAColumnBoundary)
+{
+  std::vector<Vec2> x;
+  const int side = 100;
+  for (int i = 0; i < side; ++i) // bottom, right, top
+    x.push_back({ i / double(side), 0.0 });
+  for (int i = 0; i < side; ++i)
+    x.push_back({ 1.0, i / double(side) });
+  for (int i = 0; i < side; ++i)
+    x.push_back({ 1.0 - i / double(side), 1.0 });
+  for (int i = 0; i < side; ++i) // left side, zig-zagging by 3e-58 at x ~ 1e-50
+    x.push_back({ i == 0 ? 0.0 : 1e-50 + ((i % 2) ? 3e-58 : 0.0), 1.0 - i / double(side) });
+  ASSERT_FALSE(BruteForce(x));
+  EXPECT_FALSE(LoopSelfIntersects(x));
+  EXPECT_FALSE(bubbleflow::LoopCrossesItselfFast(x));
+  x[250] = { 1e-50 - 1e-58, 0.5 }; // a top vertex pulled across the left side
+  ASSERT_TRUE(BruteForce(x));
+  EXPECT_TRUE(LoopSelfIntersects(x));
+}
+
 TEST(LoopChecks, AgreesWithBruteForceOnRandomLoops)
 {
   std::mt19937_64 rng(12345);
