@@ -93,16 +93,24 @@
 
     <!-- ============================================================ -->
     <SourceProxy name="BubbleSeed" class="vtkBubbleSeedSource" label="Bubble Seed">
-      <Documentation short_help="One circular bubble: a closed counter-clockwise loop."
-                     long_help="Creates the starting bubble for Bubble Flow, placed on a target or by hand.">
-        One closed circular loop (a polygon), counter-clockwise, z = 0. With a
+      <Documentation short_help="The starting bubbles: closed counter-clockwise loops, placed on a target or a circle by hand."
+                     long_help="Creates the starting bubbles for Bubble Flow, placed on a target or by hand.">
+        Closed loops (polygons), counter-clockwise, z = 0, with the cell array
+        TargetArea (the area each bubble is meant to reach). Without a Target,
+        or with PlaceOnTarget off: one circle of Radius about Center. With a
         Target (the Target Image Reader or Image To Driver Field output) and
-        PlaceOnTarget on, the circle gets the target's area and sits at the
-        target's centroid when that lies inside the shape, otherwise at the
-        inside point farthest from the outline; Center and Radius are then
-        ignored. A target that changes in time (Target Motion, a series) is
-        read at its first time, where the animation starts. Resolution 0
-        picks one point per 0.75 pixel along the circle.
+        PlaceOnTarget on, Center and Radius are ignored and SeedShape decides:
+        Target Inset (default) is the target's outline pulled InsetDepth
+        pixels inward, so the bubble starts with the target's branches (a
+        comb, a spiral band, a hand) and only grows a little; Circle is a
+        circle at the target's centroid (or, when that is outside the shape,
+        the inside point farthest from the outline) of the target's area
+        where that fits. With OneBubblePerComponent on (default), a target of
+        several connected parts (a word) gets one bubble per part, left to
+        right, each with its part's area. A target that changes in time
+        (Target Motion, a series) is read at its first time, where the
+        animation starts. Resolution 0 picks one point per 0.75 pixel along
+        each loop.
       </Documentation>
       <InputProperty name="Target" port_index="0" command="SetInputConnection" panel_widget="input_selector">
         <ProxyGroupDomain name="groups">
@@ -121,9 +129,31 @@
         <BooleanDomain name="bool"/>
         <Documentation>With a Target: place and size the circle from the target (Center and Radius ignored). Default on.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="SeedShape" command="SetSeedShape" number_of_elements="1" default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Circle"/>
+          <Entry value="1" text="Target Inset"/>
+        </EnumerationDomain>
+        <Documentation>How the seed is shaped on a Target. Target Inset (default): the target's outline pulled InsetDepth pixels inward (shallower where the shape is thinner than twice that), strictly inside the shape; elongated and branching shapes are reached without the circle's long growth. Circle: a circle at the target's centroid, or at the deepest inside point when the centroid is outside, of the target's area limited to the room there.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="InsetDepth" command="SetInsetDepth" number_of_elements="1" default_values="2">
+        <DoubleRangeDomain name="range" min="0" max="50"/>
+        <Documentation>Target Inset: depth of the seed loop below the target's outline, in pixels of the target (&gt;= 0). Default 2. It is halved (down to a quarter pixel) where the shape is thinner than twice the depth, so the seed stays one loop.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="OneBubblePerComponent" command="SetOneBubblePerComponent" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>With a Target of several connected parts (8-connected, e.g. the letters of a Text Target word): one bubble per part, left to right, each placed on its part with TargetArea its part's area; parts under 1 % of the largest are skipped with a warning. Off: one bubble on the largest part with the whole target's area. Default on.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Dimension" command="SetDimension" number_of_elements="1" default_values="2">
+        <EnumerationDomain name="enum">
+          <Entry value="2" text="2D"/>
+          <Entry value="3" text="3D"/>
+        </EnumerationDomain>
+        <Documentation>2D (default): loops in z = 0 (a circle, or placed on the Target). 3D: a 3D bubble, a geodesic icosphere of Radius about Center (z used), with about Resolution triangle edges along each great circle (0: 96, about 2600 points); Bubble Flow then runs the 3D flow. A 2D Target cannot place a 3D bubble: disconnect it or turn PlaceOnTarget off.</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="Center" command="SetCenter" number_of_elements="3" default_values="128 128 0">
         <DoubleRangeDomain name="range"/>
-        <Documentation>Centre of the circle, world units (z is ignored: the bubble lies in z = 0). Used without a Target or with PlaceOnTarget off.</Documentation>
+        <Documentation>Centre of the circle, world units (in 2D z is ignored: the bubble lies in z = 0; in 3D the sphere's centre). Used without a Target or with PlaceOnTarget off.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="Radius" command="SetRadius" number_of_elements="1" default_values="40">
         <DoubleRangeDomain name="range" min="1e-6"/>
@@ -131,8 +161,93 @@
       </DoubleVectorProperty>
       <IntVectorProperty name="Resolution" command="SetResolution" number_of_elements="1" default_values="0">
         <IntRangeDomain name="range" min="0" max="10000000"/>
-        <Documentation>Number of points on the circle (at least 3), or 0 (default) for one point per 0.75 pixel of the target (0.75 world units without a target). The flow remeshes to the resulting edge length unless its EdgeLength is set.</Documentation>
+        <Documentation>Number of points on each loop (at least 3), or 0 (default) for one point per 0.75 pixel of the target (0.75 world units without a target). The flow remeshes to the resulting edge length unless its EdgeLength is set.</Documentation>
       </IntVectorProperty>
+      <Hints>
+        <ShowInMenu category="BubbleFlow"/>
+      </Hints>
+    </SourceProxy>
+
+    <!-- ============================================================ -->
+    <SourceProxy name="FoamSeed" class="vtkFoamSeedSource" label="Foam Seed">
+      <Documentation short_help="A starting foam: bubbles sharing walls, from overlapping disks or filling a target."
+                     long_help="Creates several bubbles with shared walls and junctions for Bubble Flow: the power diagram of a union of disks, or a centroidal Voronoi foam filling a target.">
+        Without a Target: the union of the disks (Centers, Radii) split into
+        bubbles by their power diagram (a point belongs to the disk k of
+        smallest |x - c_k|^2 - r_k^2). Two overlapping disks make a double
+        bubble (two outer arcs and one straight wall between two junctions),
+        three a triple bubble, a lattice a cluster; separate disks are separate
+        bubbles. Bubble k is disk k. The defaults make an equal double bubble.
+        With a Target (Target Image Reader, Text Target or Image To Driver
+        Field output, with its TargetMask array): NumberOfBubbles bubbles
+        filling the target's mask, placed by a centroidal Voronoi tessellation
+        (LloydIterations of Lloyd's method), each with its pixels' area, so
+        the bubbles' TargetArea values add up to the target's area; SeedScale
+        below 1 starts that foam shrunk about the target's centroid, to be
+        grown back by Bubble Flow; Centers, Radii and TargetAreas are then
+        ignored. Output Films (default, what
+        Bubble Flow reads as a network): one polyline per film with shared
+        junction points, cell array Regions (bubble on the left and on the
+        right of the polyline, -1 outside), point array JunctionDegree, field
+        data TargetArea. Output Bubbles: one closed polyline per bubble (shared
+        walls repeated) with cell arrays BubbleId, Area and TargetArea.
+        Colour by Regions or BubbleId.
+      </Documentation>
+      <InputProperty name="Target" port_index="0" command="SetInputConnection" panel_widget="input_selector">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData"/>
+        </DataTypeDomain>
+        <Hints>
+          <Optional/>
+        </Hints>
+        <Documentation>Optional target image with a TargetMask point array (&gt; 0.5 inside). With it the foam fills the target with NumberOfBubbles bubbles and the disks are ignored; a target that changes in time is read at its first time.</Documentation>
+      </InputProperty>
+      <DoubleVectorProperty name="Centers" command="AddCenter" clean_command="RemoveAllCenters" repeat_command="1" number_of_elements_per_command="2" number_of_elements="4" default_values="100 128 156 128">
+        <Documentation>Disk centres (x, y), world units, one pair per bubble. Default (100, 128) and (156, 128). Two identical centres are an error. Used without a Target.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Radii" command="AddRadius" clean_command="RemoveAllRadii" repeat_command="1" number_of_elements_per_command="1" number_of_elements="2" default_values="40 40">
+        <Documentation>Disk radii, world units, one per centre, each greater than 0 (a different count, or a zero, negative or NaN radius, is an error). Disks that overlap share a straight wall on their radical axis. A disk lying inside another's power cell (a small disk inside a bigger one) would give no bubble and is an error: move it out, enlarge it or remove it. Default 40 and 40. Used without a Target.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="TargetAreas" command="AddTargetArea" clean_command="RemoveAllTargetAreas" repeat_command="1" number_of_elements_per_command="1" number_of_elements="0">
+        <Documentation>Optional target area for each disk's bubble, world units squared: none (default: every bubble keeps its initial area), or one value per disk, where 0 keeps that bubble's initial area; negative values are an error. Bubble Flow holds each bubble at its target area. Used without a Target.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="NumberOfBubbles" command="SetNumberOfBubbles" number_of_elements="1" default_values="12">
+        <IntRangeDomain name="range" min="1" max="100000"/>
+        <Documentation>Number of bubbles filling the Target, at least 1, at least one per separate part of the target (a word needs one per letter) and at most one per inside pixel; other values are an error. More bubbles take thin and branching shapes better. Default 12. Used with a Target.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="LloydIterations" command="SetLloydIterations" number_of_elements="1" default_values="50">
+        <IntRangeDomain name="range" min="0" max="10000"/>
+        <Documentation>Lloyd iterations placing the bubbles in the Target (each site moves to the centroid of its Voronoi cell; it stops early once no site moves more than 0.001 pixel): more gives rounder bubbles of more equal size, 0 keeps the deterministic starting sites. Default 50. Used with a Target.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="SeedScale" command="SetSeedScale" number_of_elements="1" default_values="1">
+        <DoubleRangeDomain name="range" min="0.01" max="1"/>
+        <Documentation>Start the filled foam smaller: it is shrunk about the Target's area centroid by this factor, in (0, 1] (other values are an error), while each bubble's TargetArea stays its full cell's area, so Bubble Flow's area ramp grows the foam back into the target and the driver field steers its outer films onto the outline. 1 (default): the foam fills the target from the start. 0.6 starts it at 60 % of the size (36 % of the area). EdgeLength is the spacing of the shrunk foam. Used with a Target.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="EdgeLength" command="SetEdgeLength" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Distance between neighbouring vertices along the films, world units, or 0 (default) for automatic: 0.75 pixel of the Target (0.75 world units without one, finer on disks too small for 32 points), as Bubble Seed. Negative values are an error.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="OutputMode" command="SetOutputMode" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Films"/>
+          <Entry value="1" text="Bubbles"/>
+        </EnumerationDomain>
+        <Documentation>Films (default): the network, one polyline per film with shared junctions and the Regions cell array; the input Bubble Flow needs to keep the walls shared. Bubbles: one closed polyline per bubble with BubbleId, Area and TargetArea, shared walls repeated (for viewing or for tools that take separate loops).</Documentation>
+      </IntVectorProperty>
+      <PropertyGroup label="Disks">
+        <Property name="Centers"/>
+        <Property name="Radii"/>
+        <Property name="TargetAreas"/>
+      </PropertyGroup>
+      <PropertyGroup label="Filling a Target">
+        <Property name="NumberOfBubbles"/>
+        <Property name="LloydIterations"/>
+        <Property name="SeedScale"/>
+      </PropertyGroup>
       <Hints>
         <ShowInMenu category="BubbleFlow"/>
       </Hints>
@@ -373,10 +488,16 @@
 
     <!-- ============================================================ -->
     <SourceProxy name="BubbleFlow" class="vtkBubbleFlowFilter" label="Bubble Flow">
-      <Documentation short_help="Simulates soap bubbles (closed loops) in time, steered toward a target shape."
-                     long_help="Advances 2D soap bubbles by surface tension with exact area, driven by a target's driver field.">
+      <Documentation short_help="Simulates soap bubbles in time (2D loops, 2D foams, 3D surfaces), steered toward a target shape."
+                     long_help="Advances soap bubbles by surface tension with exact area or volume, driven by a target's driver field.">
         Each closed loop of the input (polygons, or polylines whose last point
-        repeats the first) is one bubble. The optional DriverField input (the
+        repeats the first) is one bubble; several bubbles never cross, and
+        where they press together they share a wall (a foam). A film network
+        (polylines with a Regions cell array, e.g. from Foam Seed) is a foam
+        whose films meet at 120 degree junctions, each bubble's area kept
+        exactly. Triangles spread in z (Sphere, an STL, Bubble Seed in 3D) are
+        3D bubbles: closed surfaces relaxing by surface tension with their
+        volumes kept exactly (no DriverField in 3D). The optional DriverField input (the
         output of Image To Driver Field) steers the bubbles toward the target
         shape; without it they relax by surface tension alone. Frame k is at
         time k x StepsPerFrame x TimeStep: press Play to run the simulation.
@@ -515,9 +636,20 @@
         <Documentation>Extra resolution where the curve bends, dimensionless, &gt;= 0: edges aim at EdgeLength / (1 + CurvatureRefinement x EdgeLength x curvature), at least EdgeLength / 8. 0 (default) keeps edges uniform, which already resolves pixel-sharp corners at the default EdgeLength.</Documentation>
       </DoubleVectorProperty>
 
+      <IntVectorProperty name="OutputMode" command="SetOutputMode" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Bubbles"/>
+          <Entry value="1" text="Films"/>
+        </EnumerationDomain>
+        <Documentation>How 2D bubbles are written. Bubbles (default): one closed polyline per bubble, walls shared by two bubbles repeated in both, cell arrays BubbleId, Area and TargetArea (color by BubbleId to tell bubbles apart). Films: one polyline per film of the foam, junction points shared, cell array Regions (the bubble on the left and on the right of each film, -1 outside) and point array JunctionDegree (films meeting at a point: 3 at a triple junction, 2 inside a film); this is also the form Bubble Flow reads back as a foam. 3D bubbles are always triangle surfaces.</Documentation>
+      </IntVectorProperty>
+
       <PropertyGroup label="Physics">
         <Property name="SurfaceTension"/>
         <Property name="Attenuation"/>
+      </PropertyGroup>
+      <PropertyGroup label="Output">
+        <Property name="OutputMode"/>
       </PropertyGroup>
       <PropertyGroup label="Control">
         <Property name="ForceModel"/>

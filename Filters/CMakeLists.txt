@@ -2,6 +2,7 @@ set(classes
   vtkBubbleFlowFilter
   vtkBubbleSeedSource
   vtkBubbleShapeMetrics
+  vtkFoamSeedSource
   vtkImageToDriverField
   vtkTargetMotion
   vtkTextTargetSource
@@ -11,7 +12,9 @@ set(classes
 set(private_classes
   vtkBubbleFlowConversion
   vtkBubbleFlowExecutive
+  vtkFoamNetworkConversion
   vtkOpenCVImageBridge
+  vtkSurfaceConversion
 )
 
 vtk_module_add_module(BubbleFlow::Filters

@@ -3,6 +3,7 @@
 
 #include "LoopChecks.h"
 #include "vtkBubbleFlowPipelineHelpers.h"
+#include "vtkFoamNetworkConversion.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -161,13 +162,75 @@ void SetFieldArray(vtkFieldData* fd, const char* name, int components, const std
   fd->RemoveArray(name);
   fd->AddArray(a);
 }
+
+vtkSmartPointer<vtkDoubleArray> NamedTuples(const char* name, int components, vtkIdType n)
+{
+  vtkSmartPointer<vtkDoubleArray> a = vtkSmartPointer<vtkDoubleArray>::New();
+  a->SetName(name);
+  a->SetNumberOfComponents(components);
+  a->SetNumberOfTuples(n);
+  return a;
+}
+
+/// Curvature and DrivingForce point arrays: per network vertex, or per
+/// written point through `ids` (the vertex each point copies).
+void AddVertexArrays(vtkPolyData* output, const std::vector<std::size_t>* ids,
+  const std::vector<double>& curvature, const std::vector<Vec2>& drive)
+{
+  const vtkIdType n = output->GetNumberOfPoints();
+  vtkSmartPointer<vtkDoubleArray> c = NamedTuples("Curvature", 1, n);
+  vtkSmartPointer<vtkDoubleArray> d = NamedTuples("DrivingForce", 3, n);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const std::size_t v = ids ? (*ids)[static_cast<std::size_t>(i)] : static_cast<std::size_t>(i);
+    c->SetValue(i, v < curvature.size() ? curvature[v] : 0.0);
+    const Vec2 a = v < drive.size() ? drive[v] : Vec2{};
+    d->SetTuple3(i, a.x, a.y, 0.0);
+  }
+  output->GetPointData()->AddArray(c);
+  output->GetPointData()->SetScalars(c);
+  output->GetPointData()->AddArray(d);
+}
+
+void AddTimeFieldData(vtkPolyData* output, double t, long long steps)
+{
+  vtkNew<vtkDoubleArray> time;
+  time->SetName("SimulationTime");
+  time->InsertNextValue(t);
+  vtkNew<vtkTypeInt64Array> count;
+  count->SetName("StepCount");
+  count->InsertNextValue(steps);
+  output->GetFieldData()->AddArray(time);
+  output->GetFieldData()->AddArray(count);
+}
 } // namespace
 
 //------------------------------------------------------------------------------
 bool LoopsFromPolyData(vtkPolyData* input, std::vector<std::vector<Vec2>>& loops, std::string& error,
-  std::vector<std::string>& warnings)
+  std::vector<std::string>& warnings, std::vector<double>* targetAreas)
 {
   loops.clear();
+  // vtkPolyData numbers its cells verts, lines, polys, strips; loops are
+  // read polygons first.
+  vtkDataArray* cellTarget = input->GetCellData()->GetArray("TargetArea");
+  if (targetAreas)
+  {
+    targetAreas->clear();
+    if (cellTarget && cellTarget->GetNumberOfTuples() == input->GetNumberOfCells())
+    {
+      const vtkIdType verts = input->GetVerts()->GetNumberOfCells();
+      const vtkIdType lines = input->GetLines()->GetNumberOfCells();
+      const vtkIdType polys = input->GetPolys()->GetNumberOfCells();
+      for (vtkIdType i = 0; i < polys; ++i)
+      {
+        targetAreas->push_back(cellTarget->GetComponent(verts + lines + i, 0));
+      }
+      for (vtkIdType i = 0; i < lines; ++i)
+      {
+        targetAreas->push_back(cellTarget->GetComponent(verts + i, 0));
+      }
+    }
+  }
   vtkIdType cellIndex = 0;
   vtkIdType npts;
   const vtkIdType* pts;
@@ -331,14 +394,69 @@ void PolyDataFromSolver(BubbleSolver& solver, vtkPolyData* output)
   output->GetCellData()->AddArray(bubbleId);
   output->GetCellData()->AddArray(area);
   output->GetCellData()->AddArray(targetArea);
-  vtkNew<vtkDoubleArray> time;
-  time->SetName("SimulationTime");
-  time->InsertNextValue(solver.Time());
-  vtkNew<vtkTypeInt64Array> steps;
-  steps->SetName("StepCount");
-  steps->InsertNextValue(solver.StepCount());
-  output->GetFieldData()->AddArray(time);
-  output->GetFieldData()->AddArray(steps);
+  AddTimeFieldData(output, solver.Time(), solver.StepCount());
+}
+
+//------------------------------------------------------------------------------
+void FilmsFromSolver(BubbleSolver& solver, vtkPolyData* output)
+{
+  solver.UpdateDiagnostics();
+  std::vector<std::vector<Vec2>> loops;
+  std::vector<double> targets;
+  for (std::size_t k = 0; k < solver.Loops().size(); ++k)
+  {
+    loops.push_back(solver.Loops()[k].X);
+    targets.push_back(solver.CurrentTargetArea(k));
+  }
+  FoamNetwork net = NetworkFromLoops(loops, targets);
+  // NetworkFromLoops numbers the vertices loop after loop, as Loops() holds them.
+  std::vector<double> curvature;
+  std::vector<Vec2> drive;
+  net.V.clear();
+  for (const BubbleLoop& l : solver.Loops())
+  {
+    net.V.insert(net.V.end(), l.V.begin(), l.V.end());
+    for (std::size_t i = 0; i < l.X.size(); ++i)
+    {
+      curvature.push_back(i < l.Curvature.size() ? l.Curvature[i] : 0.0);
+      drive.push_back(i < l.Drive.size() ? l.Drive[i] : Vec2{});
+    }
+  }
+  FilmsToPolyData(net, output);
+  AddVertexArrays(output, nullptr, curvature, drive);
+  AddTimeFieldData(output, solver.Time(), solver.StepCount());
+}
+
+//------------------------------------------------------------------------------
+void PolyDataFromFoam(FoamSolver& solver, bool films, vtkPolyData* output)
+{
+  solver.UpdateDiagnostics();
+  FoamNetwork net = solver.Network();
+  for (std::size_t r = 0; r < net.TargetArea.size(); ++r)
+  {
+    net.TargetArea[r] = solver.CurrentTargetArea(static_cast<int>(r));
+  }
+  if (films)
+  {
+    FilmsToPolyData(net, output);
+    AddVertexArrays(output, nullptr, solver.Curvature(), solver.Drive());
+  }
+  else
+  {
+    std::vector<std::size_t> ids;
+    BubblesToPolyData(net, output, &ids);
+    AddVertexArrays(output, &ids, solver.Curvature(), solver.Drive());
+    // Velocity per written point, from the network's vertex it copies.
+    vtkSmartPointer<vtkDoubleArray> velocity = NamedTuples("Velocity", 3, static_cast<vtkIdType>(ids.size()));
+    for (std::size_t i = 0; i < ids.size(); ++i)
+    {
+      const Vec2 v = ids[i] < net.V.size() ? net.V[ids[i]] : Vec2{};
+      velocity->SetTuple3(static_cast<vtkIdType>(i), v.x, v.y, 0.0);
+    }
+    output->GetPointData()->AddArray(velocity);
+    output->GetPointData()->SetVectors(velocity);
+  }
+  AddTimeFieldData(output, solver.Time(), solver.StepCount());
 }
 
 //------------------------------------------------------------------------------

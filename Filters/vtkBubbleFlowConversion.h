@@ -12,6 +12,7 @@
 
 #include "BubbleSolver.h"
 #include "DriverFieldView.h"
+#include "FoamSolver.h"
 #include "RigidMotion.h"
 
 #include <string>
@@ -26,12 +27,25 @@ namespace bubbleflow
 /// Cleaned counter-clockwise loops, one per polygon then per polyline of
 /// `input` (vtkBubbleFlowFilter's rules). False with `error` on a loop that
 /// cannot be a bubble; `warnings` collects what was repaired.
+/// With `targetAreas`, it receives each loop's value of the input's cell
+/// array TargetArea (Bubble Seed writes one per bubble), or is left empty
+/// when the input has none.
 bool LoopsFromPolyData(vtkPolyData* input, std::vector<std::vector<Vec2>>& loops,
-  std::string& error, std::vector<std::string>& warnings);
+  std::string& error, std::vector<std::string>& warnings, std::vector<double>* targetAreas = nullptr);
 
 /// The solver's bubbles as closed polylines with their point, cell and
 /// field data arrays (see vtkBubbleFlowFilter.h).
 void PolyDataFromSolver(BubbleSolver& solver, vtkPolyData* output);
+
+/// The solver's separate bubbles as a film network without junctions (one
+/// closed film per bubble): Bubble Flow's OutputMode Films for loops.
+void FilmsFromSolver(BubbleSolver& solver, vtkPolyData* output);
+
+/// The foam solver's network: films (one polyline per film, junctions
+/// shared) or bubbles (one closed polyline per bubble), with the point
+/// arrays Velocity, Curvature and DrivingForce, the per-bubble current
+/// TargetArea and the field data SimulationTime and StepCount.
+void PolyDataFromFoam(FoamSolver& solver, bool films, vtkPolyData* output);
 
 /// What a driver field must hold for the flow.
 struct DriverFieldNeeds

@@ -4,7 +4,10 @@
 #include "TargetField.h"
 #include "vtkBubbleFlowConversion.h"
 #include "vtkBubbleFlowExecutive.h"
+#include "vtkCellData.h"
 #include "vtkBubbleFlowPipelineHelpers.h"
+#include "vtkFoamNetworkConversion.h"
+#include "vtkSurfaceConversion.h"
 
 #include "vtkDemandDrivenPipeline.h"
 #include "vtkExecutive.h"
@@ -417,7 +420,7 @@ int vtkBubbleFlowFilter::Advance(vtkInformation* request, int frame, vtkPolyData
     case FlowSimulation::Result::State::Aborted:
       break;
   }
-  bubbleflow::PolyDataFromSolver(I.Simulation.Solver(), output);
+  this->WriteOutput(output);
   const double frameDt = this->StepsPerFrame * this->TimeStep; // as the TIME_STEPS
   output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), I.Simulation.Frame() * frameDt);
   return 1;
@@ -435,38 +438,150 @@ bool vtkBubbleFlowFilter::ResetSimulation(vtkPolyData* input, vtkImageData* fiel
       return false;
     }
   }
-  std::vector<std::vector<Vec2>> loops;
-  std::string error;
-  std::vector<std::string> warnings;
-  const bool ok = bubbleflow::LoopsFromPolyData(input, loops, error, warnings);
-  for (const std::string& w : warnings)
-  {
-    vtkWarningMacro(<< w);
-  }
-  if (!ok)
-  {
-    vtkErrorMacro(<< error);
-    return false;
-  }
-
   I.Simulation.Reset(ParametersOf(this), this->StepsPerFrame);
   I.Simulation.SetStaticField(staticField);
   I.Keyframes = nullptr;
   I.Mode = temporal ? Internals::TargetMode::Unknown : Internals::TargetMode::None;
   const bool followField = field && this->AreaMode == AREA_TARGET;
-  for (const auto& loop : loops)
+  if (!this->LoadBubbles(input, staticField.get(), temporal, followField))
   {
-    if (temporal && followField)
-    {
-      I.Simulation.AddLoopFollowingTarget(loop);
-    }
-    else
-    {
-      I.Simulation.AddLoop(loop, followField ? staticField->TargetArea : 0.0);
-    }
+    return false;
   }
   I.Simulation.Start(I.Frames);
   return true;
+}
+
+bool vtkBubbleFlowFilter::LoadBubbles(
+  vtkPolyData* input, const bubbleflow::FieldArrays* staticField, bool temporal, bool followField)
+{
+  Internals& I = *this->Internal;
+  std::string error;
+  std::vector<std::string> warnings;
+  auto report = [this, &warnings, &error](bool ok) {
+    for (const std::string& w : warnings)
+    {
+      vtkWarningMacro(<< w);
+    }
+    if (!ok)
+    {
+      vtkErrorMacro(<< error);
+    }
+    return ok;
+  };
+  const bool haveField = staticField || temporal;
+  switch (bubbleflow::ClassifyBubbleInput(input, error))
+  {
+    case bubbleflow::InputDimension::Empty:
+      return report(false);
+    case bubbleflow::InputDimension::Surface:
+    {
+      if (haveField)
+      {
+        error = "The bubbles are 3D surfaces but the DriverField input is a 2D image; a 2D field "
+                "cannot drive a 3D bubble. Disconnect the DriverField, or give 2D loops.";
+        return report(false);
+      }
+      bubbleflow::SurfaceMesh mesh;
+      const bool ok = bubbleflow::SurfaceFromPolyData(input, mesh, error, warnings) &&
+        I.Simulation.SetSurface(mesh, {}, error);
+      return report(ok);
+    }
+    case bubbleflow::InputDimension::Curves:
+      break;
+  }
+
+  if (input->GetCellData()->GetArray("Regions"))
+  {
+    // A film network: its own target areas, scaled to the field's total.
+    bubbleflow::FoamNetwork net;
+    if (!bubbleflow::NetworkFromPolyData(input, net, error))
+    {
+      return report(false);
+    }
+    if (followField && staticField)
+    {
+      double total = 0.0;
+      for (double a : net.TargetArea)
+      {
+        total += a;
+      }
+      for (double& a : net.TargetArea)
+      {
+        a *= staticField->TargetArea / total;
+      }
+    }
+    return report(I.Simulation.SetNetwork(net, error));
+  }
+
+  std::vector<std::vector<Vec2>> loops;
+  std::vector<double> seedAreas;
+  if (!bubbleflow::LoopsFromPolyData(input, loops, error, warnings, &seedAreas))
+  {
+    return report(false);
+  }
+  report(true);
+  warnings.clear(); // reported
+  // Several bubbles share the target's area in proportion to the input's
+  // TargetArea cell array (Bubble Seed's, e.g. one bubble per letter with
+  // its letter's area) when every value is positive, else to their own areas.
+  std::vector<double> weight(loops.size());
+  bool seedWeights = seedAreas.size() == loops.size();
+  for (double a : seedAreas)
+  {
+    seedWeights = seedWeights && a > 0.0 && std::isfinite(a);
+  }
+  double total = 0.0;
+  for (std::size_t k = 0; k < loops.size(); ++k)
+  {
+    weight[k] = seedWeights ? seedAreas[k] : bubbleflow::SignedArea(loops[k]);
+    total += weight[k];
+  }
+  if (loops.size() > 1 && !temporal)
+  {
+    // Separate bubbles as a network without junctions: the foam solver keeps
+    // them from crossing and merges them into shared walls where they touch.
+    std::vector<double> targets(loops.size(), 0.0);
+    for (std::size_t k = 0; k < loops.size(); ++k)
+    {
+      targets[k] = followField ? weight[k] / total * staticField->TargetArea : 0.0;
+    }
+    return report(I.Simulation.SetNetwork(bubbleflow::NetworkFromLoops(loops, targets), error));
+  }
+  for (std::size_t k = 0; k < loops.size(); ++k)
+  {
+    const double share = loops.size() > 1 ? weight[k] / total : 1.0;
+    if (temporal && followField)
+    {
+      I.Simulation.AddLoopFollowingTarget(loops[k], share);
+    }
+    else
+    {
+      I.Simulation.AddLoop(loops[k], followField ? share * staticField->TargetArea : 0.0);
+    }
+  }
+  return true;
+}
+
+void vtkBubbleFlowFilter::WriteOutput(vtkPolyData* output)
+{
+  FlowSimulation& sim = this->Internal->Simulation;
+  switch (sim.Kind())
+  {
+    case FlowSimulation::Representation::Surface:
+      bubbleflow::PolyDataFromSurface(sim.Surface(), output);
+      return;
+    case FlowSimulation::Representation::Network:
+      bubbleflow::PolyDataFromFoam(sim.Foam(), this->OutputMode == FILMS, output);
+      return;
+    case FlowSimulation::Representation::Loops:
+      break;
+  }
+  if (this->OutputMode == FILMS)
+  {
+    bubbleflow::FilmsFromSolver(sim.Solver(), output);
+    return;
+  }
+  bubbleflow::PolyDataFromSolver(sim.Solver(), output);
 }
 
 bool vtkBubbleFlowFilter::LoadFieldTime(vtkImageData* field)
@@ -542,4 +657,5 @@ void vtkBubbleFlowFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "CoverFieldTimeRange: " << this->CoverFieldTimeRange << "\n";
   os << indent << "FieldSampleInterval: " << this->FieldSampleInterval << "\n";
   os << indent << "UseTargetMotionPose: " << this->UseTargetMotionPose << "\n";
+  os << indent << "OutputMode: " << this->OutputMode << "\n";
 }

@@ -1,14 +1,40 @@
 // BubbleFlow bubble flow filter.
 /**
  * @class vtkBubbleFlowFilter
- * @brief Advances 2D soap bubbles (closed loops) in time, optionally driven
- * toward a target shape, as a temporal filter.
+ * @brief Advances soap bubbles in time: 2D loops, 2D foams (films meeting
+ * at junctions) or 3D closed surfaces, optionally driven toward a target
+ * shape, as a temporal filter.
  *
- * Port 0: vtkPolyData with one or more closed loops (polygons, or polylines
- * whose last point repeats the first); each loop is one bubble. Clockwise
- * loops are reoriented; consecutive duplicate points are dropped; an open
- * polyline is closed with a warning. Loops with fewer than 3 distinct points,
- * NaN coordinates, zero area or crossing themselves are errors.
+ * Port 0: vtkPolyData in one of three representations, told apart by the
+ * data (vtkBubbleFlowConversion, vtkFoamNetworkConversion,
+ * vtkSurfaceConversion):
+ *  - loops: one or more closed loops (polygons, or polylines whose last
+ *    point repeats the first) in a plane z = const; each loop is one bubble.
+ *    Clockwise loops are reoriented; consecutive duplicate points are
+ *    dropped; an open polyline is closed with a warning. Loops with fewer
+ *    than 3 distinct points, NaN coordinates, zero area or crossing
+ *    themselves are errors. One loop runs the curve solver (BubbleSolver);
+ *    several run as a foam (FoamSolver): they never cross, and where two
+ *    press together their films merge into one shared wall with two
+ *    junctions. With a DriverField each gets its share of the field's
+ *    TargetArea, in proportion to the input's TargetArea cell array (Bubble
+ *    Seed writes one per bubble: one per letter of a word) or else to its
+ *    own area. (With a DriverField that changes in time, several loops run
+ *    as separate curves, without contact.)
+ *  - a film network (a cell array Regions, 2 components: the bubble on the
+ *    left and on the right of each polyline, -1 outside): films whose end
+ *    points are shared point ids, as Foam Seed writes them (FoamSolver:
+ *    tension on every film, 120 degree junctions, one pressure per bubble
+ *    keeping every area exact, T1 transitions); field data TargetArea gives
+ *    each bubble's area (scaled to the field's TargetArea with a field).
+ *    Only the outside films feel the driving force; inner walls are free.
+ *  - 3D: triangles spread in z (ParaView's Sphere, an STL, Bubble Seed with
+ *    Dimension 3): closed surfaces (SurfaceSolver: tension sigma H n over
+ *    the lumped vertex area, semi-implicit; exact volume per connected
+ *    surface; remeshing to EdgeLength). Coincident points are merged and
+ *    each surface oriented outward; open, non-manifold or self-intersecting
+ *    surfaces are errors, as are 3D surfaces mixed with polylines and a 2D
+ *    DriverField with a 3D bubble.
  *
  * Port 1 (optional, "DriverField"): the output of vtkImageToDriverField
  * (point arrays DriverField, DriverGradient, SignedDistance, and with its
@@ -68,10 +94,16 @@
  * cache, an earlier one restarts from the nearest snapshot; any parameter or
  * input change resets. Results are bit-identical whatever the request order.
  *
- * Output: vtkPolyData, one closed vtkPolyLine per bubble (the first point id
- * repeated at the end; ParaView draws it as a curve and VTK's XML writers
- * round-trip it), z = 0. Point arrays Velocity (3), Curvature, DrivingForce
- * (3); cell arrays BubbleId, Area, TargetArea; field data SimulationTime and
+ * Output: vtkPolyData. 2D, OutputMode BUBBLES (default): one closed
+ * vtkPolyLine per bubble (the first point id repeated at the end; ParaView
+ * draws it as a curve and VTK's XML writers round-trip it), z = 0, walls
+ * shared by two bubbles repeated in both; cell arrays BubbleId, Area,
+ * TargetArea. OutputMode FILMS: one polyline per film, junction points
+ * shared, cell array Regions, point array JunctionDegree (the form read
+ * back as a network). Point arrays Velocity (3), Curvature, DrivingForce
+ * (3). 3D: the triangles, point arrays Velocity, Curvature (mean curvature
+ * H = kappa_1 + kappa_2), DrivingForce, Normals; cell BubbleId; field data
+ * Volume and TargetVolume per bubble. Always field data SimulationTime and
  * StepCount.
  */
 #ifndef vtkBubbleFlowFilter_h
@@ -84,6 +116,10 @@
 
 class vtkImageData;
 class vtkPolyData;
+namespace bubbleflow
+{
+struct FieldArrays;
+}
 
 class BUBBLEFLOWFILTERS_EXPORT vtkBubbleFlowFilter : public vtkPolyDataAlgorithm
 {
@@ -103,6 +139,11 @@ public:
   {
     AREA_TARGET = 0, ///< each bubble's area becomes the field's TargetArea
     AREA_INPUT = 1   ///< each bubble keeps its input area
+  };
+  enum OutputModeType
+  {
+    BUBBLES = 0, ///< one closed polyline per bubble, shared walls repeated (cell BubbleId, Area, TargetArea)
+    FILMS = 1    ///< one polyline per film, junction points shared (cell Regions, point JunctionDegree)
   };
   enum TargetInterpolationType
   {
@@ -210,6 +251,13 @@ public:
   ///@}
 
   ///@{
+  /// How 2D bubbles are written (OutputModeType). Default BUBBLES. 3D
+  /// surfaces are always written as triangles.
+  vtkSetClampMacro(OutputMode, int, BUBBLES, FILMS);
+  vtkGetMacro(OutputMode, int);
+  ///@}
+
+  ///@{
   /// Keep only the normal component of the driving force. Default on.
   vtkSetMacro(NormalForceOnly, vtkTypeBool);
   vtkGetMacro(NormalForceOnly, vtkTypeBool);
@@ -288,6 +336,7 @@ protected:
   vtkTypeBool CoverFieldTimeRange = 1;
   double FieldSampleInterval = 0.0;
   vtkTypeBool UseTargetMotionPose = 1;
+  int OutputMode = BUBBLES;
 
 private:
   vtkBubbleFlowFilter(const vtkBubbleFlowFilter&) = delete;
@@ -299,6 +348,11 @@ private:
   int Advance(vtkInformation* request, int frame, vtkPolyData* output);
   /// Rebuilds the simulation from the inputs (frame 0); false after an error.
   bool ResetSimulation(vtkPolyData* input, vtkImageData* field, bool temporal);
+  /// The input's bubbles into the (reset) simulation, as loops, a film
+  /// network or surfaces; false after an error.
+  bool LoadBubbles(vtkPolyData* input, const bubbleflow::FieldArrays* staticField, bool temporal, bool followField);
+  /// The simulation's current state into `output` (by representation and OutputMode).
+  void WriteOutput(vtkPolyData* output);
   /// Takes the temporal field delivered on port 1 (at the time last asked
   /// for) into the simulation's target; false after an error.
   bool LoadFieldTime(vtkImageData* field);

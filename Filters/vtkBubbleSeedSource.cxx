@@ -1,9 +1,13 @@
 #include "vtkBubbleSeedSource.h"
 
+#include "InsetSeed.h"
 #include "SeedPlacement.h"
+#include "SurfaceMesh.h"
 #include "vtkBubbleFlowPipelineHelpers.h"
 
 #include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDoubleArray.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
@@ -27,6 +31,45 @@ namespace
 /// Points per unit length along the circle with automatic resolution.
 constexpr double AutoPointSpacingInPixels = 0.75;
 constexpr int AutoMinimumPoints = 32;
+
+/// A circle of `n` points about `c`, counter-clockwise, starting on the +x side.
+std::vector<bubbleflow::Vec2> CircleLoop(bubbleflow::Vec2 c, double radius, std::size_t n)
+{
+  std::vector<bubbleflow::Vec2> loop(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double t = 2.0 * vtkMath::Pi() * static_cast<double>(i) / static_cast<double>(n);
+    loop[i] = { c.x + radius * std::cos(t), c.y + radius * std::sin(t) };
+  }
+  return loop;
+}
+
+/// Points per loop: `resolution`, or (0) one per `spacing` along `length`,
+/// at least AutoMinimumPoints.
+std::size_t PointCount(int resolution, double length, double spacing)
+{
+  return resolution > 0 ? static_cast<std::size_t>(resolution)
+                        : std::max<std::size_t>(
+                            AutoMinimumPoints, static_cast<std::size_t>(std::ceil(length / spacing)));
+}
+
+/// Area centroid and equivalent radius sqrt(area / pi) of a loop.
+void AreaCentroid(const std::vector<bubbleflow::Vec2>& loop, double center[2], double& radius)
+{
+  double a = 0.0, cx = 0.0, cy = 0.0;
+  for (std::size_t i = 0, n = loop.size(); i < n; ++i)
+  {
+    const bubbleflow::Vec2& p = loop[i];
+    const bubbleflow::Vec2& q = loop[(i + 1) % n];
+    const double k = p.x * q.y - q.x * p.y;
+    a += k;
+    cx += (p.x + q.x) * k;
+    cy += (p.y + q.y) * k;
+  }
+  center[0] = a != 0.0 ? cx / (3.0 * a) : loop[0].x;
+  center[1] = a != 0.0 ? cy / (3.0 * a) : loop[0].y;
+  radius = std::sqrt(std::abs(0.5 * a) / vtkMath::Pi());
+}
 }
 
 vtkBubbleSeedSource::vtkBubbleSeedSource()
@@ -85,6 +128,104 @@ int vtkBubbleSeedSource::RequestUpdateExtent(
   return 1;
 }
 
+bool vtkBubbleSeedSource::PlaceOnTargetImage(
+  vtkImageData* target, vtkInformationVector** inputVector, std::vector<SeedLoop>& seeds)
+{
+  vtkDataArray* maskArray = this->GetInputArrayToProcess(0, inputVector);
+  if (!maskArray)
+  {
+    vtkErrorMacro(<< "The Target input has no mask point array (default 'TargetMask'); "
+                     "connect the Target Image Reader or Image To Driver Field output.");
+    return false;
+  }
+  int dims[3];
+  target->GetDimensions(dims);
+  if (dims[2] != 1)
+  {
+    vtkErrorMacro(<< "The Target input must be a 2D image (it has " << dims[2] << " slices).");
+    return false;
+  }
+  const bubbleflow::Grid2D grid = bubbleflow::ImageGrid(target);
+  std::vector<std::uint8_t> mask(grid.Size());
+  for (std::size_t k = 0; k < mask.size(); ++k)
+  {
+    mask[k] = maskArray->GetComponent(static_cast<vtkIdType>(k), 0) > 0.5 ? 1 : 0;
+  }
+  std::size_t specks = 0;
+  std::vector<bubbleflow::MaskComponent> parts = bubbleflow::SplitComponents(grid, mask.data(), &specks);
+  if (parts.empty())
+  {
+    vtkErrorMacro(<< "Cannot place the bubble: the target mask has no inside pixels; check the "
+                     "reader's Threshold and InvertMask.");
+    return false;
+  }
+  if (!this->OneBubblePerComponent && parts.size() > 1)
+  {
+    // One bubble for the whole target: on its largest part, with the whole area.
+    double total = 0.0;
+    for (const auto& part : parts)
+    {
+      total += part.Area;
+    }
+    std::stable_sort(parts.begin(), parts.end(),
+      [](const bubbleflow::MaskComponent& a, const bubbleflow::MaskComponent& b)
+      { return a.PixelCount > b.PixelCount; });
+    parts.resize(1);
+    parts[0].Area = total;
+  }
+  else if (specks > 0)
+  {
+    vtkWarningMacro(<< "The target has " << specks << " connected part(s) under 1 % of the largest "
+                    << "part's area; they get no bubble.");
+  }
+  const double pixel = std::min(std::abs(grid.spacing[0]), std::abs(grid.spacing[1]));
+  for (const bubbleflow::MaskComponent& part : parts)
+  {
+    seeds.emplace_back();
+    if (!this->SeedOnPart(part, pixel, seeds.back()))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool vtkBubbleSeedSource::SeedOnPart(const bubbleflow::MaskComponent& part, double pixel, SeedLoop& seed)
+{
+  seed.TargetArea = part.Area;
+  std::string error;
+  if (this->SeedShape == CIRCLE)
+  {
+    bubbleflow::SeedPlacement placed;
+    if (!bubbleflow::PlaceSeed(part.Grid, part.Mask.data(), placed, error))
+    {
+      vtkErrorMacro(<< "Cannot place the bubble: " << error << ".");
+      return false;
+    }
+    seed.Center[0] = placed.Center.x;
+    seed.Center[1] = placed.Center.y;
+    seed.Radius = placed.Radius;
+    return true;
+  }
+  bubbleflow::InsetSeed inset;
+  if (!bubbleflow::PlaceInsetSeed(part.Grid, part.Mask.data(), this->InsetDepth * pixel, inset, error))
+  {
+    vtkErrorMacro(<< "Cannot place the bubble: " << error << ".");
+    return false;
+  }
+  if (inset.Holes > 0)
+  {
+    vtkWarningMacro(<< "The target part at (" << part.Grid.origin[0] << ", " << part.Grid.origin[1]
+                    << ") has " << inset.Holes << " hole(s); one bubble is a loop without holes, "
+                    << "so it covers them (fill them, or split the part).");
+  }
+  for (const bubbleflow::Vec2& p : inset.Loop)
+  {
+    seed.Points.push_back({ p.x, p.y });
+  }
+  return true;
+}
+
 int vtkBubbleSeedSource::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -95,90 +236,156 @@ int vtkBubbleSeedSource::RequestData(
     : 0;
   if (piece > 0)
   {
-    return 1; // the one bubble lives on piece 0
+    return 1; // the bubbles live on piece 0
   }
-  double center[2] = { this->Center[0], this->Center[1] };
-  double radius = this->Radius;
   double pointSpacing = AutoPointSpacingInPixels;
-
+  std::vector<SeedLoop> seeds;
   vtkImageData* target = inputVector[0]->GetNumberOfInformationObjects() > 0
     ? vtkImageData::GetData(inputVector[0], 0)
     : nullptr;
+  if (this->Dimension == 3)
+  {
+    return this->MakeSphere(target, output) ? 1 : 0;
+  }
   if (target && target->GetNumberOfPoints() > 0)
   {
     double spacing[3];
-    int dims[3];
     target->GetSpacing(spacing);
-    target->GetDimensions(dims);
     pointSpacing = AutoPointSpacingInPixels * std::min(std::abs(spacing[0]), std::abs(spacing[1]));
-    if (this->PlaceOnTarget)
+  }
+  if (target && target->GetNumberOfPoints() > 0 && this->PlaceOnTarget)
+  {
+    if (!this->PlaceOnTargetImage(target, inputVector, seeds))
     {
-      vtkDataArray* maskArray = this->GetInputArrayToProcess(0, inputVector);
-      if (!maskArray)
-      {
-        vtkErrorMacro(<< "The Target input has no mask point array (default 'TargetMask'); "
-                         "connect the Target Image Reader or Image To Driver Field output.");
-        return 0;
-      }
-      if (dims[2] != 1)
-      {
-        vtkErrorMacro(<< "The Target input must be a 2D image (it has " << dims[2] << " slices).");
-        return 0;
-      }
-      const bubbleflow::Grid2D grid = bubbleflow::ImageGrid(target);
-      std::vector<std::uint8_t> mask(grid.Size());
-      for (std::size_t k = 0; k < mask.size(); ++k)
-      {
-        mask[k] = maskArray->GetComponent(static_cast<vtkIdType>(k), 0) > 0.5 ? 1 : 0;
-      }
-      bubbleflow::SeedPlacement placed;
-      std::string error;
-      if (!bubbleflow::PlaceSeed(grid, mask.data(), placed, error))
-      {
-        vtkErrorMacro(<< "Cannot place the bubble: " << error << ".");
-        return 0;
-      }
-      center[0] = placed.Center.x;
-      center[1] = placed.Center.y;
-      radius = placed.Radius;
+      return 0;
     }
   }
-  if (!std::isfinite(center[0]) || !std::isfinite(center[1]) || !std::isfinite(radius) ||
-    !(radius > 0.0))
+  else
   {
-    vtkErrorMacro(<< "Center and Radius must be finite and Radius positive.");
-    return 0;
+    SeedLoop circle;
+    circle.Center[0] = this->Center[0];
+    circle.Center[1] = this->Center[1];
+    circle.Radius = this->Radius;
+    circle.TargetArea = vtkMath::Pi() * this->Radius * this->Radius;
+    seeds.push_back(circle);
   }
-  vtkIdType n = this->Resolution;
-  if (n == 0)
-  {
-    n = std::max<vtkIdType>(AutoMinimumPoints,
-      static_cast<vtkIdType>(std::ceil(2.0 * vtkMath::Pi() * radius / pointSpacing)));
-  }
-  else if (n < 3)
+  if (this->Resolution != 0 && this->Resolution < 3)
   {
     vtkErrorMacro(<< "Resolution must be at least 3 (or 0 for automatic).");
     return 0;
   }
-  this->PlacedCenter[0] = center[0];
-  this->PlacedCenter[1] = center[1];
-  this->PlacedCenter[2] = 0.0;
-  this->PlacedRadius = radius;
 
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(n);
   vtkNew<vtkCellArray> polys;
-  polys->InsertNextCell(n);
-  for (vtkIdType i = 0; i < n; ++i)
+  vtkNew<vtkDoubleArray> targetArea;
+  targetArea->SetName("TargetArea");
+  for (std::size_t l = 0; l < seeds.size(); ++l)
   {
-    const double t = 2.0 * vtkMath::Pi() * static_cast<double>(i) / static_cast<double>(n);
-    points->SetPoint(i, center[0] + radius * std::cos(t), center[1] + radius * std::sin(t), 0.0);
-    polys->InsertCellPoint(i);
+    const SeedLoop& seed = seeds[l];
+    std::vector<bubbleflow::Vec2> loop;
+    if (seed.Radius > 0.0 || seed.Points.empty())
+    {
+      if (!std::isfinite(seed.Center[0]) || !std::isfinite(seed.Center[1]) ||
+        !std::isfinite(seed.Radius) || !(seed.Radius > 0.0))
+      {
+        vtkErrorMacro(<< "Center and Radius must be finite and Radius positive.");
+        return 0;
+      }
+      const std::size_t n = PointCount(this->Resolution, 2.0 * vtkMath::Pi() * seed.Radius, pointSpacing);
+      loop = CircleLoop({ seed.Center[0], seed.Center[1] }, seed.Radius, n);
+    }
+    else
+    {
+      double length = 0.0;
+      for (std::size_t i = 0; i < seed.Points.size(); ++i)
+      {
+        const auto& p = seed.Points[i];
+        const auto& q = seed.Points[(i + 1) % seed.Points.size()];
+        loop.push_back({ p[0], p[1] });
+        length += std::hypot(q[0] - p[0], q[1] - p[1]);
+      }
+      loop = bubbleflow::ResampleLoop(loop, PointCount(this->Resolution, length, pointSpacing));
+    }
+    if (l == 0)
+    {
+      double c[2] = { seed.Center[0], seed.Center[1] }, r = seed.Radius;
+      if (!(r > 0.0))
+      {
+        AreaCentroid(loop, c, r);
+      }
+      this->PlacedCenter[0] = c[0];
+      this->PlacedCenter[1] = c[1];
+      this->PlacedCenter[2] = 0.0;
+      this->PlacedRadius = r;
+    }
+    polys->InsertNextCell(static_cast<vtkIdType>(loop.size()));
+    for (const bubbleflow::Vec2& p : loop)
+    {
+      polys->InsertCellPoint(points->InsertNextPoint(p.x, p.y, 0.0));
+    }
+    targetArea->InsertNextValue(seed.TargetArea);
   }
   output->SetPoints(points);
   output->SetPolys(polys);
+  output->GetCellData()->AddArray(targetArea);
   return 1;
+}
+
+bool vtkBubbleSeedSource::MakeSphere(vtkImageData* target, vtkPolyData* output)
+{
+  if (target && target->GetNumberOfPoints() > 0 && this->PlaceOnTarget)
+  {
+    vtkErrorMacro(<< "Dimension is 3 but a Target is connected: a 2D target image cannot place a 3D "
+                     "bubble. Disconnect the Target (or turn PlaceOnTarget off) and set Center and "
+                     "Radius, or set Dimension to 2.");
+    return false;
+  }
+  if (!std::isfinite(this->Center[0]) || !std::isfinite(this->Center[1]) ||
+    !std::isfinite(this->Center[2]) || !std::isfinite(this->Radius) || !(this->Radius > 0.0))
+  {
+    vtkErrorMacro(<< "Center and Radius must be finite and Radius positive.");
+    return false;
+  }
+  if (this->Resolution != 0 && this->Resolution < 6)
+  {
+    vtkErrorMacro(<< "Resolution must be at least 6 edges per great circle in 3D (or 0 for 96).");
+    return false;
+  }
+  // A geodesic icosphere of frequency f has about 6 f edges along a great
+  // circle (the icosahedron's edge is 1.05 R, cut into f).
+  const int perCircle = this->Resolution > 0 ? this->Resolution : 96;
+  const int frequency = std::max(1, static_cast<int>(std::lround(perCircle / 6.0)));
+  if (frequency > 1000)
+  {
+    vtkErrorMacro(<< "Resolution " << this->Resolution << " would make " << 10.0 * frequency * frequency
+                  << " vertices; use at most 6000 edges per great circle.");
+    return false;
+  }
+  const bubbleflow::SurfaceMesh sphere = bubbleflow::MakeIcosphere(
+    { this->Center[0], this->Center[1], this->Center[2] }, this->Radius, frequency);
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(sphere.X.size()));
+  for (std::size_t i = 0; i < sphere.X.size(); ++i)
+  {
+    points->SetPoint(static_cast<vtkIdType>(i), sphere.X[i].x, sphere.X[i].y, sphere.X[i].z);
+  }
+  vtkNew<vtkCellArray> polys;
+  for (const bubbleflow::Triangle& t : sphere.Triangles)
+  {
+    const vtkIdType ids[3] = { static_cast<vtkIdType>(t[0]), static_cast<vtkIdType>(t[1]),
+      static_cast<vtkIdType>(t[2]) };
+    polys->InsertNextCell(3, ids);
+  }
+  output->SetPoints(points);
+  output->SetPolys(polys);
+  for (int c = 0; c < 3; ++c)
+  {
+    this->PlacedCenter[c] = this->Center[c];
+  }
+  this->PlacedRadius = this->Radius;
+  return true;
 }
 
 void vtkBubbleSeedSource::PrintSelf(ostream& os, vtkIndent indent)
@@ -187,8 +394,12 @@ void vtkBubbleSeedSource::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Center: (" << this->Center[0] << ", " << this->Center[1] << ", "
      << this->Center[2] << ")\n";
   os << indent << "Radius: " << this->Radius << "\n";
+  os << indent << "Dimension: " << this->Dimension << "\n";
   os << indent << "Resolution: " << this->Resolution << "\n";
   os << indent << "PlaceOnTarget: " << this->PlaceOnTarget << "\n";
+  os << indent << "SeedShape: " << (this->SeedShape == CIRCLE ? "Circle" : "TargetInset") << "\n";
+  os << indent << "InsetDepth: " << this->InsetDepth << "\n";
+  os << indent << "OneBubblePerComponent: " << this->OneBubblePerComponent << "\n";
   os << indent << "PlacedCenter: (" << this->PlacedCenter[0] << ", " << this->PlacedCenter[1]
      << ")\n";
   os << indent << "PlacedRadius: " << this->PlacedRadius << "\n";

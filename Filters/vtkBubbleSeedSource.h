@@ -1,24 +1,39 @@
 // BubbleFlow seed source.
 /**
  * @class vtkBubbleSeedSource
- * @brief One circular bubble: a closed counter-clockwise loop in z = 0.
+ * @brief The starting bubbles: closed counter-clockwise loops in z = 0.
  *
- * Output: vtkPolyData with one polygon of Resolution points on the circle of
- * Radius (world units) about Center (z ignored), counter-clockwise so its
- * signed area is positive.
+ * Output: vtkPolyData with one polygon per bubble, counter-clockwise so its
+ * signed area is positive, and the cell array TargetArea (world units
+ * squared: the area that bubble is meant to reach). Without a Target (or
+ * with PlaceOnTarget off): one circle of Resolution points and Radius (world
+ * units) about Center (z ignored), TargetArea its own area.
  *
  * Optional input (port 0, "Target"): a vtkImageData with a mask point array
  * (default TargetMask, > 0.5 inside), e.g. the reader's or the driver field's
- * output. With it and PlaceOnTarget on (default), the circle gets the
- * target's area and sits at the target's centroid when that lies inside the
- * shape, otherwise at the inside point farthest from the outline; Center and
- * Radius are then ignored. A Target that changes in time (a moving target, a
- * series) is read at its first time, where the animation starts; the seed
- * itself publishes no time.
+ * output. With it and PlaceOnTarget on (default), Center and Radius are
+ * ignored and the seed is placed from the target, by SeedShape:
+ *  - TARGET_INSET (default): the target's outline pulled InsetDepth pixels
+ *    inward (the level set of the inside distance, Filters/Core/InsetSeed.h),
+ *    shallower where the shape is thinner than twice that; the loop already
+ *    has the target's branches, so a comb, a spiral band or a hand is reached
+ *    by a small growth instead of a circle that wrinkles;
+ *  - CIRCLE: a circle at the target's centroid when that lies inside the
+ *    shape, otherwise at the inside point farthest from the outline, radius
+ *    sqrt(area / pi) limited to the room there (Filters/Core/SeedPlacement.h).
+ * With OneBubblePerComponent on (default) a target of several 8-connected
+ * parts (a word) gives one loop per part, left to right, each placed on its
+ * part alone with TargetArea its part's pixel area (parts under 1 % of the
+ * largest are specks and are skipped, with a warning); off, one loop for the
+ * largest part gets the whole target's area. A Target that changes in time
+ * (a moving target, a series) is read at its first time, where the
+ * animation starts; the seed itself publishes no time.
  *
  * Resolution 0 (default) picks one point per 0.75 pixel of the target along
- * the circle (per 0.75 world units without a target), at least 32. Under MPI only piece 0 holds the loop; other
- * pieces are empty, so a parallel pipeline simulates the bubble once.
+ * each loop (per 0.75 world units without a target), at least 32; a
+ * Resolution N > 0 gives every loop N points. Under MPI only piece 0 holds
+ * the loops; other pieces are empty, so a parallel pipeline simulates the
+ * bubbles once.
  *
  * @sa vtkBubbleFlowFilter
  */
@@ -28,6 +43,16 @@
 #include "BubbleFlowFiltersModule.h"
 #include "vtkPolyDataAlgorithm.h"
 
+#include <array>
+#include <vector>
+
+class vtkImageData;
+class vtkPolyData;
+namespace bubbleflow
+{
+struct MaskComponent;
+}
+
 class BUBBLEFLOWFILTERS_EXPORT vtkBubbleSeedSource : public vtkPolyDataAlgorithm
 {
 public:
@@ -36,7 +61,16 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
-  /// Centre of the circle, world units (z is ignored). Default (128, 128, 0).
+  /// 2 (default): loops in z = 0, as described above. 3: a 3D bubble, a
+  /// geodesic icosphere of Radius about Center (z used) whose triangles make
+  /// about Resolution edges per great circle (0: 96), for Bubble Flow's 3D
+  /// flow; a Target cannot place a 3D seed (an error).
+  vtkSetClampMacro(Dimension, int, 2, 3);
+  vtkGetMacro(Dimension, int);
+  ///@}
+
+  ///@{
+  /// Centre of the circle, world units (z is ignored in 2D). Default (128, 128, 0).
   vtkSetVector3Macro(Center, double);
   vtkGetVector3Macro(Center, double);
   ///@}
@@ -48,7 +82,7 @@ public:
   ///@}
 
   ///@{
-  /// Number of points on the circle: >= 3, or 0 (default) for automatic.
+  /// Number of points on each loop: >= 3, or 0 (default) for automatic.
   vtkSetClampMacro(Resolution, int, 0, 100000000);
   vtkGetMacro(Resolution, int);
   ///@}
@@ -60,8 +94,37 @@ public:
   vtkBooleanMacro(PlaceOnTarget, vtkTypeBool);
   ///@}
 
+  enum SeedShapeType
+  {
+    CIRCLE = 0,      ///< a circle at the deepest or central inside point
+    TARGET_INSET = 1 ///< the target's outline pulled InsetDepth pixels inward (default)
+  };
+
   ///@{
-  /// The centre and radius actually used by the last execution.
+  /// How the seed is shaped on a Target (SeedShapeType). Default TARGET_INSET.
+  vtkSetClampMacro(SeedShape, int, CIRCLE, TARGET_INSET);
+  vtkGetMacro(SeedShape, int);
+  ///@}
+
+  ///@{
+  /// Depth of the TARGET_INSET loop below the target's outline, in pixels of
+  /// the target (>= 0; halved where the shape is thinner than twice it).
+  /// Default 2.
+  vtkSetClampMacro(InsetDepth, double, 0.0, 1e6);
+  vtkGetMacro(InsetDepth, double);
+  ///@}
+
+  ///@{
+  /// A Target of several connected parts gives one bubble per part. Default on.
+  vtkSetMacro(OneBubblePerComponent, vtkTypeBool);
+  vtkGetMacro(OneBubblePerComponent, vtkTypeBool);
+  vtkBooleanMacro(OneBubblePerComponent, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// The centre and radius actually used by the last execution: for CIRCLE
+  /// the (first) circle's; for TARGET_INSET the first loop's area centroid
+  /// and its equivalent radius sqrt(area / pi).
   vtkGetVector3Macro(PlacedCenter, double);
   vtkGetMacro(PlacedRadius, double);
   ///@}
@@ -74,11 +137,30 @@ protected:
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// One starting bubble: a circle (Radius > 0) or a loop of Points.
+  struct SeedLoop
+  {
+    double Center[2] = { 0.0, 0.0 };
+    double Radius = 0.0;
+    std::vector<std::array<double, 2>> Points;
+    double TargetArea = 0.0;
+  };
+  /// The bubbles placed on the target; false after reporting an error.
+  bool PlaceOnTargetImage(vtkImageData* target, vtkInformationVector** inputVector, std::vector<SeedLoop>& seeds);
+  /// The bubble of one connected part (`pixel`: the target's pixel size).
+  bool SeedOnPart(const bubbleflow::MaskComponent& part, double pixel, SeedLoop& seed);
 
+  /// The Dimension 3 seed: an icosphere; false after reporting an error.
+  bool MakeSphere(vtkImageData* target, vtkPolyData* output);
+
+  int Dimension = 2;
   double Center[3] = { 128.0, 128.0, 0.0 };
   double Radius = 40.0;
   int Resolution = 0;
   vtkTypeBool PlaceOnTarget = 1;
+  int SeedShape = TARGET_INSET;
+  double InsetDepth = 2.0;
+  vtkTypeBool OneBubblePerComponent = 1;
   /// A Target that changes in time is read at its first time.
   bool TargetIsTemporal = false;
   double TargetStartTime = 0.0;

@@ -10,7 +10,7 @@ quality_iou.png: IoU against simulated time for every target, one panel per
 preset (the per-frame IoU series are also in quality.json as "iou_series").
 
 Usage (through ./scripts/bench-quality, which builds first):
-  bench_quality.py [--out DIR] [--presets default,paper] [--set P=V] [--field-set P=V]
+  bench_quality.py [--out DIR] [--presets default,paper] [--set P=V] [--field-set P=V] [--seed-set P=V]
                    [--plot PATH] [targets...]
 
 --plot PATH writes the plot to PATH as well (e.g. Data/Gallery/quality_iou.png,
@@ -56,10 +56,10 @@ def meets(row):
     return fails
 
 
-def run_target(path, preset, overrides=None, field_overrides=None):
+def run_target(path, preset, overrides=None, field_overrides=None, seed_overrides=None):
     start = time.time()
     p = bf.build_pipeline(path, preset=preset, flow_overrides=overrides,
-                          field_overrides=field_overrides)
+                          field_overrides=field_overrides, seed_overrides=seed_overrides)
     metrics = simple.BubbleShapeMetrics(Input=p.flow, Target=p.field)
     times = p.times
     pixel = p.reader.PixelSize
@@ -307,6 +307,8 @@ def main(argv):
                     help="override a Bubble Flow property (for experiments), e.g. --set SurfaceTension=0.2")
     ap.add_argument("--field-set", action="append", default=[], metavar="PROPERTY=VALUE",
                     help="override an Image To Driver Field property, e.g. --field-set CoarseBlurSigma=12")
+    ap.add_argument("--seed-set", action="append", default=[], metavar="PROPERTY=VALUE",
+                    help="override a Bubble Seed property, e.g. --seed-set SeedShape=0 (the circle)")
     ap.add_argument("--plot", metavar="PATH",
                     help="also write the IoU plot here (it always goes to OUT/quality_iou.png)")
     ap.add_argument("--tracking", action="store_true",
@@ -328,8 +330,9 @@ def main(argv):
                 return 2
             overrides = parse_overrides(args.set)
             field_overrides = parse_overrides(args.field_set)
+            seed_overrides = parse_overrides(args.seed_set)
             try:
-                r = run_target(path, preset, overrides, field_overrides)
+                r = run_target(path, preset, overrides, field_overrides, seed_overrides)
             except RuntimeError as e:
                 r = {"target": os.path.splitext(os.path.basename(path))[0], "preset": preset,
                      "failed": str(e), "iou": float("nan"), "hausdorff_px": float("nan"),

@@ -98,18 +98,124 @@ def check_image(path):
     return None
 
 
-def build_pipeline(image_path, preset="default", flow_overrides=None, field_overrides=None):
-    load_plugin()
-    cfg = PRESETS[preset]
-    reader = simple.TargetImageReader(FileName=os.path.abspath(image_path))
-    field = simple.ImageToDriverField(Input=reader)
-    for k, v in dict(cfg["field"], **(field_overrides or {})).items():
+def driver_field(target, preset="default", field_overrides=None):
+    """Image To Driver Field of a target proxy with the preset's settings."""
+    field = simple.ImageToDriverField(Input=target)
+    for k, v in dict(PRESETS[preset]["field"], **(field_overrides or {})).items():
         setattr(field, k, v)
-    seed = simple.BubbleSeed(Target=field)
+    return field
+
+
+def bubble_flow(seed, field, preset="default", flow_overrides=None):
+    """Bubble Flow from a seed (loops or a foam) steered by `field`."""
     flow = simple.BubbleFlow(Input=seed, DriverField=field)
-    for k, v in dict(cfg["flow"], **(flow_overrides or {})).items():
+    for k, v in dict(PRESETS[preset]["flow"], **(flow_overrides or {})).items():
         setattr(flow, k, v)
+    return flow
+
+
+def build_pipeline(image_path, preset="default", flow_overrides=None, field_overrides=None,
+                   seed_overrides=None):
+    load_plugin()
+    reader = simple.TargetImageReader(FileName=os.path.abspath(image_path))
+    field = driver_field(reader, preset, field_overrides)
+    seed = simple.BubbleSeed(Target=field)
+    for k, v in (seed_overrides or {}).items():
+        setattr(seed, k, v)
+    flow = bubble_flow(seed, field, preset, flow_overrides)
     return Pipeline(reader, field, seed, flow)
+
+
+# --- Many bubbles: a foam filling a target, a word of bubbles ----------------
+#
+#   foam: TargetImageReader -> ImageToDriverField -> FoamSeed (SeedScale) -> BubbleFlow
+#   text: TextTarget -> ImageToDriverField -> BubbleSeed (one per letter) -> BubbleFlow
+#
+# Bubble Flow's output is in Bubbles mode (BubbleId per loop); Bubble Shape
+# Metrics judges the union of the bubbles.
+
+# The foam demo starts at this fraction of the target's size (about its
+# area centroid) and grows back with the area ramp, so the growth shows.
+# 0.9 is the smallest the flow's defaults grow back into the star with 6 and
+# 10 bubbles; from 0.85 (10 bubbles) or 0.6 (8-12 bubbles on the star, heart
+# and comb) the growing foam wrinkles and the flow stops (issue 11).
+FOAM_SEED_SCALE = 0.9
+# The word demo's seeds: each letter's outline pulled this many pixels in,
+# so the first frames show the letters' bubbles growing onto their outlines.
+TEXT_INSET_DEPTH = 6.0
+
+# Saturated colours, one per bubble (cycled): none is gray, white or the
+# single-bubble blue, so pictures tell bubbles from the target and the
+# background, and ParaView's blue active-view frame stays distinct.
+BUBBLE_PALETTE = [
+    (0.89, 0.10, 0.11), (0.20, 0.63, 0.17), (1.00, 0.50, 0.00), (0.60, 0.20, 0.75),
+    (0.00, 0.60, 0.60), (0.85, 0.10, 0.60), (0.65, 0.33, 0.05), (0.75, 0.65, 0.00),
+    (0.45, 0.75, 0.10), (0.90, 0.30, 0.40),
+]
+
+
+def build_foam_pipeline(image_path, bubbles, seed_scale=FOAM_SEED_SCALE, preset="default",
+                        flow_overrides=None, field_overrides=None, seed_overrides=None):
+    """`bubbles` bubbles filling a target image (Foam Seed's centroidal
+    Voronoi foam, started at `seed_scale` of its size) flowing into it."""
+    load_plugin()
+    reader = simple.TargetImageReader(FileName=os.path.abspath(image_path))
+    field = driver_field(reader, preset, field_overrides)
+    seed = simple.FoamSeed(Target=field, NumberOfBubbles=int(bubbles), SeedScale=seed_scale)
+    for k, v in (seed_overrides or {}).items():
+        setattr(seed, k, v)
+    flow = bubble_flow(seed, field, preset, dict({"OutputMode": "Bubbles"}, **(flow_overrides or {})))
+    return Pipeline(reader, field, seed, flow)
+
+
+def build_text_pipeline(word, preset="default", text_overrides=None, flow_overrides=None,
+                        field_overrides=None, seed_overrides=None):
+    """A word rendered by Text Target, one bubble per letter (Bubble Seed's
+    one bubble per connected part, each with its letter's area). p.reader is
+    the Text Target (its TargetMask and PixelSize as a reader's)."""
+    load_plugin()
+    text = simple.TextTarget(Text=word)
+    for k, v in (text_overrides or {}).items():
+        setattr(text, k, v)
+    field = driver_field(text, preset, field_overrides)
+    seed = simple.BubbleSeed(Target=field, OneBubblePerComponent=1, InsetDepth=TEXT_INSET_DEPTH)
+    for k, v in (seed_overrides or {}).items():
+        setattr(seed, k, v)
+    flow = bubble_flow(seed, field, preset, dict({"OutputMode": "Bubbles"}, **(flow_overrides or {})))
+    return Pipeline(text, field, seed, flow)
+
+
+def colour_by_bubble(display, count, array="BubbleId"):
+    """Colours a representation of Bubble Flow's output by cell array
+    `array` (BubbleId, or Regions in Films mode) with a categorical map of
+    BUBBLE_PALETTE, one annotated value per bubble 0 .. count-1."""
+    simple.ColorBy(display, ("CELLS", array))
+    lut = simple.GetColorTransferFunction(array)
+    lut.InterpretValuesAsCategories = 1
+    values = range(builtins.max(1, int(count)))
+    lut.Annotations = [str(v) for k in values for v in (k, k)]
+    lut.IndexedColors = [c for k in values for c in BUBBLE_PALETTE[k % len(BUBBLE_PALETTE)]]
+    return lut
+
+
+def union_centroid(loops):
+    """Area centroid of the union of non-overlapping loops (a foam's bubbles)."""
+    cx = cy = total = 0.0
+    for pts in loops:
+        (x, y), a = area_centroid(pts)
+        cx += a * x
+        cy += a * y
+        total += a
+    return (cx / total, cy / total) if total else (0.0, 0.0)
+
+
+def bubble_areas(poly):
+    """(Area, TargetArea) per cell of Bubble Flow's Bubbles output."""
+    cd = poly.GetCellData()
+    a, t = cd.GetArray("Area"), cd.GetArray("TargetArea")
+    if a is None or t is None:
+        return []
+    return [(a.GetValue(k), t.GetValue(k)) for k in range(a.GetNumberOfTuples())]
 
 
 def fetch(proxy, t=None):

@@ -28,9 +28,10 @@ import bubbleflow_pipeline as bf  # noqa: E402
 from paraview import servermanager, simple  # noqa: E402
 
 
-def make_view(p, size, target_proxy=None, array="TargetMask", rgb_points=None):
+def make_view(p, size, target_proxy=None, array="TargetMask", rgb_points=None, bubbles=0):
     """The picture: `target_proxy` (default p.reader) in gray on white, coloured
-    by point array `array` through `rgb_points`, behind the blue bubble."""
+    by point array `array` through `rgb_points`, behind the blue bubble; with
+    `bubbles` > 0 (a foam, a word) each bubble in a colour of its own."""
     target_proxy = p.reader if target_proxy is None else target_proxy
     if rgb_points is None:
         rgb_points = [0.0, 1.0, 1.0, 1.0, 1.0, 0.78, 0.78, 0.78]
@@ -55,11 +56,15 @@ def make_view(p, size, target_proxy=None, array="TargetMask", rgb_points=None):
     target.SetScalarBarVisibility(view, False)
     target.Position = [0.0, 0.0, -1.0]
 
-    # The bubble curve in blue.
+    # The bubble curve in blue, or the bubbles by BubbleId.
     bubble = simple.Show(p.flow, view)
-    simple.ColorBy(bubble, None)
-    bubble.AmbientColor = [0.05, 0.25, 0.85]
-    bubble.DiffuseColor = [0.05, 0.25, 0.85]
+    if bubbles > 0:
+        bf.colour_by_bubble(bubble, bubbles)
+        bubble.SetScalarBarVisibility(view, False)
+    else:
+        simple.ColorBy(bubble, None)
+        bubble.AmbientColor = [0.05, 0.25, 0.85]
+        bubble.DiffuseColor = [0.05, 0.25, 0.85]
     bubble.LineWidth = 3.0
     bubble.RenderLinesAsTubes = 0
 
@@ -95,13 +100,22 @@ def parse_args(argv):
     ap.add_argument("--blend", type=float, default=None,
                     help="--morph: time units of the blend from one hold to the next (default %g)"
                          % bf.MORPH_BLEND)
+    ap.add_argument("--foam", type=int, default=None, metavar="N",
+                    help="N bubbles (a foam, Foam Seed) taking TARGET (default %s), started at "
+                         "%g of its size" % (os.path.basename(bf.DEFAULT_TARGET), bf.FOAM_SEED_SCALE))
+    ap.add_argument("--text", default=None, metavar="WORD",
+                    help="WORD drawn by Text Target, one bubble per letter (Bubble Seed)")
     ap.add_argument("--interpolation", default=None,
                     help="--morph: hold or linear (default linear); --motion: smooth or linear "
                          "(default smooth)")
     args = ap.parse_args(argv)
 
-    if args.morph is not None and args.motion is not None:
-        ap.error("--morph and --motion are two different demos: give one of them")
+    modes = [name for name, value in (("--morph", args.morph), ("--motion", args.motion),
+                                      ("--foam", args.foam), ("--text", args.text))
+             if value is not None]
+    if len(modes) > 1:
+        ap.error("%s and %s are %s different demos: give one of them"
+                 % (", ".join(modes[:-1]), modes[-1], "two" if len(modes) == 2 else "all"))
     if args.morph is None and (args.hold is not None or args.blend is not None):
         ap.error("--hold and --blend set the timing of a --morph")
     if args.morph is not None:
@@ -136,6 +150,18 @@ def parse_args(argv):
     else:
         if args.interpolation is not None:
             ap.error("--interpolation applies to --morph (hold, linear) and --motion (smooth, linear)")
+        if args.foam is not None and args.foam < 1:
+            ap.error("--foam needs a number of bubbles of at least 1 (--foam 8), got %d" % args.foam)
+        if args.text is not None:
+            if args.target is not None:
+                ap.error("--text draws its own target (the word), got the extra argument '%s'"
+                         % args.target)
+            if not args.text.strip():
+                ap.error("--text needs a word to draw (--text Hi), got an empty one")
+            if "|" in args.text:
+                ap.error("--text takes one word; '|' separates the words of a Text Target "
+                         "sequence, which this demo does not run (got '%s')" % args.text)
+            args.text = args.text.strip()
         args.target = bf.DEFAULT_TARGET if args.target is None else args.target
     if args.size < 16:
         ap.error("--size must be at least 16 pixels, got %d" % args.size)
@@ -497,69 +523,85 @@ def main(argv):
         return run_morph(args)
     if args.motion is not None:
         return run_motion(args)
+    if args.foam is not None:
+        return run_foam(args)
+    if args.text is not None:
+        return run_text(args)
     return run_single(args)
 
 
 def run_single(args):
-    """The default demo: one still target."""
+    """The default demo: one still target, one bubble."""
     problem = bf.check_image(args.target)
     if problem:
         sys.stderr.write("demo: %s\n" % problem)
         return 2
+    p = bf.build_pipeline(args.target, preset=args.preset)
+    return run_still(args, p, os.path.basename(args.target),
+                     "could not read '%s' as an image" % args.target,
+                     {"target": os.path.abspath(args.target)})
+
+
+def run_foam(args):
+    """--foam N [TARGET]: N bubbles filling the target, started shrunk so they
+    grow into it; judged by the union of the bubbles."""
+    problem = bf.check_image(args.target)
+    if problem:
+        sys.stderr.write("demo: %s\n" % problem)
+        return 2
+    p = bf.build_foam_pipeline(args.target, args.foam, preset=args.preset)
+    return run_still(args, p, "%s, a foam of %d bubbles (seed scale %g)"
+                     % (os.path.basename(args.target), args.foam, bf.FOAM_SEED_SCALE),
+                     "could not read '%s' as an image" % args.target,
+                     {"mode": "foam", "target": os.path.abspath(args.target),
+                      "requested_bubbles": args.foam, "seed_scale": bf.FOAM_SEED_SCALE},
+                     bubbles=args.foam)
+
+
+def run_text(args):
+    """--text WORD: the word drawn by Text Target, one bubble per letter."""
+    p = bf.build_text_pipeline(args.text, preset=args.preset)
+    p.seed.UpdatePipeline()
+    letters = p.seed.GetDataInformation().GetNumberOfCells()
+    return run_still(args, p, "the word '%s' (%d bubbles)" % (args.text, letters),
+                     "Text Target could not draw '%s'" % args.text,
+                     {"mode": "text", "word": args.text}, bubbles=max(1, letters))
+
+
+def run_still(args, p, what, unreadable, info, bubbles=0):
+    """One still target: the default demo, --foam and --text. `p` is the built
+    pipeline, `unreadable` the message when its target is empty, `info` goes
+    into metrics.json; `bubbles` > 0 colours each bubble and reports the
+    bubbles' areas."""
     out = prepare_out(os.path.abspath(args.out))
     start = time.time()
-
-    p = bf.build_pipeline(args.target, preset=args.preset)
-    p.reader.UpdatePipeline()
-    if p.reader.GetDataInformation().GetNumberOfPoints() == 0:
-        sys.stderr.write("demo: could not read '%s' as an image (see the error above)\n" % args.target)
-        return 2
-    p.field.UpdatePipeline()
-    if p.field.GetDataInformation().GetNumberOfPoints() == 0:
-        sys.stderr.write("demo: no driver field for '%s' (see the error above)\n" % args.target)
-        return 2
+    for proxy, problem in ((p.reader, unreadable), (p.field, "no driver field for %s" % what),
+                           (p.seed, "no seed bubbles for %s" % what)):
+        proxy.UpdatePipeline()
+        if proxy.GetDataInformation().GetNumberOfPoints() == 0:
+            sys.stderr.write("demo: %s (see the error above)\n" % problem)
+            return 2
     times = p.times
-    bf.log("target %s, %d frames to t = %g" % (os.path.basename(args.target), len(times), times[-1]))
+    bf.log("target %s, %d frames to t = %g" % (what, len(times), times[-1]))
 
     simple.SaveData(os.path.join(out, "field.vti"), proxy=p.field, DataMode="Binary")
 
-    view = make_view(p, [args.size, args.size])
+    view = make_view(p, [args.size, args.size], bubbles=bubbles)
     centroids = []
     every = max(1, len(times) // 10)
     for k, t in enumerate(times):
-        view.ViewTime = t
-        p.flow.UpdatePipeline(t)
-        simple.Render(view)
-        simple.SaveScreenshot(os.path.join(out, "frames", "frame_%04d.png" % k), view,
-                              ImageResolution=[args.size, args.size])
-        loops = bf.loops_of(bf.fetch(p.flow, t))
-        if not loops:
-            sys.stderr.write("demo: the simulation stopped at t = %g (see the error above)\n" % t)
+        loops = render_frame(view, p.flow, t, out, k, args.size)
+        if loops is None:
             return 1
-        centroids.append(bf.area_centroid(loops[0])[0])
+        centroids.append(bf.union_centroid(loops))
         if k % every == 0 or k == len(times) - 1:
             bf.log("frame %d/%d  t = %.2f  %.1f s" % (k, len(times) - 1, t, time.time() - start))
-    simple.SaveScreenshot(os.path.join(out, "final.png"), view, ImageResolution=[args.size, args.size])
-
-    # The whole series with ParaView's standard writers.
-    simple.SaveData(os.path.join(out, "bubble.pvd"), proxy=p.flow, WriteTimeSteps=1,
-                    DataMode="Binary")
-
-    # A playable animation (FFMPEG AVI in this ParaView build).
-    scene = simple.GetAnimationScene()
-    scene.UpdateAnimationUsingDataTimeSteps()
-    scene.PlayMode = "Snap To TimeSteps"
-    movie = os.path.join(out, "bubble.avi")
-    try:
-        simple.SaveAnimation(movie, view, ImageResolution=[args.size, args.size], FrameRate=15)
-    except Exception as e:  # keep the rest of the outputs
-        sys.stderr.write("demo: could not write the animation: %s\n" % e)
-        movie = None
+    movie = write_series_outputs(view, p.flow, out, args.size, len(times))
 
     m = bf.shape_metrics(p, times[-1])
     pixel = p.reader.PixelSize
-    metrics = {
-        "target": os.path.abspath(args.target),
+    metrics = dict(info)
+    metrics.update({
         "preset": args.preset,
         "frames": len(times),
         "simulated_time": times[-1],
@@ -570,8 +612,22 @@ def run_single(args):
         "max_corner_gap_px": m.get("MaxCornerGap"),
         "jitter_px_per_time": bf.jitter(centroids, times) / pixel,
         "wall_time_s": time.time() - start,
-        "animation": os.path.basename(movie) if movie else None,
-    }
+        "animation": movie,
+    })
+    if bubbles > 0:
+        # judged as one shape (the union), plus every bubble's own area
+        areas = bf.bubble_areas(bf.fetch(p.flow, times[-1]))
+        metrics["bubbles"] = len(areas)
+        metrics["bubble_areas"] = [{"bubble": k, "area": a, "target_area": ta,
+                                    "area_error": abs(a - ta) / ta if ta else float("nan")}
+                                   for k, (a, ta) in enumerate(areas)]
+        metrics["max_bubble_area_error"] = max(e["area_error"] for e in metrics["bubble_areas"]) \
+            if areas else float("nan")
+        result = bf.keyframe_result(m)
+        metrics["goals"] = {"iou_min": bf.KEYFRAME_GOALS["iou"],
+                            "hausdorff_px_max": bf.KEYFRAME_GOALS["hausdorff_px"]}
+        metrics["goals_met"] = result["goals_met"]
+        metrics["all_goals_met"] = result["met"]
     bf.write_json(os.path.join(out, "metrics.json"), metrics)
     bf.log("done in %.1f s: IoU %.4f, Hausdorff %.2f px, area error %.2e, jitter %.2e px/time -> %s"
            % (metrics["wall_time_s"], metrics["iou"], metrics["hausdorff_px"], metrics["area_error"],

@@ -130,9 +130,9 @@ def target_name(path):
     return os.path.splitext(os.path.basename(path))[0]
 
 
-def build(path):
+def build(path, seed_overrides=None):
     """The plugin's pipeline on one target, checked like the demo checks it."""
-    p = bf.build_pipeline(path)
+    p = bf.build_pipeline(path, seed_overrides=seed_overrides)
     p.reader.UpdatePipeline()
     if p.reader.GetDataInformation().GetNumberOfPoints() == 0:
         raise ValueError("could not read '%s' as an image (see the error above)" % path)
@@ -327,7 +327,9 @@ def settle_index(ious, frames):
 def make_flow(path, out, tmp, strip_frames, gif_frames, gif_size):
     name = target_name(path)
     start = time.time()
-    p = build(path)
+    # The strip and the GIF show the flow itself: a seed circle growing into
+    # the shape (the default seed, the target's inset, starts on the shape).
+    p = build(path, seed_overrides={"SeedShape": "Circle"})
     times = p.times
     ious = iou_series(p)
     end = settle_index(ious, strip_frames)

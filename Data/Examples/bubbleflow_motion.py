@@ -141,6 +141,9 @@ motion.Interpolation = "Smooth"
 field = simple.ImageToDriverField(registrationName="ImageToDriverField1", Input=motion)
 seed = simple.BubbleSeed(registrationName="BubbleSeed1", Target=field)
 seed.PlaceOnTarget = 1
+# A circle that grows into the shape shows the flow (Bubble Seed's default,
+# the target's inset, starts on the shape already).
+seed.SeedShape = "Circle"
 flow = simple.BubbleFlow(registrationName="BubbleFlow1", Input=seed, DriverField=field)
 # 120 frames of 1 time unit: the motion (to t = 90) and 30 more for the
 # bubble to settle on the star where it stopped. TargetVelocityFeedForward

@@ -120,6 +120,9 @@ star = simple.TargetImageReader(registrationName="star.png", FileName=TARGET)
 field = simple.ImageToDriverField(registrationName="ImageToDriverField1", Input=star)
 seed = simple.BubbleSeed(registrationName="BubbleSeed1", Target=field)
 seed.PlaceOnTarget = 1
+# A circle that grows into the shape shows the flow (Bubble Seed's default,
+# the target's inset, starts on the shape already).
+seed.SeedShape = "Circle"
 flow = simple.BubbleFlow(registrationName="BubbleFlow1", Input=seed, DriverField=field)
 
 # ----------------------------------------------------------------

@@ -109,6 +109,8 @@ struct BubbleLoop
   double StartArea{ 0.0 };      ///< area when the loop was added
   /// The area follows the target's (SetTarget) over time instead of TargetArea.
   bool FollowsTarget{ false };
+  /// The share of the target's area this loop follows (several bubbles on one target).
+  double AreaShare{ 1.0 };
   /// Per-vertex outputs of the last step.
   std::vector<double> Curvature;
   std::vector<Vec2> Drive;
@@ -167,9 +169,10 @@ public:
 
   /// Adds a cleaned CCW loop at rest. targetArea <= 0 keeps its own area.
   void AddLoop(const std::vector<Vec2>& points, double targetArea);
-  /// Adds a cleaned CCW loop at rest whose area follows the target's
-  /// (TargetFieldProvider::RampedArea from its own area over AreaRampTime).
-  void AddLoopFollowingTarget(const std::vector<Vec2>& points);
+  /// Adds a cleaned CCW loop at rest whose area follows `share` times the
+  /// target's (TargetFieldProvider::RampedArea from its own area over
+  /// AreaRampTime).
+  void AddLoopFollowingTarget(const std::vector<Vec2>& points, double share = 1.0);
   void Clear();
 
   /// Recomputes each loop's Curvature and Drive at its current positions.

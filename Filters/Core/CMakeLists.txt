@@ -6,14 +6,36 @@ add_library(BubbleFlowCore STATIC
   DriverField.cxx
   DriverFieldView.cxx
   FlowSimulation.cxx
+  FoamContact.cxx
+  FoamNetwork.cxx
+  FoamPinch.cxx
+  FoamRemesh.cxx
+  FoamSolver.cxx
+  FoamTopology.cxx
+  FoamFill.cxx
+  FoamLabels.cxx
+  FoamSeed.cxx
+  InsetSeed.cxx
   LoopChecks.cxx
   MovedImage.cxx
   RigidMotion.cxx
   SeedPlacement.cxx
+  SurfaceChecks.cxx
+  SurfaceMesh.cxx
+  SurfaceRemesh.cxx
+  SurfaceSolver.cxx
   ShapeMetrics.cxx
   TargetField.cxx
   TextMask.cxx)
 add_library(BubbleFlow::FiltersCore ALIAS BubbleFlowCore)
 target_include_directories(BubbleFlowCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+# Eigen 3.4 (header-only): the sparse area system of foams (FoamSolver.cxx).
+target_include_directories(BubbleFlowCore SYSTEM PRIVATE /usr/include/eigen3)
 target_link_libraries(BubbleFlowCore PUBLIC opencv_core opencv_imgproc)
 target_compile_options(BubbleFlowCore PRIVATE -Wall -Wextra)
+# The 3D surface solver's per-vertex loops use both cores where OpenMP exists
+# (PRIVATE: consumers only link the runtime, their compile flags stay as they are).
+find_package(OpenMP)
+if (OpenMP_CXX_FOUND)
+  target_link_libraries(BubbleFlowCore PRIVATE OpenMP::OpenMP_CXX)
+endif ()

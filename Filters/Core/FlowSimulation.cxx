@@ -16,8 +16,60 @@ void FlowSimulation::Reset(const SolverParameters& p, int stepsPerFrame)
   this->StaticField.reset();
   this->StaticView = DriverFieldView();
   this->TargetField.reset();
-  this->Solver_ = BubbleSolver();
-  this->Solver_.SetParameters(p);
+  BubbleSolver solver;
+  solver.SetParameters(p);
+  this->Solver_ = std::move(solver);
+}
+
+const SolverParameters& FlowSimulation::Parameters() const
+{
+  return std::visit([](const auto& s) -> const SolverParameters& { return s.GetParameters(); }, this->Solver_);
+}
+
+bool FlowSimulation::SetNetwork(const FoamNetwork& net, std::string& error)
+{
+  FoamSolver solver;
+  solver.SetParameters(this->Parameters());
+  if (!solver.SetNetwork(net, error))
+  {
+    return false;
+  }
+  this->Solver_ = std::move(solver);
+  this->Attach(this->Solver_);
+  return true;
+}
+
+bool FlowSimulation::SetSurface(
+  const SurfaceMesh& mesh, const std::vector<double>& targetVolumes, std::string& error)
+{
+  SurfaceSolver solver;
+  solver.SetParameters(this->Parameters());
+  if (!solver.SetSurface(mesh, targetVolumes, error))
+  {
+    return false;
+  }
+  this->Solver_ = std::move(solver);
+  this->Attach(this->Solver_);
+  return true;
+}
+
+std::size_t FlowSimulation::VertexCount() const
+{
+  switch (this->Kind())
+  {
+    case Representation::Network:
+      return this->Foam().Network().X.size();
+    case Representation::Surface:
+      return this->Surface().Surface().X.size();
+    case Representation::Loops:
+      break;
+  }
+  std::size_t vertices = 0;
+  for (const BubbleLoop& loop : this->Solver().Loops())
+  {
+    vertices += loop.X.size();
+  }
+  return vertices;
 }
 
 void FlowSimulation::SetStaticField(std::shared_ptr<const FieldArrays> field)
@@ -37,30 +89,35 @@ void FlowSimulation::SetTarget(std::unique_ptr<TargetFieldProvider> target)
   }
 }
 
-void FlowSimulation::Attach(BubbleSolver& solver) const
+void FlowSimulation::Attach(AnySolver& solver) const
 {
-  solver.SetField(this->StaticField ? &this->StaticView : nullptr);
-  solver.SetTarget(this->TargetField.get());
+  const DriverFieldView* field = this->StaticField ? &this->StaticView : nullptr;
+  if (auto* curve = std::get_if<BubbleSolver>(&solver))
+  {
+    curve->SetField(field);
+    curve->SetTarget(this->TargetField.get());
+  }
+  else if (auto* foam = std::get_if<FoamSolver>(&solver))
+  {
+    foam->SetField(field);
+    foam->SetTarget(this->TargetField.get());
+  }
+  // Surfaces have no 2D field: the filter refuses one for a 3D input.
 }
 
 void FlowSimulation::AddLoop(const std::vector<Vec2>& points, double targetArea)
 {
-  this->Solver_.AddLoop(points, targetArea);
+  this->Solver().AddLoop(points, targetArea);
 }
 
-void FlowSimulation::AddLoopFollowingTarget(const std::vector<Vec2>& points)
+void FlowSimulation::AddLoopFollowingTarget(const std::vector<Vec2>& points, double share)
 {
-  this->Solver_.AddLoopFollowingTarget(points);
+  this->Solver().AddLoopFollowingTarget(points, share);
 }
 
 void FlowSimulation::Start(int numberOfFrames)
 {
-  std::size_t vertices = 0;
-  for (const BubbleLoop& loop : this->Solver_.Loops())
-  {
-    vertices += loop.X.size();
-  }
-  const double perFrame = std::max<double>(1.0, static_cast<double>(vertices));
+  const double perFrame = std::max<double>(1.0, static_cast<double>(this->VertexCount()));
   this->Interval = std::max(1,
     static_cast<int>(std::ceil(perFrame * (std::max(0, numberOfFrames) + 1) / SnapshotBudget)));
   this->Snapshots.clear();
@@ -72,7 +129,7 @@ bool FlowSimulation::NeedsField(double t0, double t1, Result& result) const
 {
   double time = 0.0;
   if (!this->TargetField ||
-    !this->TargetField->NeedsField(t0, t1, this->Solver_.GetParameters().AreaRampTime, time))
+    !this->TargetField->NeedsField(t0, t1, this->Parameters().AreaRampTime, time))
   {
     return false;
   }
@@ -93,27 +150,29 @@ FlowSimulation::Result FlowSimulation::AdvanceTo(int frame, const Callbacks& cal
     this->Solver_ = it->second;
     this->CurrentFrame = it->first;
   }
-  const double dt = this->Solver_.GetParameters().TimeStep;
+  const double dt = this->Parameters().TimeStep;
+  auto timeOf = [](const auto& s) { return s.Time(); };
+  auto stepCountOf = [](const auto& s) { return s.StepCount(); };
   const long long stepsNeeded = static_cast<long long>(frame - this->CurrentFrame) * this->Steps;
   long long done = 0;
   const long long progressEvery = std::max<long long>(1, stepsNeeded / 50);
   while (this->CurrentFrame < frame)
   {
-    const double t0 = this->Solver_.Time();
-    const double t1 = static_cast<double>(this->Solver_.StepCount() + this->Steps) * dt;
+    const double t0 = std::visit(timeOf, this->Solver_);
+    const double t1 = static_cast<double>(std::visit(stepCountOf, this->Solver_) + this->Steps) * dt;
     if (this->NeedsField(t0, t1, result))
     {
       return result;
     }
     for (int s = 0; s < this->Steps; ++s)
     {
-      const BubbleSolver::Status st = this->Solver_.Step();
+      const BubbleSolver::Status st = std::visit([](auto& solver) { return solver.Step(); }, this->Solver_);
       if (st != BubbleSolver::Status::Ok)
       {
         result.Status = Result::State::Failed;
-        result.Error = this->Solver_.LastError();
-        result.Step = this->Solver_.StepCount();
-        result.Time = this->Solver_.Time();
+        result.Error = std::visit([](const auto& solver) { return solver.LastError(); }, this->Solver_);
+        result.Step = std::visit(stepCountOf, this->Solver_);
+        result.Time = std::visit(timeOf, this->Solver_);
         return result;
       }
       if (++done % progressEvery == 0 && callbacks.Progress)
@@ -133,7 +192,7 @@ FlowSimulation::Result FlowSimulation::AdvanceTo(int frame, const Callbacks& cal
     }
   }
   // The output's diagnostics (DrivingForce) read the target at this frame.
-  const double t = this->Solver_.Time();
+  const double t = std::visit(timeOf, this->Solver_);
   if (this->NeedsField(t, t, result))
   {
     return result;

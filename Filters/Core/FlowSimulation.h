@@ -2,7 +2,11 @@
  * @file FlowSimulation.h
  * @brief A bubble simulation over frames, with its time cache (VTK-free).
  *
- * Owns what a temporal filter keeps between requests: the solver, the
+ * One of three representations, each with its own solver behind the same
+ * time loop: separate closed curves (BubbleSolver, the default after
+ * Reset), a 2D foam network of films and junctions (FoamSolver, after
+ * SetNetwork) or closed triangle surfaces in 3D (SurfaceSolver, after
+ * SetSurface). Owns what a temporal filter keeps between requests: the solver, the
  * static field or the target that changes in time (TargetField.h), the
  * current frame and snapshots every SnapshotInterval frames, so a request
  * for an earlier frame replays at most that many frames. Frame f is the
@@ -20,12 +24,15 @@
 #define bubbleflow_FlowSimulation_h
 
 #include "BubbleSolver.h"
+#include "FoamSolver.h"
+#include "SurfaceSolver.h"
 #include "TargetField.h"
 
 #include <functional>
 #include <map>
 #include <memory>
 #include <string>
+#include <variant>
 
 namespace bubbleflow
 {
@@ -46,7 +53,21 @@ public:
   TargetFieldProvider* Target() const { return this->TargetField.get(); }
   /// Adds a loop (BubbleSolver::AddLoop / AddLoopFollowingTarget).
   void AddLoop(const std::vector<Vec2>& points, double targetArea);
-  void AddLoopFollowingTarget(const std::vector<Vec2>& points);
+  void AddLoopFollowingTarget(const std::vector<Vec2>& points, double share = 1.0);
+  /// Simulates a foam network instead of loops (FoamSolver::SetNetwork);
+  /// false with `error` on a network the solver refuses.
+  bool SetNetwork(const FoamNetwork& net, std::string& error);
+  /// Simulates closed triangle surfaces instead of loops
+  /// (SurfaceSolver::SetSurface); false with `error` when refused.
+  bool SetSurface(const SurfaceMesh& mesh, const std::vector<double>& targetVolumes, std::string& error);
+
+  enum class Representation
+  {
+    Loops,   ///< BubbleSolver
+    Network, ///< FoamSolver
+    Surface  ///< SurfaceSolver
+  };
+  Representation Kind() const { return static_cast<Representation>(this->Solver_.index()); }
   /// After the loops: stores frame 0 and sizes the snapshot interval so that
   /// `numberOfFrames` frames keep about SnapshotBudget vertices.
   void Start(int numberOfFrames);
@@ -78,8 +99,16 @@ public:
   Result AdvanceTo(int frame, const Callbacks& callbacks = Callbacks());
 
   int Frame() const { return this->CurrentFrame; }
-  BubbleSolver& Solver() { return this->Solver_; }
-  const BubbleSolver& Solver() const { return this->Solver_; }
+  /// The solver of the current representation (Kind()); asking for another
+  /// one throws std::bad_variant_access.
+  BubbleSolver& Solver() { return std::get<BubbleSolver>(this->Solver_); }
+  const BubbleSolver& Solver() const { return std::get<BubbleSolver>(this->Solver_); }
+  FoamSolver& Foam() { return std::get<FoamSolver>(this->Solver_); }
+  const FoamSolver& Foam() const { return std::get<FoamSolver>(this->Solver_); }
+  SurfaceSolver& Surface() { return std::get<SurfaceSolver>(this->Solver_); }
+  const SurfaceSolver& Surface() const { return std::get<SurfaceSolver>(this->Solver_); }
+  /// Vertices in the current state (any representation).
+  std::size_t VertexCount() const;
   int StepsPerFrame() const { return this->Steps; }
   int SnapshotInterval() const { return this->Interval; }
 
@@ -88,19 +117,21 @@ public:
   static constexpr double SnapshotBudget = 4.0e6;
 
 private:
+  using AnySolver = std::variant<BubbleSolver, FoamSolver, SurfaceSolver>;
   /// Reattaches the field and target to the solver (after a snapshot copy).
-  void Attach(BubbleSolver& solver) const;
+  void Attach(AnySolver& solver) const;
+  const SolverParameters& Parameters() const;
   /// True (with `result` set) when the steps through [t0, t1] need a field.
   bool NeedsField(double t0, double t1, Result& result) const;
 
-  BubbleSolver Solver_;
+  AnySolver Solver_;
   std::shared_ptr<const FieldArrays> StaticField;
   DriverFieldView StaticView;
   std::unique_ptr<TargetFieldProvider> TargetField;
   int Steps{ 1 };
   int CurrentFrame{ 0 };
   int Interval{ 1 };
-  std::map<int, BubbleSolver> Snapshots;
+  std::map<int, AnySolver> Snapshots;
 };
 
 } // namespace bubbleflow

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <utility>
 
@@ -574,6 +575,71 @@ std::vector<Vec2> ConcaveCorners(const Grid2D& grid, const std::uint8_t* mask, d
   return Corners(grid, mask, minTurnDegrees, -1);
 }
 
+std::vector<std::vector<Vec2>> UnionBoundary(const std::vector<std::vector<Vec2>>& loops)
+{
+  // Directed edges keyed by their end points' exact coordinates: a wall of
+  // two bubbles is the same points walked both ways (Bubble Flow's Bubbles
+  // output copies them from one film).
+  using Key = std::pair<double, double>;
+  auto key = [](Vec2 p) { return Key{ p.x, p.y }; };
+  std::map<std::pair<Key, Key>, int> edges;
+  for (const auto& loop : loops)
+  {
+    for (std::size_t k = 0, n = loop.size(); k < n; ++k)
+    {
+      ++edges[{ key(loop[k]), key(loop[(k + 1) % n]) }];
+    }
+  }
+  std::multimap<Key, Key> outer; // start -> end of the edges no other loop walks back
+  for (const auto& e : edges)
+  {
+    const auto back = edges.find({ e.first.second, e.first.first });
+    if (back == edges.end())
+    {
+      for (int c = 0; c < e.second; ++c)
+      {
+        outer.insert({ e.first.first, e.first.second });
+      }
+    }
+  }
+  std::size_t total = 0;
+  for (const auto& loop : loops)
+  {
+    total += loop.size();
+  }
+  if (outer.size() == total)
+  {
+    return loops; // no shared walls
+  }
+  std::vector<std::vector<Vec2>> out;
+  while (!outer.empty())
+  {
+    std::vector<Vec2> loop;
+    const Key start = outer.begin()->first;
+    Key at = start;
+    while (true)
+    {
+      const auto it = outer.find(at);
+      if (it == outer.end())
+      {
+        return loops; // the walls do not partition cleanly: measure all curves
+      }
+      loop.push_back({ at.first, at.second });
+      at = it->second;
+      outer.erase(it);
+      if (at == start)
+      {
+        break;
+      }
+    }
+    if (loop.size() >= 3)
+    {
+      out.push_back(std::move(loop));
+    }
+  }
+  return out;
+}
+
 double LoopsArea(const std::vector<std::vector<Vec2>>& loops)
 {
   double sum = 0.0;
@@ -625,15 +691,17 @@ ShapeMetricsResult ComputeShapeMetrics(const Grid2D& grid, const std::uint8_t* m
   const double maskArea = static_cast<double>(maskCount) * grid.PixelArea();
   r.AreaError = maskArea > 0.0 ? std::abs(LoopsArea(curve) - maskArea) / maskArea : NaN;
 
-  // Curve <-> outline distances, in pixels along x.
+  // Boundary <-> outline distances, in pixels along x. The boundary of the
+  // union: a foam's inner walls are not part of the shape it takes.
   const double toPixels = 1.0 / grid.spacing[0];
   const double pixel = std::min(grid.spacing[0], grid.spacing[1]);
   const Loops outline = MaskOutlines(grid, mask);
-  if (!curve.empty() && !outline.empty())
+  const Loops boundary = UnionBoundary(curve);
+  if (!boundary.empty() && !outline.empty())
   {
     PolylineDistance toOutline(outline, SearchSpacingPixels * pixel);
-    PolylineDistance toCurve(curve, SearchSpacingPixels * pixel);
-    auto [maxA, meanA] = DirectedDistance(curve, SampleSpacingPixels * pixel, toOutline);
+    PolylineDistance toCurve(boundary, SearchSpacingPixels * pixel);
+    auto [maxA, meanA] = DirectedDistance(boundary, SampleSpacingPixels * pixel, toOutline);
     auto [maxB, meanB] = DirectedDistance(outline, SampleSpacingPixels * pixel, toCurve);
     r.Hausdorff = std::max(maxA, maxB) * toPixels;
     r.MeanDistance = 0.5 * (meanA + meanB) * toPixels;
@@ -651,7 +719,7 @@ ShapeMetricsResult ComputeShapeMetrics(const Grid2D& grid, const std::uint8_t* m
   {
     for (const Vec2& c : corners)
     {
-      r.MaxCornerGap = std::max(r.MaxCornerGap, DistanceToLoops(c, curve) * toPixels);
+      r.MaxCornerGap = std::max(r.MaxCornerGap, DistanceToLoops(c, boundary) * toPixels);
     }
   }
   return r;

@@ -51,6 +51,13 @@ std::vector<Vec2> ConcaveCorners(const Grid2D& grid, const std::uint8_t* mask, d
 /// Arc length, in pixels, of the chords that measure the turn at an outline point.
 constexpr double CornerChordPixels = 4.0;
 
+/// The boundary of the union of bubbles that share walls: every edge that
+/// another loop walks the other way (a wall between two bubbles, with the
+/// same points) is dropped and the rest chained into closed loops. Loops
+/// without shared walls are returned as they are. The shape metrics measure
+/// distances from this boundary, so a foam is judged by its outer films.
+std::vector<std::vector<Vec2>> UnionBoundary(const std::vector<std::vector<Vec2>>& loops);
+
 /// |sum of signed polygon areas| of `loops` (world units squared): counter-
 /// clockwise outer loops with clockwise holes give the enclosed area.
 double LoopsArea(const std::vector<std::vector<Vec2>>& loops);

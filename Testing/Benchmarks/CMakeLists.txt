@@ -12,3 +12,9 @@ target_link_libraries(BenchDriverField PRIVATE
 
 add_executable(BenchBubbleFlow BenchBubbleFlow.cxx)
 target_link_libraries(BenchBubbleFlow PRIVATE BubbleFlow::FiltersCore benchmark::benchmark)
+
+add_executable(BenchFoam BenchFoam.cxx)
+target_link_libraries(BenchFoam PRIVATE BubbleFlow::FiltersCore benchmark::benchmark)
+
+add_executable(BenchSurfaceFlow BenchSurfaceFlow.cxx)
+target_link_libraries(BenchSurfaceFlow PRIVATE BubbleFlow::FiltersCore benchmark::benchmark)

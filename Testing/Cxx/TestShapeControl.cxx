@@ -114,7 +114,9 @@ TEST_P(ShapeControl, DefaultsTakeTheShape)
   EXPECT_LE(jitter, MaxJitterPxPerTime);
 }
 
-// Sharp convex tips, a deep concavity, concave right angles, a curved letter.
+// Sharp convex tips, a deep concavity, concave right angles, a curved
+// letter; and the elongated and branching shapes one circle seed could not
+// take (the default Target Inset seed starts with their branches).
 INSTANTIATE_TEST_SUITE_P(Suite, ShapeControl,
-  ::testing::Values("star", "crescent", "plus", "letter_S", "letter_L"),
+  ::testing::Values("star", "crescent", "plus", "letter_S", "letter_L", "comb", "spiral", "bar", "hand"),
   [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });

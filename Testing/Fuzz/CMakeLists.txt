@@ -14,7 +14,8 @@
 # crash stays fixed.
 set(bubbleflow_fuzz_targets
   FuzzTargetImageDecoder BubbleFlow::ReadersCore
-  FuzzBubbleSolver BubbleFlow::FiltersCore)
+  FuzzBubbleSolver BubbleFlow::FiltersCore
+  FuzzSurfaceSolver BubbleFlow::FiltersCore)
 
 while (bubbleflow_fuzz_targets)
   list(POP_FRONT bubbleflow_fuzz_targets name lib)

@@ -18,14 +18,23 @@ GUI through the X server only (xgui.py): it closes the Welcome dialog,
 waits for the first frame, presses the VCR Play button, watches the frames
 go by, presses Last Frame, and quits with Ctrl+Q.
 
+What is judged in the render view depends on what the state shows, which
+it declares in a line "# GUI check: KIND" (default outline):
+  outline  one bubble curve in the bubble colour taking a 2D target;
+  foam     films coloured by bubble (any saturated colour) taking a target;
+  surface  a 3D bubble seen against a plain background, relaxing to a sphere.
+
 It passes only if
-  - the first frame shows the bubble colour in the render view, as a curve
-    inside the target (the seed, not yet on the outline);
+  - the first frame shows the bubble (outline: a curve inside the target,
+    the seed, not yet on the outline; foam: films not yet covering the
+    outline; surface: a silhouette that is not round);
   - Play changes the picture several times and ends on the same picture as
     Last Frame (the animation ran to the last time step);
-  - on the last frame the curve lies on the target's outline (xgui.
-    curve_on_outline) and the render view matches the baseline (vtkTesting,
-    explicit threshold, PASSED);
+  - on the last frame the bubble has taken the shape (outline: the curve
+    lies on the target's outline, xgui.curve_on_outline; foam: the films
+    cover the outline and stay inside the target, xgui.foam_on_outline;
+    surface: the silhouette is round, xgui.silhouette) and the render view
+    matches the baseline (vtkTesting, explicit threshold, PASSED);
   - ParaView quits with status 0 (no crash, no hang).
 Pictures of every stage are left in DIR.
 """
@@ -39,6 +48,90 @@ sys.path.insert(0, HERE)
 import xgui  # noqa: E402
 
 check = xgui.check
+
+
+def state_kind(example):
+    """The "# GUI check: KIND" line of a state (outline if none)."""
+    with open(example) as f:
+        for line in f:
+            if line.startswith("# GUI check:"):
+                kind = line.split(":", 1)[1].strip()
+                if kind not in JUDGES:
+                    raise SystemExit("%s: unknown GUI check '%s'" % (example, kind))
+                return kind
+    return "outline"
+
+
+def seen_outline(view):
+    return view is not None and xgui.curve_on_outline(view)["bubble_px"] > 200
+
+
+def first_outline(view):
+    m = xgui.curve_on_outline(view)
+    print("first frame:", m, "view %dx%d" % (view.shape[1], view.shape[0]))
+    check(m["bubble_px"] > 200, "first frame: the bubble colour is present (%d px)" % m["bubble_px"])
+    check(m["on_outline"] < 0.5 and m["outline_covered"] < 0.3,
+          "first frame: the curve is the seed, not yet on the outline (%.0f %% of it on the "
+          "outline, %.0f %% of the outline covered)" % (100 * m["on_outline"],
+                                                       100 * m["outline_covered"]))
+
+
+def last_outline(view):
+    m = xgui.curve_on_outline(view)
+    print("last frame:", m)
+    check(m["on_outline"] > 0.9, "last frame: the curve lies on the target's outline "
+          "(%.1f %% of its pixels)" % (100 * m["on_outline"]))
+    check(m["outline_covered"] > 0.95, "last frame: the curve covers the outline (%.1f %%)"
+          % (100 * m["outline_covered"]))
+
+
+def seen_foam(view):
+    return view is not None and xgui.foam_on_outline(view)["film_px"] > 200
+
+
+def first_foam(view):
+    m = xgui.foam_on_outline(view)
+    print("first frame:", m)
+    check(m["film_px"] > 200, "first frame: the films are drawn (%d px)" % m["film_px"])
+    check(m["outline_covered"] < 0.5, "first frame: the seed foam does not yet cover the outline "
+          "(%.0f %%)" % (100 * m["outline_covered"]))
+
+
+def last_foam(view):
+    m = xgui.foam_on_outline(view)
+    print("last frame:", m)
+    check(m["outline_covered"] > 0.95, "last frame: the foam's outer films cover the target's "
+          "outline (%.1f %%)" % (100 * m["outline_covered"]))
+    check(m["outside_fraction"] < 0.05, "last frame: the films stay inside the target (%.1f %% "
+          "outside)" % (100 * m["outside_fraction"]))
+
+
+def seen_surface(view):
+    return view is not None and xgui.silhouette(view)["px"] > 2000
+
+
+def first_surface(view):
+    m = xgui.silhouette(view)
+    print("first frame:", m)
+    check(m["px"] > 2000, "first frame: the 3D bubble is drawn (%d px)" % m["px"])
+    check(abs(m["aspect"] - 1.0) > 0.12, "first frame: the bubble is not round yet (aspect %.3f)"
+          % m["aspect"])
+
+
+def last_surface(view):
+    m = xgui.silhouette(view)
+    print("last frame:", m)
+    check(abs(m["aspect"] - 1.0) < 0.04 and m["fill"] > 0.95,
+          "last frame: the bubble has relaxed to a sphere (aspect %.3f, disk fill %.3f)"
+          % (m["aspect"], m["fill"]))
+
+
+# kind -> (the bubble is in view, first-frame checks, last-frame checks)
+JUDGES = {
+    "outline": (seen_outline, first_outline, last_outline),
+    "foam": (seen_foam, first_foam, last_foam),
+    "surface": (seen_surface, first_surface, last_surface),
+}
 
 
 def start(args, out):
@@ -93,24 +186,18 @@ def drive(args, out):
             if not load_state_from_menu(gui, example):
                 return
 
-        # The first frame: the seed, drawn in the bubble colour.
-        first = xgui.wait_for("the bubble in the render view", lambda: (
-            lambda fv: fv if fv[1] is not None and xgui.curve_on_outline(fv[1])["bubble_px"] > 200
-            else None)(gui.view()), 120)
-        if not check(first is not None, "the render view shows the target and the bubble colour"):
+        # The first frame: the seed.
+        seen, judge_first, judge_last = JUDGES[state_kind(example)]
+        first = xgui.wait_for("the bubble in the render view",
+                              lambda: (lambda fv: fv if seen(fv[1]) else None)(gui.view()), 120)
+        if not check(first is not None, "the render view shows the bubble"):
             if gui.alive():
                 gui.save(xgui.capture(gui.main), "window_no_bubble")
             return
         full, view, _ = gui.settle(1.5, 60)
         gui.save(full, "window_first_frame")
         gui.save(view, "view_first_frame")
-        m = xgui.curve_on_outline(view)
-        print("first frame:", m, "view %dx%d" % (view.shape[1], view.shape[0]))
-        check(m["bubble_px"] > 200, "first frame: the bubble colour is present (%d px)" % m["bubble_px"])
-        check(m["on_outline"] < 0.5 and m["outline_covered"] < 0.3,
-              "first frame: the curve is the seed, not yet on the outline (%.0f %% of it on the "
-              "outline, %.0f %% of the outline covered)" % (100 * m["on_outline"],
-                                                           100 * m["outline_covered"]))
+        judge_first(view)
 
         buttons = xgui.vcr_buttons(full)
         if not check(buttons is not None, "found the VCR buttons in the tool bar"):
@@ -130,12 +217,7 @@ def drive(args, out):
         gui.save(view, "view_last_frame")
         check(played is not None and view is not None and played.shape == view.shape
               and (played == view).all(), "Play ended on the last frame (same picture as Last Frame)")
-        m = xgui.curve_on_outline(view)
-        print("last frame:", m)
-        check(m["on_outline"] > 0.9, "last frame: the curve lies on the target's outline "
-              "(%.1f %% of its pixels)" % (100 * m["on_outline"]))
-        check(m["outline_covered"] > 0.95, "last frame: the curve covers the outline (%.1f %%)"
-              % (100 * m["outline_covered"]))
+        judge_last(view)
         check(xgui.compare_with_baseline(view, args.baseline, out, args.threshold,
                                          os.path.splitext(os.path.basename(args.baseline))[0]),
               "last frame matches %s" % args.baseline)

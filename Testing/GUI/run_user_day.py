@@ -56,8 +56,13 @@ def check_saved_files(status):
         last = xgui.curve_on_outline(read_png(pngs[-1]))
         print("animation first frame:", first)
         print("animation last frame: ", last)
-        check(first["bubble_px"] > 100 and first["on_outline"] < 0.5,
-              "the animation's first frame shows the seed inside the target")
+        # Bubble Seed's default seed is the target's outline pulled 2 px in:
+        # inside the target, close to its outline, smaller than the target.
+        check(first["bubble_px"] > 100 and first["outside_fraction"] < 0.02,
+              "the animation's first frame shows the seed inside the target (%.1f %% of it "
+              "outside)" % (100 * first["outside_fraction"]))
+        check(not (read_png(pngs[0]) == read_png(pngs[-1])).all(),
+              "the animation's first and last frames differ (the bubble moved)")
         check(last["on_outline"] > 0.9 and last["outline_covered"] > 0.95,
               "the animation's last frame shows the bubble on the outline (%.1f %% on it, %.1f %% "
               "of it covered)" % (100 * last["on_outline"], 100 * last["outline_covered"]))

@@ -218,7 +218,9 @@ def curve_on_outline(view, tol=3):
       outline_covered   fraction of the target's outline pixels (gray next to
                         white, or covered) that have the bubble within tol
       inside_fraction   fraction of bubble pixels with no white within tol
-                        (a curve well inside the target, like the seed)
+                        (a curve well inside the target, like a circle seed)
+      outside_fraction  fraction of bubble pixels with no gray within tol
+                        (a curve outside the target)
     """
     blue = colour_mask(view, BUBBLE_RGB, 40)
     gray = colour_mask(view, TARGET_RGB, 6)
@@ -236,7 +238,52 @@ def curve_on_outline(view, tol=3):
         "on_outline": float((blue & near_gray & near_white).sum()) / n if n else 0.0,
         "outline_covered": float((outline & near_blue).sum()) / m if m else 0.0,
         "inside_fraction": float((blue & ~near_white).sum()) / n if n else 0.0,
+        "outside_fraction": float((blue & ~near_gray).sum()) / n if n else 1.0,
     }
+
+
+def foam_on_outline(view, tol=3):
+    """How a foam (films coloured by bubble, any saturated colour) sits on
+    the target in a render-view picture: returns a dict with
+      film_px           pixels of saturated colour (the films)
+      outside_fraction  fraction of them with no target gray within tol
+                        (a film outside the target)
+      outline_covered   fraction of the target's outline pixels that have a
+                        film within tol (the outer films on the outline)
+    The inner walls lie inside the target, so unlike curve_on_outline no
+    share of the film pixels is required to be on the outline."""
+    v = view.astype(np.int16)
+    films = (v.max(axis=2) - v.min(axis=2)) > 80
+    gray = colour_mask(view, TARGET_RGB, 6)
+    white = colour_mask(view, WHITE_RGB, 6)
+    n = int(films.sum())
+    outline = (gray | films) & dilate(white, 1) & ~white
+    outline &= dilate(gray, 3)  # a 3 px film can cover the whole strip between gray and white
+    m = int(outline.sum())
+    return {
+        "film_px": n,
+        "outside_fraction": float((films & ~dilate(gray, tol)).sum()) / n if n else 1.0,
+        "outline_covered": float((outline & dilate(films, tol)).sum()) / m if m else 0.0,
+    }
+
+
+def silhouette(view, tol=12):
+    """The 3D bubble's silhouette against the view background (the most
+    common colour of the picture, which is mostly background; its outermost
+    pixels can be the active view's frame): returns a dict with
+      px        pixels that are not background
+      aspect    width / height of their bounding box (1 for a sphere)
+      fill      px / (pi/4 width height): 1 for a disk, less for other shapes"""
+    view = view[4:-4, 4:-4]  # without the active view's frame
+    colours, counts = np.unique(view.reshape(-1, 3), axis=0, return_counts=True)
+    bg = colours[np.argmax(counts)].astype(np.int16)
+    mask = np.any(np.abs(view.astype(np.int16) - bg) > tol, axis=2)
+    n = int(mask.sum())
+    if n == 0:
+        return {"px": 0, "aspect": 0.0, "fill": 0.0}
+    ys, xs = np.nonzero(mask)
+    w, h = int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1)
+    return {"px": n, "aspect": float(w) / h, "fill": n / (np.pi / 4.0 * w * h)}
 
 
 def compare_with_baseline(rgb, baseline, tempdir, threshold, name):

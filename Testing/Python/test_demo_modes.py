@@ -1,10 +1,12 @@
-"""The two temporal demos as README documents them, run from a working
+"""The demo's modes as README documents them, run from a working
 directory of their own with the user's environment (no plugin or Python path
 from the test; scripts/demo starts its own Xvfb and pvpython and checks the
 build):
 
     <source>/scripts/demo --morph circle.png,star.png,heart.png --out DIR
     <source>/scripts/demo --motion --out DIR
+    <source>/scripts/demo --foam 6 --out DIR
+    <source>/scripts/demo --text Hi --out DIR
 
 then looks at what they wrote: every output of the default demo (bubble.pvd
 and one .vtp per frame, field.vti, frames/frame_NNNN.png one per frame,
@@ -14,7 +16,11 @@ Hausdorff <= 3 px; for the motion also the tracking summary: IoU >= 0.97 with
 the moving mask after the capture phase, centroid lag <= 0.5 px), and that
 the frames show the temporal target with the blue bubble (in the morph the
 picture at the end of each hold overlaps that keyframe's image best; in the
-motion the gray area follows the offsets).
+motion the gray area follows the offsets). The foam and the word: the union
+of the bubbles meets the same goals, every bubble keeps its target area,
+the frames show each bubble in a saturated colour of its own, and argument
+errors (--foam 0, an empty --text, --foam with --morph) end with status 2
+and a message saying what is wrong.
 
 A build tree other than <source>/build is passed to the demo as BF_BUILD
 (as Testing/Pictures does), so it runs this tree's plugin.
@@ -106,6 +112,19 @@ def gray_and_blue(path):
     return gray, blue
 
 
+def bubble_colours(path):
+    """Pixels of saturated colour (the bubbles of a foam or a word) and the
+    number of distinct hues among them (colours within 24 of each other and
+    with at least 50 pixels count once)."""
+    px = read_png(path)
+    sat = (px.max(axis=2) - px.min(axis=2)) > 80
+    colours = (px[sat] // 24).reshape(-1, 3)
+    if len(colours) == 0:
+        return sat, 0
+    _, counts = np.unique(colours, axis=0, return_counts=True)
+    return sat, int((counts >= 50).sum())
+
+
 def avi_frames(path):
     ffprobe = shutil.which("ffprobe")
     if not ffprobe:
@@ -119,8 +138,10 @@ def avi_frames(path):
         return -1
 
 
-def check_outputs(label, out, metrics):
-    """The default demo's outputs, one frame per simulated frame."""
+def check_outputs(label, out, metrics, bubbles=0):
+    """The default demo's outputs, one frame per simulated frame; with
+    `bubbles` > 0 the final picture shows that many bubble colours instead
+    of the one blue bubble."""
     n = metrics.get("frames", 0)
     for name in ("bubble.pvd", "field.vti", "final.png", "bubble.avi", "metrics.json"):
         path = os.path.join(out, name)
@@ -142,9 +163,15 @@ def check_outputs(label, out, metrics):
     else:
         check(count == n, "%s: bubble.avi has %s frames, one per frame (%d)" % (label, count, n))
     gray, blue = gray_and_blue(os.path.join(out, "final.png"))
-    check(gray.sum() > 10000 and blue.sum() > 1000,
-          "%s: final.png shows the gray target (%d px) and the blue bubble (%d px)"
-          % (label, gray.sum(), blue.sum()))
+    if bubbles > 0:
+        sat, hues = bubble_colours(os.path.join(out, "final.png"))
+        check(gray.sum() > 10000 and sat.sum() > 1000 and hues >= min(bubbles, 3),
+              "%s: final.png shows the gray target (%d px) and the bubbles in saturated colours "
+              "(%d px, %d colours for %d bubbles)" % (label, gray.sum(), sat.sum(), hues, bubbles))
+    else:
+        check(gray.sum() > 10000 and blue.sum() > 1000,
+              "%s: final.png shows the gray target (%d px) and the blue bubble (%d px)"
+              % (label, gray.sum(), blue.sum()))
     return frames
 
 
@@ -282,6 +309,52 @@ if m:
               % (["%.1f" % s for s in shifts], want))
         check(all(abs(s - w) <= 2.0 for s, w in zip(shifts, want)),
               "--motion: the frames show the moving target (shifts within 2 px of the offsets)")
+
+# --- ./scripts/demo --foam and --text: many bubbles, judged as one shape -----------
+def check_many(label, m, bubbles):
+    check(m.get("bubbles") == bubbles, "%s: %s bubbles in the last frame (want %d)"
+          % (label, m.get("bubbles"), bubbles))
+    check(m.get("iou", 0) >= 0.97 and m.get("hausdorff_px", 1e9) <= 3.0 and m.get("all_goals_met") is True,
+          "%s: the union of the bubbles meets the goals (IoU %.4f >= 0.97, Hausdorff %.2f px <= 3)"
+          % (label, m.get("iou", float("nan")), m.get("hausdorff_px", float("nan"))))
+    check(len(m.get("bubble_areas", [])) == bubbles and m.get("max_bubble_area_error", 1) < 1e-6,
+          "%s: every bubble keeps its target area (worst relative error %.2e)"
+          % (label, m.get("max_bubble_area_error", float("nan"))))
+
+
+out = os.path.join(WORK, "foam")
+rc, text, walls["foam"] = run_demo(["--foam", "6"], out)
+check(rc == 0, "--foam 6: exit status 0 (got %d)" % rc)
+m = load_metrics("--foam 6", out)
+if m:
+    check(m.get("mode") == "foam" and m.get("requested_bubbles") == 6 and
+          os.path.basename(m.get("target", "")) == "star.png" and 0 < m.get("seed_scale", 0) < 1,
+          "--foam 6: metrics say mode foam, 6 bubbles, star.png (the default), a seed scale below 1")
+    check_many("--foam 6", m, 6)
+    frames = check_outputs("--foam 6", out, m, bubbles=6)
+    if frames:
+        # the seed foam is shrunk: its bubbles grow, the coloured films spread out
+        first, _ = bubble_colours(os.path.join(out, "frames", frames[0]))
+        last, _ = bubble_colours(os.path.join(out, "frames", frames[-1]))
+        spread = [np.ptp(np.nonzero(x)[1]) if x.any() else 0 for x in (first, last)]
+        check(spread[0] < 0.97 * spread[1], "--foam 6: the foam grows (films span %d px wide in "
+              "the first frame, %d in the last)" % tuple(spread))
+
+out = os.path.join(WORK, "text")
+rc, text, walls["text"] = run_demo(["--text", "Hi"], out)
+check(rc == 0, "--text Hi: exit status 0 (got %d)" % rc)
+m = load_metrics("--text Hi", out)
+if m:
+    check(m.get("mode") == "text" and m.get("word") == "Hi", "--text Hi: metrics say mode text, word Hi")
+    check_many("--text Hi", m, 3)  # H, the stem of the i and its dot
+    check_outputs("--text Hi", out, m, bubbles=3)
+
+for args, words in ((["--foam", "0"], "at least 1"), (["--text", " "], "empty"),
+                    (["--foam", "3", "--morph", "a.png,b.png"], "different demos"),
+                    (["--text", "Hi", "star.png"], "extra argument")):
+    rc, text, _ = run_demo(args, os.path.join(WORK, "bad"))
+    check(rc == 2 and words in text, "%s: exit status 2 (got %d) and a message with '%s'"
+          % (" ".join(args), rc, words))
 
 print("wall times: %s" % ", ".join("%s %.1f s" % kv for kv in sorted(walls.items())))
 if failures:

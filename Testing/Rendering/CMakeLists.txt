@@ -4,14 +4,15 @@
 
 set(BUBBLEFLOW_BASELINE_DIR "${PROJECT_SOURCE_DIR}/Data/Baselines")
 
-set(rendering_programs RenderDriverField RenderBubbleOnTarget)
+set(rendering_programs RenderDriverField RenderBubbleOnTarget RenderBubble3D)
 foreach (prog IN LISTS rendering_programs)
   add_executable(${prog} "${prog}.cxx" RegressionCompare.h)
   target_link_libraries(${prog} PRIVATE
     BubbleFlow::Filters BubbleFlow::Readers
     VTK::TestingRendering VTK::RenderingCore VTK::RenderingOpenGL2
     VTK::InteractionStyle VTK::RenderingFreeType VTK::IOImage VTK::ImagingCore
-    VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
+    VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel
+    VTK::FiltersSources VTK::FiltersGeneral VTK::FiltersCore)
   target_compile_definitions(${prog} PRIVATE
     BUBBLEFLOW_DATA_DIR="${BUBBLEFLOW_DATA_DIR}"
     BUBBLEFLOW_BASELINE_DIR="${BUBBLEFLOW_BASELINE_DIR}"
@@ -22,8 +23,9 @@ foreach (prog IN LISTS rendering_programs)
 endforeach ()
 
 # One test per image: name -> program and arguments.
-set(rendering_tests Rendering.DriverField)
+set(rendering_tests Rendering.DriverField Rendering.Bubble3D)
 set(Rendering.DriverField_command $<TARGET_FILE:RenderDriverField>)
+set(Rendering.Bubble3D_command $<TARGET_FILE:RenderBubble3D>)
 file(GLOB target_pngs CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/Data/Targets/*.png")
 list(SORT target_pngs)
 foreach (png IN LISTS target_pngs)

@@ -20,6 +20,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -70,6 +71,15 @@ constexpr double ImageErrorThreshold = 0.15;
 /// bit-identically run to run (score 0); a solver change that moved 80 star
 /// pixels by one pixel scored 14.
 constexpr long HistogramTolerance = 150;
+
+/// No histogram gate, for smoothly shaded 3D scenes (RenderBubble3D): every
+/// pixel of a Phong-shaded translucent surface has its own colour, so a
+/// surface that moves by a thousandth of its radius re-shades most of its
+/// pixels by a grey level (measured: 26000 of 90000 pixels "changed colour"
+/// for the same picture) while vtkTesting, which such scenes are judged by,
+/// sees no difference. Colour map or opacity changes move whole regions by
+/// many grey levels, which vtkTesting does see on a shaded surface.
+constexpr long NoHistogramGate = std::numeric_limits<long>::max();
 
 /// A fixed 300x300 window: no multisampling, off-screen (an X display, e.g.
 /// xvfb-run, is still required by this VTK build).
@@ -193,7 +203,7 @@ inline long HistogramDistance(vtkRenderWindow* window, const std::string& baseli
 /// leaves the candidate BUBBLEFLOW_TEST_TEMP_DIR/<name>.png, with the command
 /// that adopts it.
 inline bool CompareWithBaseline(vtkRenderWindow* window, const std::string& name,
-  double threshold = ImageErrorThreshold)
+  double threshold = ImageErrorThreshold, long histogramTolerance = HistogramTolerance)
 {
   const std::string baseline = std::string(BUBBLEFLOW_BASELINE_DIR) + "/" + name + ".png";
   const std::string tempDir = BUBBLEFLOW_TEST_TEMP_DIR;
@@ -247,8 +257,8 @@ inline bool CompareWithBaseline(vtkRenderWindow* window, const std::string& name
 
   const long moved = HistogramDistance(window, baseline);
   std::cout << "histogram " << name << ": " << moved
-            << " pixels change colour (allowed " << HistogramTolerance << ")" << std::endl;
-  if (moved < 0 || moved > HistogramTolerance)
+            << " pixels change colour (allowed " << histogramTolerance << ")" << std::endl;
+  if (moved < 0 || moved > histogramTolerance)
   {
     WriteWindow(window, candidate);
     std::cerr << "ERROR: regression image " << name << " passed vtkTesting but its colour "

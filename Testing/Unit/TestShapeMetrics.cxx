@@ -335,7 +335,9 @@ TEST_P(ShapeMetricsTargets, CountsMatchTheDrawing)
 INSTANTIATE_TEST_SUITE_P(Shipped, ShapeMetricsTargets,
   testing::Values(TargetCase{ "circle", 0, 0 }, TargetCase{ "ellipse", 0, 0 }, TargetCase{ "square", 4, 0 },
     TargetCase{ "star", 5, 5 }, TargetCase{ "heart", 1, 1 }, TargetCase{ "crescent", 0, 0 },
-    TargetCase{ "plus", 8, 4 }, TargetCase{ "letter_L", 5, 1 }, TargetCase{ "letter_S", 0, 0 }),
+    TargetCase{ "plus", 8, 4 }, TargetCase{ "letter_L", 5, 1 }, TargetCase{ "letter_S", 0, 0 },
+    TargetCase{ "comb", 14, 10 }, TargetCase{ "spiral", 0, 0 }, TargetCase{ "bar", 4, 0 },
+    TargetCase{ "hand", 0, 7 }),
   [](const testing::TestParamInfo<TargetCase>& info) { return std::string(info.param.Name); });
 
 TEST(ShapeMetrics, StarTipPointsUpAfterTheFlip)
@@ -359,3 +361,47 @@ TEST(ShapeMetrics, StarTipPointsUpAfterTheFlip)
 }
 
 } // namespace
+
+// A disk cut into two half-disk bubbles by a shared straight wall (the same
+// points walked both ways, as Bubble Flow's Bubbles output writes a foam):
+// the metrics judge the union's boundary, so the inner wall, 60 px from the
+// outline at its middle, does not count as a distance.
+TEST(ShapeMetrics, FoamIsJudgedByItsOuterBoundary)
+{
+  Grid2D g = MakeGrid(256);
+  const Vec2 c{ 128.3, 127.6 };
+  const double R = 60.0;
+  auto mask = DiskMask(g, c, R);
+  const int n = 200, w = 40; // arc vertices per half, wall vertices
+  std::vector<Vec2> wall; // bottom to top along x = c.x
+  for (int k = 0; k <= w; ++k)
+    wall.push_back({ c.x, c.y - R + 2.0 * R * k / w });
+  Loops halves(2);
+  for (int k = 0; k < n; ++k) // right half: the arc from the top down to the bottom, then the wall up
+  {
+    const double t = 0.5 * M_PI - M_PI * k / n;
+    halves[0].push_back({ c.x + R * std::cos(t), c.y + R * std::sin(t) });
+  }
+  halves[0].back() = { c.x, c.y - R };
+  for (int k = 1; k < w; ++k)
+    halves[0].push_back(wall[k]);
+  // Left half: the wall walked back, top to bottom, then the arc.
+  for (int k = w; k > 0; --k)
+    halves[1].push_back(wall[k]);
+  for (int k = 0; k < n; ++k)
+  {
+    const double t = -0.5 * M_PI - M_PI * k / n;
+    halves[1].push_back({ c.x + R * std::cos(t), c.y + R * std::sin(t) });
+  }
+  halves[1][0] = { c.x, c.y + R };
+  halves[1][w] = { c.x, c.y - R };
+  const Loops boundary = bubbleflow::UnionBoundary(halves);
+  ASSERT_EQ(boundary.size(), 1u);
+  EXPECT_GT(boundary[0].size(), static_cast<std::size_t>(n));
+  auto r = ComputeShapeMetrics(g, mask.data(), halves);
+  EXPECT_GT(r.IoU, 0.99);
+  EXPECT_LT(r.Hausdorff, 1.5);
+  EXPECT_LT(r.AreaError, 0.01);
+  // Separate loops (no shared wall) are measured as they are.
+  EXPECT_EQ(bubbleflow::UnionBoundary({ halves[0] }).size(), 1u);
+}

@@ -1,0 +1,305 @@
+// BubbleFlow: Foam Seed, thin glue over FoamFromDisks / FoamFillingMask. See vtkFoamSeedSource.h.
+#include "vtkFoamSeedSource.h"
+
+#include "FoamSeed.h"
+#include "vtkBubbleFlowPipelineHelpers.h"
+#include "vtkFoamNetworkConversion.h"
+
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+vtkStandardNewMacro(vtkFoamSeedSource);
+
+namespace
+{
+/// Automatic vertex spacing in target pixels (Bubble Seed's), and the
+/// fewest points on the smallest circle.
+constexpr double AutoPointSpacingInPixels = 0.75;
+constexpr double AutoMinimumPointsPerCircle = 32.0;
+constexpr double Pi = 3.14159265358979323846;
+
+/// Shrinks the foam's vertices towards `centre` by `scale`. Target areas
+/// are left alone: they are what the flow grows the bubbles back to.
+void ShrinkAbout(bubbleflow::FoamNetwork& net, const bubbleflow::Vec2& centre, double scale)
+{
+  for (bubbleflow::Vec2& x : net.X)
+  {
+    x = centre + scale * (x - centre);
+  }
+}
+
+/// Area centroid of the inside pixels, world units.
+bubbleflow::Vec2 MaskCentroid(const bubbleflow::Grid2D& grid, const std::vector<unsigned char>& mask)
+{
+  double si = 0.0, sj = 0.0;
+  std::size_t n = 0;
+  for (int j = 0; j < grid.ny; ++j)
+  {
+    for (int i = 0; i < grid.nx; ++i)
+    {
+      if (mask[static_cast<std::size_t>(j) * grid.nx + i])
+      {
+        si += i;
+        sj += j;
+        ++n;
+      }
+    }
+  }
+  if (n == 0)
+  {
+    return { grid.origin[0], grid.origin[1] };
+  }
+  return { grid.origin[0] + grid.spacing[0] * si / n, grid.origin[1] + grid.spacing[1] * sj / n };
+}
+
+/// Fills the Target's mask (shrunk by `scale` about its centroid); false with `error`.
+bool FillTarget(vtkImageData* target, vtkDataArray* maskArray, int bubbles, double edgeLength,
+  int iterations, double scale, bubbleflow::FoamNetwork& net, double& used, std::string& error)
+{
+  int dims[3];
+  target->GetDimensions(dims);
+  if (!maskArray)
+  {
+    error = "the Target input has no mask point array (default 'TargetMask'); connect the Target "
+            "Image Reader, Text Target or Image To Driver Field output";
+    return false;
+  }
+  if (dims[2] != 1)
+  {
+    error = "the Target input must be a 2D image (it has " + std::to_string(dims[2]) + " slices)";
+    return false;
+  }
+  const bubbleflow::Grid2D grid = bubbleflow::ImageGrid(target);
+  std::vector<unsigned char> mask(grid.Size());
+  for (std::size_t k = 0; k < mask.size(); ++k)
+  {
+    mask[k] = maskArray->GetComponent(static_cast<vtkIdType>(k), 0) > 0.5 ? 1 : 0;
+  }
+  const double pixel = std::min(std::abs(grid.spacing[0]), std::abs(grid.spacing[1]));
+  used = edgeLength > 0.0 ? edgeLength : AutoPointSpacingInPixels * pixel;
+  // Sampled at used / scale so the shrunk films end up `used` apart, as the
+  // flow's remeshing (mean initial edge) should see them.
+  if (!bubbleflow::FoamFillingMask(grid, mask, bubbles, used / scale, iterations, net, error))
+  {
+    error = "cannot fill the Target: " + error;
+    return false;
+  }
+  if (scale != 1.0)
+  {
+    ShrinkAbout(net, MaskCentroid(grid, mask), scale);
+  }
+  return true;
+}
+
+/// The power diagram of the disks; false with `error`.
+bool FromDisks(const std::vector<double>& xy, const std::vector<double>& radii,
+  const std::vector<double>& targetAreas, double edgeLength, bubbleflow::FoamNetwork& net, double& used,
+  std::string& error)
+{
+  if (xy.size() % 2 != 0)
+  {
+    error = "Centers holds " + std::to_string(xy.size()) + " numbers; give two (x, y) per disk";
+    return false;
+  }
+  std::vector<bubbleflow::Vec2> centers;
+  for (std::size_t k = 0; k + 1 < xy.size(); k += 2)
+  {
+    centers.push_back({ xy[k], xy[k + 1] });
+  }
+  // Automatic: Bubble Seed's spacing, finer on circles too small for the minimum count.
+  double smallest = AutoPointSpacingInPixels * AutoMinimumPointsPerCircle / (2.0 * Pi);
+  for (double r : radii)
+  {
+    if (r > 0.0 && std::isfinite(r))
+    {
+      smallest = std::min(smallest, r);
+    }
+  }
+  used = edgeLength > 0.0 ? edgeLength
+                          : std::min(AutoPointSpacingInPixels, 2.0 * Pi * smallest / AutoMinimumPointsPerCircle);
+  return bubbleflow::FoamFromDisks(centers, radii, targetAreas, used, net, error);
+}
+}
+
+vtkFoamSeedSource::vtkFoamSeedSource()
+{
+  this->SetNumberOfInputPorts(1);
+  this->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "TargetMask");
+}
+
+void vtkFoamSeedSource::AddCenter(double x, double y)
+{
+  this->Centers.push_back(x);
+  this->Centers.push_back(y);
+  this->Modified();
+}
+
+void vtkFoamSeedSource::RemoveAllCenters()
+{
+  this->Centers.clear();
+  this->Modified();
+}
+
+void vtkFoamSeedSource::AddRadius(double r)
+{
+  this->Radii.push_back(r);
+  this->Modified();
+}
+
+void vtkFoamSeedSource::RemoveAllRadii()
+{
+  this->Radii.clear();
+  this->Modified();
+}
+
+void vtkFoamSeedSource::AddTargetArea(double a)
+{
+  this->TargetAreas.push_back(a);
+  this->Modified();
+}
+
+void vtkFoamSeedSource::RemoveAllTargetAreas()
+{
+  this->TargetAreas.clear();
+  this->Modified();
+}
+
+int vtkFoamSeedSource::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+  info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  return 1;
+}
+
+int vtkFoamSeedSource::RequestInformation(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  outInfo->Set(CAN_HANDLE_PIECE_REQUEST(), 1);
+  // A foam is where the flow starts: a temporal target is read at its first
+  // time and the seed itself is static (as Bubble Seed).
+  using SDDP = vtkStreamingDemandDrivenPipeline;
+  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+  this->TargetIsTemporal = false;
+  if (inInfo && inInfo->Has(SDDP::TIME_STEPS()) && inInfo->Length(SDDP::TIME_STEPS()) > 0)
+  {
+    const double* steps = inInfo->Get(SDDP::TIME_STEPS());
+    this->TargetStartTime = *std::min_element(steps, steps + inInfo->Length(SDDP::TIME_STEPS()));
+    this->TargetIsTemporal = true;
+  }
+  else if (inInfo && inInfo->Has(SDDP::TIME_RANGE()) && inInfo->Length(SDDP::TIME_RANGE()) >= 2)
+  {
+    this->TargetStartTime = inInfo->Get(SDDP::TIME_RANGE())[0];
+    this->TargetIsTemporal = true;
+  }
+  outInfo->Remove(SDDP::TIME_STEPS());
+  outInfo->Remove(SDDP::TIME_RANGE());
+  return 1;
+}
+
+int vtkFoamSeedSource::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+  if (inInfo && this->TargetIsTemporal)
+  {
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP(), this->TargetStartTime);
+  }
+  else if (inInfo)
+  {
+    inInfo->Remove(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
+  }
+  bubbleflow::RequestWholeImage(inInfo);
+  return 1;
+}
+
+int vtkFoamSeedSource::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  vtkPolyData* output = vtkPolyData::GetData(outInfo);
+  const int piece = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+    ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+    : 0;
+  if (piece > 0)
+  {
+    return 1; // the foam lives on piece 0
+  }
+  if (!std::isfinite(this->EdgeLength) || this->EdgeLength < 0.0)
+  {
+    vtkErrorMacro(<< "Foam Seed: EdgeLength is " << this->EdgeLength
+                  << "; give a positive distance in world units, or 0 for automatic.");
+    return 0;
+  }
+  if (!std::isfinite(this->SeedScale) || this->SeedScale <= 0.0 || this->SeedScale > 1.0)
+  {
+    vtkErrorMacro(<< "Foam Seed: SeedScale is " << this->SeedScale
+                  << "; give a factor in (0, 1] (1 fills the target, 0.6 starts the foam at 60 % of its size).");
+    return 0;
+  }
+  vtkImageData* target = inputVector[0]->GetNumberOfInformationObjects() > 0
+    ? vtkImageData::GetData(inputVector[0], 0)
+    : nullptr;
+  bubbleflow::FoamNetwork net;
+  std::string error;
+  if (target && target->GetNumberOfPoints() > 0)
+  {
+    if (!FillTarget(target, this->GetInputArrayToProcess(0, inputVector), this->NumberOfBubbles,
+          this->EdgeLength, this->LloydIterations, this->SeedScale, net, this->UsedEdgeLength, error))
+    {
+      vtkErrorMacro(<< "Foam Seed: " << error << ".");
+      return 0;
+    }
+  }
+  else if (!FromDisks(this->Centers, this->Radii, this->TargetAreas, this->EdgeLength, net,
+             this->UsedEdgeLength, error))
+  {
+    vtkErrorMacro(<< "Foam Seed: " << error << ".");
+    return 0;
+  }
+  if (this->OutputMode == BUBBLES)
+  {
+    bubbleflow::BubblesToPolyData(net, output);
+  }
+  else
+  {
+    bubbleflow::FilmsToPolyData(net, output);
+  }
+  return 1;
+}
+
+void vtkFoamSeedSource::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Centers:";
+  for (std::size_t k = 0; k + 1 < this->Centers.size(); k += 2)
+  {
+    os << " (" << this->Centers[k] << ", " << this->Centers[k + 1] << ")";
+  }
+  os << "\n" << indent << "Radii:";
+  for (double r : this->Radii)
+  {
+    os << " " << r;
+  }
+  os << "\n" << indent << "TargetAreas:";
+  for (double a : this->TargetAreas)
+  {
+    os << " " << a;
+  }
+  os << "\n" << indent << "NumberOfBubbles: " << this->NumberOfBubbles << "\n";
+  os << indent << "EdgeLength: " << this->EdgeLength << "\n";
+  os << indent << "LloydIterations: " << this->LloydIterations << "\n";
+  os << indent << "SeedScale: " << this->SeedScale << "\n";
+  os << indent << "OutputMode: " << (this->OutputMode == BUBBLES ? "Bubbles" : "Films") << "\n";
+  os << indent << "UsedEdgeLength: " << this->UsedEdgeLength << "\n";
+}

@@ -1,0 +1,207 @@
+// BubbleFlow: triangle surfaces <-> the 3D core. See vtkSurfaceConversion.h.
+#include "vtkSurfaceConversion.h"
+
+#include "SurfaceSolver.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkTypeInt64Array.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace bubbleflow
+{
+
+InputDimension ClassifyBubbleInput(vtkPolyData* input, std::string& error)
+{
+  if (!input || input->GetNumberOfCells() == 0)
+  {
+    return InputDimension::Empty;
+  }
+  vtkCellArray* polys = input->GetPolys();
+  if (polys->GetNumberOfCells() == 0)
+  {
+    return InputDimension::Curves;
+  }
+  // The extent of the polygons' points only: a 2D input may carry other points.
+  double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+  vtkIdType npts;
+  const vtkIdType* pts;
+  bool allTriangles = true;
+  for (polys->InitTraversal(); polys->GetNextCell(npts, pts);)
+  {
+    allTriangles = allTriangles && npts == 3;
+    for (vtkIdType i = 0; i < npts; ++i)
+    {
+      double x[3];
+      input->GetPoint(pts[i], x);
+      for (int c = 0; c < 3; ++c)
+      {
+        if (std::isfinite(x[c]))
+        {
+          lo[c] = std::min(lo[c], x[c]);
+          hi[c] = std::max(hi[c], x[c]);
+        }
+      }
+    }
+  }
+  const double planar = std::max(hi[0] - lo[0], hi[1] - lo[1]);
+  const double depth = hi[2] - lo[2];
+  if (!(depth > 1e-9 * std::max(planar, 1e-300)))
+  {
+    return InputDimension::Curves; // loops in a plane z = const
+  }
+  if (input->GetLines()->GetNumberOfCells() > 0 || input->GetVerts()->GetNumberOfCells() > 0 ||
+    input->GetStrips()->GetNumberOfCells() > 0)
+  {
+    error = "The input mixes a 3D surface (polygons spread in z) with polylines, vertices or triangle "
+            "strips. Give either 2D bubbles (closed loops or films in a plane) or 3D bubbles (closed "
+            "triangle surfaces), not both; run Triangulate on strips and Extract Surface to drop the rest.";
+    return InputDimension::Empty;
+  }
+  if (!allTriangles)
+  {
+    error = "The input is a 3D surface with polygons that are not triangles; apply Triangulate first.";
+    return InputDimension::Empty;
+  }
+  return InputDimension::Surface;
+}
+
+bool SurfaceFromPolyData(
+  vtkPolyData* input, SurfaceMesh& mesh, std::string& error, std::vector<std::string>& warnings)
+{
+  mesh = SurfaceMesh();
+  const vtkIdType np = input->GetNumberOfPoints();
+  mesh.X.resize(static_cast<std::size_t>(np));
+  for (vtkIdType i = 0; i < np; ++i)
+  {
+    double x[3];
+    input->GetPoint(i, x);
+    mesh.X[static_cast<std::size_t>(i)] = { x[0], x[1], x[2] };
+  }
+  vtkCellArray* polys = input->GetPolys();
+  mesh.Triangles.reserve(static_cast<std::size_t>(polys->GetNumberOfCells()));
+  vtkIdType npts;
+  const vtkIdType* pts;
+  for (polys->InitTraversal(); polys->GetNextCell(npts, pts);)
+  {
+    mesh.Triangles.push_back({ static_cast<std::size_t>(pts[0]), static_cast<std::size_t>(pts[1]),
+      static_cast<std::size_t>(pts[2]) });
+  }
+  mesh.Component.assign(mesh.Triangles.size(), 0);
+  SurfaceCleanReport report;
+  std::string why;
+  if (!CleanSurface(mesh, why, &report))
+  {
+    error = "The input surface cannot be a 3D bubble: " + why;
+    return false;
+  }
+  std::ostringstream os;
+  if (report.MergedVertices > 0)
+  {
+    os << report.MergedVertices << " coincident points were merged (as in an STL file). ";
+  }
+  if (report.DroppedTriangles > 0)
+  {
+    os << report.DroppedTriangles << " collapsed triangles were dropped. ";
+  }
+  if (report.ReorientedTriangles > 0)
+  {
+    os << report.ReorientedTriangles
+       << " triangles were turned to face outward with the rest of their surface. ";
+  }
+  if (!os.str().empty())
+  {
+    warnings.push_back("Input surface repaired: " + os.str());
+  }
+  return true;
+}
+
+void PolyDataFromSurface(SurfaceSolver& solver, vtkPolyData* output)
+{
+  solver.UpdateDiagnostics();
+  const SurfaceMesh& mesh = solver.Surface();
+  const vtkIdType n = static_cast<vtkIdType>(mesh.X.size());
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(n);
+  auto vectors = [n](const char* name, int components) {
+    vtkSmartPointer<vtkDoubleArray> a = vtkSmartPointer<vtkDoubleArray>::New();
+    a->SetName(name);
+    a->SetNumberOfComponents(components);
+    a->SetNumberOfTuples(n);
+    return a;
+  };
+  vtkSmartPointer<vtkDoubleArray> velocity = vectors("Velocity", 3);
+  vtkSmartPointer<vtkDoubleArray> curvature = vectors("Curvature", 1);
+  vtkSmartPointer<vtkDoubleArray> drive = vectors("DrivingForce", 3);
+  vtkSmartPointer<vtkDoubleArray> normals = vectors("Normals", 3);
+  const std::vector<Vec3> nrm = VertexNormals(mesh);
+  const std::vector<double>& H = solver.MeanCurvature();
+  const std::vector<Vec3>& a = solver.Drive();
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const std::size_t k = static_cast<std::size_t>(i);
+    const Vec3 x = mesh.X[k];
+    const Vec3 v = k < mesh.V.size() ? mesh.V[k] : Vec3{};
+    const Vec3 d = k < a.size() ? a[k] : Vec3{};
+    points->SetPoint(i, x.x, x.y, x.z);
+    velocity->SetTuple3(i, v.x, v.y, v.z);
+    curvature->SetValue(i, k < H.size() ? H[k] : 0.0);
+    drive->SetTuple3(i, d.x, d.y, d.z);
+    normals->SetTuple3(i, nrm[k].x, nrm[k].y, nrm[k].z);
+  }
+  vtkNew<vtkCellArray> polys;
+  polys->AllocateExact(static_cast<vtkIdType>(mesh.Triangles.size()), 3 * mesh.Triangles.size());
+  vtkNew<vtkIntArray> bubbleId;
+  bubbleId->SetName("BubbleId");
+  bubbleId->SetNumberOfTuples(static_cast<vtkIdType>(mesh.Triangles.size()));
+  for (std::size_t t = 0; t < mesh.Triangles.size(); ++t)
+  {
+    const vtkIdType ids[3] = { static_cast<vtkIdType>(mesh.Triangles[t][0]),
+      static_cast<vtkIdType>(mesh.Triangles[t][1]), static_cast<vtkIdType>(mesh.Triangles[t][2]) };
+    polys->InsertNextCell(3, ids);
+    bubbleId->SetValue(static_cast<vtkIdType>(t), t < mesh.Component.size() ? mesh.Component[t] : 0);
+  }
+  output->SetPoints(points);
+  output->SetPolys(polys);
+  output->GetPointData()->AddArray(velocity);
+  output->GetPointData()->SetVectors(velocity);
+  output->GetPointData()->AddArray(curvature);
+  output->GetPointData()->SetScalars(curvature);
+  output->GetPointData()->AddArray(drive);
+  output->GetPointData()->AddArray(normals);
+  output->GetPointData()->SetNormals(normals);
+  output->GetCellData()->AddArray(bubbleId);
+
+  const std::vector<double> volumes = solver.Volumes();
+  vtkNew<vtkDoubleArray> volume;
+  volume->SetName("Volume");
+  vtkNew<vtkDoubleArray> targetVolume;
+  targetVolume->SetName("TargetVolume");
+  for (std::size_t c = 0; c < volumes.size(); ++c)
+  {
+    volume->InsertNextValue(volumes[c]);
+    targetVolume->InsertNextValue(solver.CurrentTargetVolume(static_cast<int>(c)));
+  }
+  vtkNew<vtkDoubleArray> time;
+  time->SetName("SimulationTime");
+  time->InsertNextValue(solver.Time());
+  vtkNew<vtkTypeInt64Array> steps;
+  steps->SetName("StepCount");
+  steps->InsertNextValue(solver.StepCount());
+  output->GetFieldData()->AddArray(volume);
+  output->GetFieldData()->AddArray(targetVolume);
+  output->GetFieldData()->AddArray(time);
+  output->GetFieldData()->AddArray(steps);
+}
+} // namespace bubbleflow

@@ -1,0 +1,154 @@
+// Throughput of the 3D bubble solver (vertex-steps per second, remeshing
+// every step) at 10^4, 10^5 and 10^6 vertices on 1 and 2 threads, the
+// conjugate gradient against Eigen's SimplicialLDLT for the tension solve,
+// and the wall time to simulate a fixed time as the vertex count grows.
+// Not a test: run
+//   build/bin/BenchSurfaceFlow --benchmark_counters_tabular=true
+// Rates are per wall-clock second (UseRealTime), so 1 and 2 threads compare;
+// on a machine shared with other work the CPU column is the one-thread cost.
+#include "SurfaceSolver.h"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+using namespace bubbleflow;
+
+namespace
+{
+/// An icosphere of the given frequency (10 f^2 + 2 vertices) with edges of
+/// about unit length, squashed by 10 % along z so that it moves (an l = 2
+/// oscillation, critically damped by the default Attenuation), at rest.
+SurfaceMesh Bubble(int frequency)
+{
+  const double R = frequency / 1.18;
+  SurfaceMesh m = MakeIcosphere({}, R, frequency);
+  for (Vec3& p : m.X)
+  {
+    p = { 1.05 * p.x, 1.05 * p.y, p.z / (1.05 * 1.05) };
+  }
+  return m;
+}
+
+/// The project's defaults (sigma 0.5, Attenuation 4, dt 0.1, remeshing on,
+/// edge length = the input's mean), tension only.
+SurfaceSolver MakeSolver(int frequency, int threads, TensionSolve method)
+{
+  SurfaceSolver s;
+  SolverParameters p;
+  p.DrivingStrength = 0.0;
+  s.SetParameters(p);
+  s.SetThreadCount(threads);
+  s.SetTensionSolve(method);
+  std::string error;
+  if (!s.SetSurface(Bubble(frequency), {}, error))
+  {
+    std::fprintf(stderr, "BenchSurfaceFlow: %s\n", error.c_str());
+    std::abort();
+  }
+  // Past the first steps, which settle the squashed start.
+  for (int k = 0; k < 3; ++k)
+  {
+    s.Step();
+  }
+  return s;
+}
+
+/// Args: icosphere frequency, threads, tension solve (0 CG, 1 LDLT).
+void BM_SurfaceStep(benchmark::State& state)
+{
+  const int frequency = static_cast<int>(state.range(0));
+  SurfaceSolver s = MakeSolver(frequency, static_cast<int>(state.range(1)), static_cast<TensionSolve>(state.range(2)));
+  double vertices = 0.0, iterations = 0.0, ops = 0.0;
+  for (auto _ : state)
+  {
+    if (s.Step() != SurfaceSolver::Status::Ok)
+    {
+      state.SkipWithError(s.LastError().c_str());
+      break;
+    }
+    vertices += static_cast<double>(s.Surface().X.size());
+    iterations += s.LastSolverIterations();
+    ops += static_cast<double>(s.LastRemesh().Splits + s.LastRemesh().Collapses + s.LastRemesh().Flips);
+  }
+  const double steps = static_cast<double>(state.iterations());
+  state.counters["vertices"] = vertices / steps;
+  state.counters["vertex_steps_per_s"] = benchmark::Counter(vertices, benchmark::Counter::kIsRate);
+  state.counters["cg_iterations"] = iterations / steps;
+  state.counters["remesh_ops"] = ops / steps;
+}
+
+// 10^4 and 10^5 vertices, 1 and 2 threads, CG; Cholesky at 10^4 and 10^5 on
+// one thread (it is serial); 10^6 as a few steps.
+BENCHMARK(BM_SurfaceStep)
+  ->Args({ 32, 1, 0 })
+  ->Args({ 32, 2, 0 })
+  ->Args({ 32, 1, 1 })
+  ->Args({ 100, 1, 0 })
+  ->Args({ 100, 2, 0 })
+  ->Args({ 100, 1, 1 })
+  ->Unit(benchmark::kMillisecond)
+  ->MinTime(1.0)
+  ->UseRealTime();
+BENCHMARK(BM_SurfaceStep)
+  ->Args({ 316, 1, 0 })
+  ->Args({ 316, 2, 0 })
+  ->Unit(benchmark::kMillisecond)
+  ->Iterations(5)
+  ->UseRealTime();
+
+/// Wall time to simulate 2 time units (20 steps of the default dt = 0.1)
+/// of a bubble of fixed radius 30 as the resolution grows: the time step
+/// does not shrink with the edge length (semi-implicit tension), so the
+/// cost grows as N times the CG iterations (which grow slowly: the system's
+/// condition number rises as (dt / h)^2). Args: frequency, threads (one:
+/// the goal is stated per core, and the fit needs one thread count).
+void BM_SurfaceFixedTime(benchmark::State& state)
+{
+  const int frequency = static_cast<int>(state.range(0));
+  const double R = 30.0;
+  SolverParameters p;
+  p.DrivingStrength = 0.0;
+  SurfaceMesh m = MakeIcosphere({}, R, frequency);
+  for (Vec3& x : m.X)
+  {
+    x = { 1.05 * x.x, 1.05 * x.y, x.z / (1.05 * 1.05) };
+  }
+  double iterations = 0.0, steps = 0.0;
+  for (auto _ : state)
+  {
+    state.PauseTiming();
+    SurfaceSolver s;
+    s.SetParameters(p);
+    s.SetThreadCount(static_cast<int>(state.range(1)));
+    std::string error;
+    if (!s.SetSurface(m, {}, error))
+    {
+      state.SkipWithError(error.c_str());
+      break;
+    }
+    state.ResumeTiming();
+    while (s.Time() < 2.0 - 1e-9)
+    {
+      s.Step();
+      iterations += s.LastSolverIterations();
+      steps += 1.0;
+    }
+  }
+  state.SetComplexityN(static_cast<benchmark::IterationCount>(m.X.size()));
+  state.counters["vertices"] = static_cast<double>(m.X.size());
+  state.counters["cg_iterations"] = iterations / steps;
+}
+BENCHMARK(BM_SurfaceFixedTime)
+  ->Args({ 16, 1 })
+  ->Args({ 32, 1 })
+  ->Args({ 64, 1 })
+  ->Args({ 128, 1 })
+  ->Unit(benchmark::kMillisecond)
+  ->UseRealTime()
+  ->Complexity(benchmark::oN);
+} // namespace
+
+BENCHMARK_MAIN();
