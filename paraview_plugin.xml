@@ -149,7 +149,7 @@
           <Entry value="2" text="2D"/>
           <Entry value="3" text="3D"/>
         </EnumerationDomain>
-        <Documentation>2D (default): loops in z = 0 (a circle, or placed on the Target). 3D: a 3D bubble, a geodesic icosphere of Radius about Center (z used), with about Resolution triangle edges along each great circle (0: 96, about 2600 points); Bubble Flow then runs the 3D flow. A 2D Target cannot place a 3D bubble: disconnect it or turn PlaceOnTarget off.</Documentation>
+        <Documentation>2D (default): loops in z = 0 (a circle, or placed on the Target). 3D: a 3D bubble, a geodesic icosphere of Radius about Center (z used), with about Resolution triangle edges along each great circle (0: 96, about 3200 points); Bubble Flow then runs the 3D flow. A 2D Target cannot place a 3D bubble: disconnect it or turn PlaceOnTarget off.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="Center" command="SetCenter" number_of_elements="3" default_values="128 128 0">
         <DoubleRangeDomain name="range"/>

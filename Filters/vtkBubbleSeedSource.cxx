@@ -352,10 +352,11 @@ bool vtkBubbleSeedSource::MakeSphere(vtkImageData* target, vtkPolyData* output)
     vtkErrorMacro(<< "Resolution must be at least 6 edges per great circle in 3D (or 0 for 96).");
     return false;
   }
-  // A geodesic icosphere of frequency f has about 6 f edges along a great
-  // circle (the icosahedron's edge is 1.05 R, cut into f).
+  // A geodesic icosphere of frequency f has a mean edge of about 1.18 R / f
+  // once projected onto the sphere (IcosphereFrequencyForEdgeLength), so
+  // about 2 pi f / 1.18 = 5.3 f edges along a great circle.
   const int perCircle = this->Resolution > 0 ? this->Resolution : 96;
-  const int frequency = std::max(1, static_cast<int>(std::lround(perCircle / 6.0)));
+  const int frequency = std::max(1, static_cast<int>(std::lround(perCircle * 1.18 / (2.0 * vtkMath::Pi()))));
   if (frequency > 1000)
   {
     vtkErrorMacro(<< "Resolution " << this->Resolution << " would make " << 10.0 * frequency * frequency

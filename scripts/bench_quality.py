@@ -11,7 +11,19 @@ preset (the per-frame IoU series are also in quality.json as "iou_series").
 
 Usage (through ./scripts/bench-quality, which builds first):
   bench_quality.py [--out DIR] [--presets default,paper] [--set P=V] [--field-set P=V] [--seed-set P=V]
+                   [--foam N[,N...]] [--foam-targets NAME,...] [--foam-scale S] [--text WORD[,WORD...]]
                    [--plot PATH] [targets...]
+
+--foam 6,12 adds foam rows: each of the --foam-targets (default: FOAM_TARGETS)
+filled with N bubbles by Foam Seed, started at the demo's SeedScale
+(bubbleflow_pipeline.FOAM_SEED_SCALE; --foam-scale S for another) and grown back. --text Hi,BUBBLE adds
+word rows: the word drawn by Text Target at its defaults, one bubble per
+letter (the pipelines of ./scripts/demo --foam / --text). Both use the
+default preset; Bubble Shape Metrics judges such a row by the union of its
+bubbles (the outer films), the jitter is the union's centroid, and two more
+columns give the bubble count and the worst bubble's own area error
+|A - TargetArea| / TargetArea (a goal too, <= 0.1 %). --presets none leaves
+the single-bubble rows out.
 
 --plot PATH writes the plot to PATH as well (e.g. Data/Gallery/quality_iou.png,
 the copy README shows).
@@ -45,9 +57,20 @@ GOALS = {"iou": (">=", 0.97), "hausdorff_px": ("<=", 3.0), "area_error": ("<=", 
          "jitter_px_per_time": ("<=", 0.01), "max_corner_gap_px": ("<=", 2.0)}
 
 
+# Many-bubble rows also hold every bubble at its own area.
+BUBBLE_AREA_GOAL = ("max_bubble_area_error", 1e-3)
+
+# Foam rows of --foam: the shapes one bubble finds hardest (long teeth, the
+# spiral band, fingers, the S) beside the star and the heart.
+FOAM_TARGETS = ("star", "heart", "comb", "spiral", "hand", "letter_S")
+
+
 def meets(row):
     fails = []
-    for key, (op, limit) in GOALS.items():
+    goals = list(GOALS.items())
+    if row.get("bubbles", 1) != 1 or row.get("kind", "single") != "single":
+        goals.append((BUBBLE_AREA_GOAL[0], ("<=", BUBBLE_AREA_GOAL[1])))
+    for key, (op, limit) in goals:
         v = row.get(key)
         ok = v is not None and not (isinstance(v, float) and math.isnan(v)) and (
             v >= limit if op == ">=" else v <= limit)
@@ -57,10 +80,51 @@ def meets(row):
 
 
 def run_target(path, preset, overrides=None, field_overrides=None, seed_overrides=None):
+    """One single-bubble row: the target's Bubble Seed (Target Inset by default)."""
     start = time.time()
     p = bf.build_pipeline(path, preset=preset, flow_overrides=overrides,
                           field_overrides=field_overrides, seed_overrides=seed_overrides)
+    info = {"target": os.path.splitext(os.path.basename(path))[0], "preset": preset, "kind": "single",
+            "seed": "Bubble Seed, %s" % str(p.seed.SeedShape).strip("'\"")}
+    return measure(p, info, start, union=False)
+
+
+def run_foam(path, bubbles, seed_scale=bf.FOAM_SEED_SCALE, overrides=None, field_overrides=None):
+    """One foam row: `bubbles` bubbles filling the target (Foam Seed), started
+    at `seed_scale` of its size (default the demo's), default preset."""
+    start = time.time()
+    p = bf.build_foam_pipeline(path, bubbles, seed_scale=seed_scale, flow_overrides=overrides,
+                               field_overrides=field_overrides)
+    info = {"target": os.path.splitext(os.path.basename(path))[0], "preset": "default",
+            "kind": "foam %d" % bubbles, "requested_bubbles": bubbles, "seed_scale": seed_scale}
+    return measure(p, info, start, union=True)
+
+
+def run_text(word, overrides=None, field_overrides=None):
+    """One word row: Text Target at its defaults, one bubble per letter."""
+    start = time.time()
+    p = bf.build_text_pipeline(word, flow_overrides=overrides, field_overrides=field_overrides)
+    info = {"target": "text %s" % word, "preset": "default", "kind": "text", "word": word}
+    return measure(p, info, start, union=True)
+
+
+def measure(p, info, start, union):
+    """Plays pipeline `p` and returns its row (info + the metrics). `union`:
+    several bubbles, judged by their union (centroid of the union, bubble
+    count and worst per-bubble area error from Bubble Flow's Area and
+    TargetArea cell arrays)."""
     metrics = simple.BubbleShapeMetrics(Input=p.flow, Target=p.field)
+    try:
+        p.seed.UpdatePipeline()
+        if p.seed.GetDataInformation().GetNumberOfPoints() == 0:
+            raise RuntimeError("the seed is empty (see the error above)")
+        return dict(info, **play(p, metrics, start, union))
+    finally:
+        for proxy in (metrics, p.flow, p.seed, p.field, p.reader):
+            simple.Delete(proxy)
+
+
+def play(p, metrics, start, union):
     times = p.times
     pixel = p.reader.PixelSize
     centroids = []
@@ -73,19 +137,20 @@ def run_target(path, preset, overrides=None, field_overrides=None, seed_override
         table = servermanager.Fetch(metrics)
         row = {table.GetColumnName(i): table.GetColumn(i).GetValue(0)
                for i in range(table.GetNumberOfColumns()) if table.GetColumn(i).GetNumberOfTuples()}
-        loops = bf.loops_of(bf.fetch(p.flow, t))
+        poly = bf.fetch(p.flow, t)
+        loops = bf.loops_of(poly)
         if not loops:
             e = RuntimeError("the simulation stopped at t = %g" % t)
             e.iou_series = series  # the plot still shows the run up to the stop
             raise e
-        centroids.append(bf.area_centroid(loops[0])[0])
+        centroids.append(bf.union_centroid(loops) if union else bf.area_centroid(loops[0])[0])
         series.append([t, row.get("IoU", float("nan"))])
         if t95 is None and row.get("IoU", 0.0) >= 0.95:
             t95, wall95 = t, time.time() - start
         last = row
-    out = {
-        "target": os.path.splitext(os.path.basename(path))[0],
-        "preset": preset,
+    areas = bf.bubble_areas(poly)
+    errors = [abs(a - ta) / ta for a, ta in areas if ta]
+    return {
         "iou": last.get("IoU"),
         "hausdorff_px": last.get("HausdorffDistance"),
         "mean_distance_px": last.get("MeanDistance"),
@@ -97,11 +162,20 @@ def run_target(path, preset, overrides=None, field_overrides=None, seed_override
         "wall_to_iou95_s": wall95,
         "simulated_time": times[-1],
         "wall_time_s": time.time() - start,
+        "bubbles": len(areas) if areas else len(loops),
+        "max_bubble_area_error": max(errors) if errors else None,
         "iou_series": series,
     }
-    for proxy in (metrics, p.flow, p.seed, p.field, p.reader):
-        simple.Delete(proxy)
-    return out
+
+
+def failed_row(info, error):
+    """The row of a run the solver (or a bad input) stopped."""
+    nan = float("nan")
+    return dict(info, failed=str(error), iou=nan, hausdorff_px=nan, mean_distance_px=nan,
+                area_error=nan, max_corner_gap_px=nan, corners=0, jitter_px_per_time=nan,
+                time_to_iou95=None, wall_to_iou95_s=None, simulated_time=None, wall_time_s=nan,
+                bubbles=info.get("requested_bubbles"), max_bubble_area_error=None,
+                iou_series=getattr(error, "iou_series", []))
 
 
 def fmt(v, spec):
@@ -113,14 +187,19 @@ def fmt(v, spec):
 
 
 def markdown(rows):
-    head = ("| target | preset | IoU | Hausdorff px | mean px | area err | corner gap px | "
+    head = ("| target | preset | seed | bubbles | IoU | Hausdorff px | mean px | area err | "
+            "worst bubble area err | corner gap px | "
             "jitter px/t | t(IoU 0.95) | wall(IoU 0.95) s | wall s | goals |")
-    lines = [head, "|" + "---|" * 12]
+    lines = [head, "|" + "---|" * 15]
     for r in rows:
         fails = meets(r)
-        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
-            r["target"], r["preset"], fmt(r["iou"], "%.4f"), fmt(r["hausdorff_px"], "%.2f"),
+        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            r["target"], r["preset"], seed_label(r),
+            "%d" % r["bubbles"] if r.get("bubbles") is not None else "-",
+            fmt(r["iou"], "%.4f"), fmt(r["hausdorff_px"], "%.2f"),
             fmt(r["mean_distance_px"], "%.2f"), fmt(r["area_error"], "%.1e"),
+            fmt(r.get("max_bubble_area_error"), "%.1e") if r.get("max_bubble_area_error") is not None
+            else "-",
             fmt(r["max_corner_gap_px"], "%.2f") if r["corners"] else "-",
             fmt(r["jitter_px_per_time"], "%.1e"), fmt(r["time_to_iou95"], "%.1f"),
             fmt(r["wall_to_iou95_s"], "%.2f"), fmt(r["wall_time_s"], "%.1f"),
@@ -129,25 +208,49 @@ def markdown(rows):
     return "\n".join(lines) + "\n"
 
 
+def seed_label(r):
+    kind = r.get("kind", "single")
+    if kind == "text":
+        return "Bubble Seed, one per letter"
+    if kind.startswith("foam"):
+        return "Foam Seed x%g" % r.get("seed_scale", bf.FOAM_SEED_SCALE)
+    return r.get("seed", "Bubble Seed")
+
+
+def panel_of(r):
+    """The plot panel of a row: the preset, or the many-bubble kind."""
+    kind = r.get("kind", "single")
+    return "one bubble, preset: %s" % r["preset"] if kind == "single" else (
+        "%d-bubble foams, SeedScale %g" % (r["requested_bubbles"], r["seed_scale"]) if kind.startswith("foam") else "words (one bubble per letter)")
+
+
 def plot_iou(rows, paths, goal=GOALS["iou"][1]):
-    """IoU against simulated time, one panel per preset side by side, one
-    line per target in the same colour in every panel, so a preset's
-    failures show as curves that never reach the goal line."""
+    """IoU against simulated time, one panel per preset (and per foam size,
+    and one for the words), three to a row, one line per target in the same
+    colour in every panel, so a preset's failures show as curves that never
+    reach the goal line."""
     import matplotlib
     matplotlib.use("Agg")  # no display needed: bench-quality runs without Xvfb
     import matplotlib.pyplot as plt
 
-    presets = []
+    panels = []
     for r in rows:
-        if r["preset"] not in presets:
-            presets.append(r["preset"])
+        if panel_of(r) not in panels:
+            panels.append(panel_of(r))
     targets = sorted({r["target"] for r in rows})
-    colours = {name: plt.get_cmap("tab10")(i % 10) for i, name in enumerate(targets)}
-    fig, axes = plt.subplots(1, len(presets), figsize=(5.2 * len(presets), 4.0), dpi=100,
+    cmap = plt.get_cmap("tab20" if len(targets) > 10 else "tab10")
+    colours = {name: cmap(i % cmap.N) for i, name in enumerate(targets)}
+    ncols = min(3, len(panels))
+    nrows = (len(panels) + ncols - 1) // ncols
+    fig, axes = plt.subplots(nrows, ncols, figsize=(5.2 * ncols + 1.4, 4.0 * nrows), dpi=100,
                              sharey=True, squeeze=False)
-    for ax, preset in zip(axes[0], presets):
+    for k, ax in enumerate(axes.flat):
+        if k >= len(panels):
+            ax.set_visible(False)
+            continue
+        panel = panels[k]
         for r in rows:
-            if r["preset"] != preset or not r.get("iou_series"):
+            if panel_of(r) != panel or not r.get("iou_series"):
                 continue
             t = [s[0] for s in r["iou_series"]]
             iou = [s[1] for s in r["iou_series"]]
@@ -157,15 +260,16 @@ def plot_iou(rows, paths, goal=GOALS["iou"][1]):
         ax.axhline(goal, color="0.4", lw=0.8, ls="--")
         ax.text(0.99, goal, "goal %.2f" % goal, color="0.3", fontsize=8, ha="right", va="top",
                 transform=ax.get_yaxis_transform())
-        ax.set_title("preset: %s" % preset)
+        ax.set_title(panel)
         ax.set_xlabel("simulated time")
         ax.set_ylim(0.0, 1.02)
         ax.grid(True, color="0.9")
-    axes[0][0].set_ylabel("IoU with the target")
+        if k % ncols == 0:
+            ax.set_ylabel("IoU with the target (union of the bubbles)")
     # One legend for all panels: the colours mean the same target everywhere.
     handles = [plt.Line2D([], [], color=colours[name], lw=1.6) for name in targets]
     fig.legend(handles, targets, loc="center right", fontsize=9, frameon=False)
-    fig.tight_layout(rect=(0, 0, 1.0 - 1.1 / fig.get_figwidth(), 1))
+    fig.tight_layout(rect=(0, 0, 1.0 - 1.4 / fig.get_figwidth(), 1))
     for path in paths:
         if os.path.dirname(path):
             os.makedirs(os.path.dirname(path), exist_ok=True)
@@ -302,13 +406,25 @@ def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("targets", nargs="*")
     ap.add_argument("--out", default=os.path.join(bf.ROOT, "out", "quality"))
-    ap.add_argument("--presets", default="default,paper")
+    ap.add_argument("--presets", default="default,paper",
+                    help="presets of the single-bubble rows, comma-separated, or none (default %(default)s)")
     ap.add_argument("--set", action="append", default=[], metavar="PROPERTY=VALUE",
                     help="override a Bubble Flow property (for experiments), e.g. --set SurfaceTension=0.2")
     ap.add_argument("--field-set", action="append", default=[], metavar="PROPERTY=VALUE",
                     help="override an Image To Driver Field property, e.g. --field-set CoarseBlurSigma=12")
     ap.add_argument("--seed-set", action="append", default=[], metavar="PROPERTY=VALUE",
                     help="override a Bubble Seed property, e.g. --seed-set SeedShape=0 (the circle)")
+    ap.add_argument("--foam", metavar="N[,N...]",
+                    help="also foam rows: each --foam-targets target filled with N bubbles by Foam Seed "
+                         "(SeedScale %g, as ./scripts/demo --foam), e.g. --foam 6,12" % bf.FOAM_SEED_SCALE)
+    ap.add_argument("--foam-targets", default=",".join(FOAM_TARGETS), metavar="NAME,...",
+                    help="targets of the foam rows: names in Data/Targets or image paths "
+                         "(default %(default)s)")
+    ap.add_argument("--foam-scale", type=float, default=bf.FOAM_SEED_SCALE, metavar="S",
+                    help="Foam Seed's SeedScale of the foam rows, in (0, 1] (default %(default)g, the demo's)")
+    ap.add_argument("--text", metavar="WORD[,WORD...]",
+                    help="also word rows: WORD drawn by Text Target, one bubble per letter "
+                         "(as ./scripts/demo --text), e.g. --text Hi,BUBBLE")
     ap.add_argument("--plot", metavar="PATH",
                     help="also write the IoU plot here (it always goes to OUT/quality_iou.png)")
     ap.add_argument("--tracking", action="store_true",
@@ -319,36 +435,71 @@ def main(argv):
         bf.load_plugin()
         return main_tracking(args)
     targets = args.targets or sorted(glob.glob(os.path.join(bf.ROOT, "Data", "Targets", "*.png")))
+    foam_targets = [n if os.sep in n or n.endswith(".png") else
+                    os.path.join(bf.ROOT, "Data", "Targets", n + ".png")
+                    for n in args.foam_targets.split(",") if n]
+    try:
+        foams = [int(n) for n in args.foam.split(",") if n] if args.foam else []
+    except ValueError:
+        ap.error("--foam takes bubble counts separated by commas (--foam 6,12), got '%s'" % args.foam)
+    if any(n < 1 for n in foams):
+        ap.error("--foam needs bubble counts of at least 1, got '%s'" % args.foam)
+    if not 0.0 < args.foam_scale <= 1.0:
+        ap.error("--foam-scale is Foam Seed's SeedScale, in (0, 1], got %g" % args.foam_scale)
+    words = [w.strip() for w in args.text.split(",") if w.strip()] if args.text else []
+    # "none": no single-bubble rows (pvpython cannot take an empty argument)
+    presets = [q for q in args.presets.split(",") if q and q != "none"]
+    for q in presets:
+        if q not in bf.PRESETS:
+            ap.error("unknown preset '%s' (known: %s)" % (q, ", ".join(sorted(bf.PRESETS))))
+    for path in (targets if presets else []) + (foam_targets if foams else []):
+        problem = bf.check_image(path)
+        if problem:
+            sys.stderr.write("bench-quality: %s\n" % problem)
+            return 2
+    overrides = parse_overrides(args.set)
+    field_overrides = parse_overrides(args.field_set)
+    seed_overrides = parse_overrides(args.seed_set)
     os.makedirs(args.out, exist_ok=True)
     bf.load_plugin()
-    rows = []
-    for preset in args.presets.split(","):
+    # (row info if the run fails, the run) in table order: single bubbles per
+    # preset, then the foams by size, then the words
+    runs = []
+    for preset in presets:
         for path in targets:
-            problem = bf.check_image(path)
-            if problem:
-                sys.stderr.write("bench-quality: %s\n" % problem)
-                return 2
-            overrides = parse_overrides(args.set)
-            field_overrides = parse_overrides(args.field_set)
-            seed_overrides = parse_overrides(args.seed_set)
-            try:
-                r = run_target(path, preset, overrides, field_overrides, seed_overrides)
-            except RuntimeError as e:
-                r = {"target": os.path.splitext(os.path.basename(path))[0], "preset": preset,
-                     "failed": str(e), "iou": float("nan"), "hausdorff_px": float("nan"),
-                     "mean_distance_px": float("nan"), "area_error": float("nan"),
-                     "max_corner_gap_px": float("nan"), "corners": 0,
-                     "jitter_px_per_time": float("nan"), "time_to_iou95": None,
-                     "wall_to_iou95_s": None, "simulated_time": None, "wall_time_s": float("nan"),
-                     "iou_series": getattr(e, "iou_series", [])}
-                rows.append(r)
-                bf.log("%-10s %-8s FAILED: %s" % (r["target"], preset, e))
-                continue
-            rows.append(r)
-            bf.log("%-10s %-8s IoU %.4f  H %.2f px  corner %s px  jitter %.1e  t95 %s  (%.1f s)" % (
-                r["target"], preset, r["iou"], r["hausdorff_px"],
-                fmt(r["max_corner_gap_px"], "%.2f") if r["corners"] else "-",
-                r["jitter_px_per_time"], fmt(r["time_to_iou95"], "%.1f"), r["wall_time_s"]))
+            runs.append(({"target": os.path.splitext(os.path.basename(path))[0], "preset": preset,
+                          "kind": "single", "bubbles": 1},
+                         lambda path=path, preset=preset: run_target(
+                             path, preset, overrides, field_overrides, seed_overrides)))
+    for n in foams:
+        for path in foam_targets:
+            runs.append(({"target": os.path.splitext(os.path.basename(path))[0], "preset": "default",
+                          "kind": "foam %d" % n, "requested_bubbles": n,
+                          "seed_scale": args.foam_scale},
+                         lambda path=path, n=n: run_foam(path, n, args.foam_scale, overrides,
+                                                         field_overrides)))
+    for word in words:
+        runs.append(({"target": "text %s" % word, "preset": "default", "kind": "text", "word": word},
+                     lambda word=word: run_text(word, overrides, field_overrides)))
+    rows = []
+    for info, run in runs:
+        label = "%-10s %-8s %-8s" % (info["target"], info["preset"], info["kind"])
+        try:
+            r = run()
+        except RuntimeError as e:
+            r = failed_row(info, e)
+            bf.log("%s FAILED: %s" % (label, e))
+        else:
+            bf.log("%s %2d bubbles  IoU %.4f  H %.2f px  corner %s px  jitter %.1e  "
+                   "bubble area %s  t95 %s  (%.1f s)" % (
+                       label, r["bubbles"], r["iou"], r["hausdorff_px"],
+                       fmt(r["max_corner_gap_px"], "%.2f") if r["corners"] else "-",
+                       r["jitter_px_per_time"], fmt(r["max_bubble_area_error"], "%.1e")
+                       if r["max_bubble_area_error"] is not None else "-",
+                       fmt(r["time_to_iou95"], "%.1f"), r["wall_time_s"]))
+        rows.append(r)
+        # written after every row, so a crash of the process keeps the rows so far
+        bf.write_json(os.path.join(args.out, "quality.partial.json"), rows)
     bf.write_json(os.path.join(args.out, "quality.json"), rows)
     md = markdown(rows)
     with open(os.path.join(args.out, "quality.md"), "w") as f:
@@ -357,10 +508,11 @@ def main(argv):
     plots = [os.path.join(args.out, "quality_iou.png")] + ([args.plot] if args.plot else [])
     plot_iou(rows, plots)
     bf.log("IoU plot: %s" % ", ".join(plots))
-    missed = [r for r in rows if r["preset"] == "default" and meets(r)]
-    bf.log("defaults meet every goal on %d of %d targets"
-           % (len([r for r in rows if r["preset"] == "default"]) - len(missed),
-              len([r for r in rows if r["preset"] == "default"])))
+    for kind in sorted({r.get("kind", "single") for r in rows if r["preset"] == "default"}):
+        mine = [r for r in rows if r["preset"] == "default" and r.get("kind", "single") == kind]
+        bf.log("defaults (%s) meet every goal on %d of %d targets"
+               % (kind, len([r for r in mine if not meets(r)]), len(mine)))
+    os.remove(os.path.join(args.out, "quality.partial.json"))
     return 0
 
 

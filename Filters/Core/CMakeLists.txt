@@ -4,6 +4,7 @@ add_library(BubbleFlowCore STATIC
   BubbleRemesh.cxx
   BubbleSolver.cxx
   DriverField.cxx
+  DriverField3D.cxx
   DriverFieldView.cxx
   FlowSimulation.cxx
   FoamContact.cxx
@@ -22,6 +23,7 @@ add_library(BubbleFlowCore STATIC
   SeedPlacement.cxx
   SurfaceChecks.cxx
   SurfaceMesh.cxx
+  SurfaceRegionDrive.cxx
   SurfaceRemesh.cxx
   SurfaceSolver.cxx
   ShapeMetrics.cxx

@@ -16,6 +16,7 @@
 #include <limits>
 
 #include <cstdio>
+#include <cstdlib>
 namespace bubbleflow
 {
 const std::size_t* DebugVertex = nullptr; // DEBUG
@@ -313,6 +314,7 @@ bool FoamSolver::SetNetwork(const FoamNetwork& net, std::string& error)
   this->T1s = 0;
   this->Merges = 0;
   this->PinchOffs = 0;
+  this->Zips = 0;
   this->EdgeLength = 0.0;
   this->InitialScale = 0.0;
   this->InitialVertexCount = this->Net.X.size();
@@ -770,12 +772,25 @@ FoamSolver::Status FoamSolver::Step()
   }
   if (this->EdgeLength > 0.0)
   {
+    auto dbg = [&](const char* what) { // DEBUG
+      if (!std::getenv("FOAMDBG")) return;
+      auto loops = RegionLoopIds(this->Net);
+      auto A = RegionAreas(this->Net);
+      for (std::size_t r = 0; r < A.size(); ++r)
+        if (loops[r].empty() || !(A[r] > 0.0)) std::printf("DBG step %lld after %s: region %zu loop %zu area %g\n", this->Steps, what, r, loops[r].size(), A[r]);
+    };
+    dbg("start");
     if (this->Steps % PinchOffInterval == 0)
     {
       this->PinchOffFilms();
+      dbg("pinch");
+      this->ZipJunctions();
+      dbg("zip");
     }
     this->PerformT1s();
+    dbg("t1");
     this->MergeContacts();
+    dbg("merge");
   }
   if (this->Orphans || (this->Params.Remesh && this->NeedsRemesh()))
   {

@@ -141,6 +141,8 @@ public:
   long long MergeCount() const { return this->Merges; }
   /// Folds of films cut off so far (pinch-off, as BubbleSolver's step 5).
   long long PinchOffCount() const { return this->PinchOffs; }
+  /// Junctions moved to where two of their films crossed so far.
+  long long ZipCount() const { return this->Zips; }
   const std::string& LastError() const { return this->Error; }
   /// The edge length used for remeshing (EdgeLength, or the mean initial
   /// edge length) and the T1 threshold (0.1 of it).
@@ -172,6 +174,8 @@ private:
   // FoamPinch.cxx
   /// Cuts the folds of films that cross themselves; returns how many cuts.
   int PinchOffFilms();
+  /// Moves junctions to where two of their films cross; returns how many.
+  int ZipJunctions();
   // FoamContact.cxx
   /// Merges outside films of different bubbles that touch; returns how many.
   int MergeContacts();
@@ -200,6 +204,7 @@ private:
   long long T1s{ 0 };
   long long Merges{ 0 };
   long long PinchOffs{ 0 };
+  long long Zips{ 0 };
   double EdgeLength{ 0.0 };
   double InitialScale{ 0.0 };
   std::size_t InitialVertexCount{ 0 };

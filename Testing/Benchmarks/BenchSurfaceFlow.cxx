@@ -80,6 +80,75 @@ void BM_SurfaceStep(benchmark::State& state)
   state.counters["remesh_ops"] = ops / steps;
 }
 
+/// A normal forcing in the l = 2 shape, a(x, t) = A cos(2 pi t / T) P2(z / r) n,
+/// that keeps the bubble stretching between a cigar and a disk, so that the
+/// remesher splits, collapses and flips every step (a bubble at rest needs
+/// almost no remeshing).
+class Wobble : public SurfaceDrive
+{
+public:
+  explicit Wobble(double amplitude)
+    : Amplitude(amplitude)
+  {
+  }
+  void Acceleration(const Vec3* x, const Vec3* n, std::size_t count, double t, Vec3* out) const override
+  {
+    const double c = this->Amplitude * std::cos(2.0 * 3.14159265358979 * t / 8.0);
+    for (std::size_t i = 0; i < count; ++i)
+    {
+      const double r2 = Dot(x[i], x[i]);
+      const double u2 = r2 > 0.0 ? x[i].z * x[i].z / r2 : 0.0;
+      out[i] = (c * 0.5 * (3.0 * u2 - 1.0)) * n[i];
+    }
+  }
+
+private:
+  double Amplitude;
+};
+
+/// Args: icosphere frequency, threads. The bubble driven by Wobble.
+void BM_SurfaceStepDeforming(benchmark::State& state)
+{
+  const int frequency = static_cast<int>(state.range(0));
+  const double R = frequency / 1.18;
+  SurfaceSolver s;
+  SolverParameters p;
+  p.DrivingStrength = 1.0;
+  p.Attenuation = 1.0;
+  p.NormalForceOnly = true;
+  s.SetParameters(p);
+  s.SetThreadCount(static_cast<int>(state.range(1)));
+  const Wobble wobble(1.0 * R);
+  s.SetDrive(&wobble);
+  std::string error;
+  if (!s.SetSurface(MakeIcosphere({}, R, frequency), {}, error))
+  {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  double vertices = 0.0, ops = 0.0;
+  for (auto _ : state)
+  {
+    if (s.Step() != SurfaceSolver::Status::Ok)
+    {
+      state.SkipWithError(s.LastError().c_str());
+      break;
+    }
+    vertices += static_cast<double>(s.Surface().X.size());
+    ops += static_cast<double>(s.LastRemesh().Splits + s.LastRemesh().Collapses + s.LastRemesh().Flips);
+  }
+  const double steps = static_cast<double>(state.iterations());
+  state.counters["vertices"] = vertices / steps;
+  state.counters["vertex_steps_per_s"] = benchmark::Counter(vertices, benchmark::Counter::kIsRate);
+  state.counters["remesh_ops"] = ops / steps;
+}
+BENCHMARK(BM_SurfaceStepDeforming)
+  ->Args({ 100, 1 })
+  ->Args({ 100, 2 })
+  ->Unit(benchmark::kMillisecond)
+  ->MinTime(2.0)
+  ->UseRealTime();
+
 // 10^4 and 10^5 vertices, 1 and 2 threads, CG; Cholesky at 10^4 and 10^5 on
 // one thread (it is serial); 10^6 as a few steps.
 BENCHMARK(BM_SurfaceStep)

@@ -18,3 +18,10 @@ target_link_libraries(BenchFoam PRIVATE BubbleFlow::FiltersCore benchmark::bench
 
 add_executable(BenchSurfaceFlow BenchSurfaceFlow.cxx)
 target_link_libraries(BenchSurfaceFlow PRIVATE BubbleFlow::FiltersCore benchmark::benchmark)
+
+add_executable(BenchDriverField3D BenchDriverField3D.cxx)
+target_link_libraries(BenchDriverField3D PRIVATE
+  BubbleFlow::FiltersCore
+  VTK::CommonCore VTK::CommonDataModel VTK::ImagingCore VTK::ImagingGeneral
+  opencv_core
+  benchmark::benchmark)

@@ -3,17 +3,20 @@
 // vtkCommand::ErrorEvent) or the documented behaviour, and finishes in well
 // under a few seconds.
 #include "vtkBubbleFlowFilter.h"
+#include "vtkBubbleSeedSource.h"
 #include "vtkImageToDriverField.h"
 
 #include "LoopChecks.h"
 #include "PipelineTestUtilities.h"
 
+#include "vtkAppendPolyData.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkExecutive.h"
+#include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
@@ -21,6 +24,7 @@
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
+#include "vtkSphereSource.h"
 #include "vtkTrivialProducer.h"
 #include "vtkUnsignedCharArray.h"
 
@@ -29,6 +33,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <iostream>
 #include <limits>
 #include <string>
 #include <vector>
@@ -271,6 +277,289 @@ TEST(BadInputs, FlowLoopFarFromTheOriginKeepsItsArea)
   ASSERT_NE(area, nullptr);
   const double expected = 0.5 * 64 * 100 * std::sin(2 * Pi / 64); // the input polygon's area
   EXPECT_NEAR(area->GetComponent(0, 0), expected, 1e-3 * expected);
+}
+
+// --- Flow filter, 3D bubbles ------------------------------------------------
+
+namespace
+{
+/// ParaView's Sphere source (closed, consistently oriented triangles) in
+/// double precision, 16 x 12.
+vtkSmartPointer<vtkPolyData> SphereSurface(double cx, double cy, double cz, double r)
+{
+  vtkNew<vtkSphereSource> src;
+  src->SetCenter(cx, cy, cz);
+  src->SetRadius(r);
+  src->SetThetaResolution(16);
+  src->SetPhiResolution(12);
+  src->SetOutputPointsPrecision(vtkAlgorithm::DOUBLE_PRECISION);
+  src->Update();
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  pd->DeepCopy(src->GetOutput());
+  pd->GetPointData()->Initialize(); // only the geometry is the bubble
+  return pd;
+}
+
+using TriangleList = std::vector<std::array<vtkIdType, 3>>;
+
+TriangleList TrianglesOf(vtkPolyData* pd)
+{
+  TriangleList tris;
+  vtkIdType n;
+  const vtkIdType* ids;
+  vtkCellArray* polys = pd->GetPolys();
+  for (polys->InitTraversal(); polys->GetNextCell(n, ids);)
+  {
+    tris.push_back({ ids[0], ids[1], ids[2] });
+  }
+  return tris;
+}
+
+void SetTriangles(vtkPolyData* pd, const TriangleList& tris)
+{
+  vtkNew<vtkCellArray> polys;
+  for (const auto& t : tris)
+  {
+    polys->InsertNextCell(3, t.data());
+  }
+  pd->SetPolys(polys);
+}
+
+vtkSmartPointer<vtkPolyData> Append(vtkPolyData* a, vtkPolyData* b)
+{
+  vtkNew<vtkAppendPolyData> append;
+  append->AddInputData(a);
+  append->AddInputData(b);
+  append->Update();
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  pd->DeepCopy(append->GetOutput());
+  return pd;
+}
+
+vtkSmartPointer<vtkPolyData> SphereWithHoles()
+{
+  auto pd = SphereSurface(0, 0, 0, 1);
+  TriangleList tris = TrianglesOf(pd);
+  tris.erase(tris.begin() + 40, tris.begin() + 43);
+  SetTriangles(pd, tris);
+  return pd;
+}
+
+/// A triangular bipyramid with its equator triangle added as a membrane:
+/// closed (no boundary edge), but each equator edge carries three triangles.
+vtkSmartPointer<vtkPolyData> BipyramidWithMembrane()
+{
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  for (int k = 0; k < 3; ++k)
+  {
+    points->InsertNextPoint(std::cos(2 * Pi * k / 3), std::sin(2 * Pi * k / 3), 0.0);
+  }
+  points->InsertNextPoint(0, 0, 1);  // 3: top
+  points->InsertNextPoint(0, 0, -1); // 4: bottom
+  pd->SetPoints(points);
+  SetTriangles(pd, { { 0, 1, 3 }, { 1, 2, 3 }, { 2, 0, 3 }, { 1, 0, 4 }, { 2, 1, 4 }, { 0, 2, 4 }, { 0, 1, 2 } });
+  return pd;
+}
+
+vtkSmartPointer<vtkPolyData> SphereWithNaN()
+{
+  auto pd = SphereSurface(0, 0, 0, 1);
+  pd->GetPoints()->SetPoint(20, std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0);
+  return pd;
+}
+
+/// One triangle (a, b, c) of the sphere split at the midpoint m of its edge
+/// ab, and the sliver (a, b, m) closing the seam against the neighbour
+/// across ab: closed and consistently oriented, but the sliver has three
+/// distinct, collinear corners (zero area).
+vtkSmartPointer<vtkPolyData> SphereWithZeroAreaTriangle()
+{
+  auto pd = SphereSurface(0, 0, 0, 1);
+  TriangleList tris = TrianglesOf(pd);
+  const auto t = tris[30];
+  double a[3], b[3];
+  pd->GetPoint(t[0], a);
+  pd->GetPoint(t[1], b);
+  const vtkIdType m =
+    pd->GetPoints()->InsertNextPoint(0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2]));
+  tris[30] = { t[0], m, t[2] };
+  tris.push_back({ m, t[1], t[2] });
+  tris.push_back({ t[0], t[1], m });
+  SetTriangles(pd, tris);
+  return pd;
+}
+
+vtkSmartPointer<vtkPolyData> InterpenetratingSpheres()
+{
+  return Append(SphereSurface(0, 0, 0, 1), SphereSurface(1, 0, 0, 1));
+}
+
+vtkSmartPointer<vtkPolyData> SphereAndPolyline()
+{
+  auto pd = SphereSurface(0, 0, 0, 1);
+  vtkNew<vtkCellArray> lines;
+  const vtkIdType ids[3] = { 0, 5, 9 };
+  lines->InsertNextCell(3, ids);
+  pd->SetLines(lines);
+  return pd;
+}
+
+struct BadSurfaceCase
+{
+  std::string Name;
+  std::function<vtkSmartPointer<vtkPolyData>()> Make;
+  bool WithField;       ///< a 2D driver field connected
+  const char* Expected; ///< a key phrase of the error
+};
+
+/// The case's name in GoogleTest's and ctest's listings.
+void PrintTo(const BadSurfaceCase& c, std::ostream* os)
+{
+  *os << c.Name;
+}
+} // namespace
+
+class BadSurfaceInput : public ::testing::TestWithParam<BadSurfaceCase>
+{
+};
+
+TEST_P(BadSurfaceInput, ErrorAndNoOutput)
+{
+  const BadSurfaceCase& c = GetParam();
+  Deadline d;
+  vtkSmartPointer<vtkPolyData> input = c.Make();
+  Pipeline p(input, c.WithField);
+  MessageCatcher m(p.Flow);
+  vtkPolyData* out = p.RunToEnd();
+  ASSERT_EQ(m.Errors.size(), 1u) << "one error, saying what is wrong: " << m.All();
+  EXPECT_TRUE(m.ErrorContains(c.Expected)) << m.All();
+  EXPECT_EQ(out->GetNumberOfPoints(), 0);
+  EXPECT_EQ(out->GetNumberOfCells(), 0);
+  std::cout << c.Name << ": " << m.Errors[0] << "\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(BadInputs, BadSurfaceInput,
+  ::testing::Values(BadSurfaceCase{ "OpenSurface", SphereWithHoles, false, "the surface is open" },
+    BadSurfaceCase{ "NonManifoldEdge", BipyramidWithMembrane, false, "non-manifold" },
+    BadSurfaceCase{ "NaNCoordinate", SphereWithNaN, false, "NaN or infinite coordinate" },
+    BadSurfaceCase{ "ZeroAreaTriangle", SphereWithZeroAreaTriangle, false, "zero area" },
+    BadSurfaceCase{ "InterpenetratingSpheres", InterpenetratingSpheres, false, "intersects itself" },
+    BadSurfaceCase{ "SurfaceMixedWithPolylines", SphereAndPolyline, false, "mixes a 3D surface" },
+    BadSurfaceCase{ "DriverFieldOn3DBubble", [] { return SphereSurface(30, 30, 0, 8); }, true,
+      "a 2D field cannot drive a 3D bubble" }),
+  [](const ::testing::TestParamInfo<BadSurfaceCase>& info) { return info.param.Name; });
+
+TEST(BadInputs, FlowSurfaceWithHalfItsTrianglesFlippedIsReoriented)
+{
+  // Documented repair (SurfaceMesh.h CleanSurface): each component is
+  // reoriented to agree with itself and face outward, with a warning.
+  Deadline d;
+  auto sphere = SphereSurface(0, 0, 0, 1);
+  vtkNew<vtkBubbleFlowFilter> reference;
+  reference->SetInputData(sphere);
+  reference->SetNumberOfFrames(0);
+  reference->UpdateTimeStep(0.0);
+  const double volume = reference->GetOutput()->GetFieldData()->GetArray("Volume")->GetComponent(0, 0);
+
+  auto flipped = vtkSmartPointer<vtkPolyData>::New();
+  flipped->DeepCopy(sphere);
+  TriangleList tris = TrianglesOf(flipped);
+  std::size_t turned = 0;
+  for (std::size_t f = 0; f < tris.size(); f += 2)
+  {
+    std::swap(tris[f][1], tris[f][2]);
+    ++turned;
+  }
+  SetTriangles(flipped, tris);
+  Pipeline p(flipped, false);
+  MessageCatcher m(p.Flow);
+  vtkPolyData* out = p.RunToEnd();
+  EXPECT_TRUE(m.Errors.empty()) << m.All();
+  ASSERT_EQ(m.Warnings.size(), 1u);
+  // Half the triangles disagree with the other half: whichever half the
+  // breadth-first walk starts in, the other half (or all, then the volume
+  // sign) is turned; either way the warning counts what was turned.
+  EXPECT_NE(m.Warnings[0].find("turned to face outward"), std::string::npos) << m.Warnings[0];
+  EXPECT_TRUE(m.Warnings[0].find(std::to_string(turned)) != std::string::npos ||
+    m.Warnings[0].find(std::to_string(tris.size() - turned)) != std::string::npos)
+    << m.Warnings[0];
+  ASSERT_GT(out->GetNumberOfPolys(), 0);
+  vtkDataArray* v = out->GetFieldData()->GetArray("Volume");
+  ASSERT_NE(v, nullptr);
+  EXPECT_NEAR(v->GetComponent(0, 0), volume, 1e-9 * volume) << "the sphere's own, positive volume";
+  std::cout << "reoriented: " << m.Warnings[0] << "\n";
+}
+
+TEST(BadInputs, FlowSurfaceCollapsedTriangleIsDropped)
+{
+  // A triangle repeating a vertex (a, a, b) has no area and no corner of
+  // its own: dropped with a warning, the rest is simulated.
+  Deadline d;
+  auto pd = SphereSurface(0, 0, 0, 1);
+  TriangleList tris = TrianglesOf(pd);
+  tris.push_back({ tris[7][0], tris[7][0], tris[7][1] });
+  SetTriangles(pd, tris);
+  Pipeline p(pd, false);
+  MessageCatcher m(p.Flow);
+  vtkPolyData* out = p.RunToEnd();
+  EXPECT_TRUE(m.Errors.empty()) << m.All();
+  ASSERT_EQ(m.Warnings.size(), 1u);
+  EXPECT_NE(m.Warnings[0].find("1 collapsed triangles were dropped"), std::string::npos) << m.Warnings[0];
+  EXPECT_GT(out->GetNumberOfPolys(), 0);
+}
+
+namespace
+{
+struct SeedThenFlow
+{
+  vtkNew<vtkTrivialProducer> Mask;
+  vtkNew<vtkImageToDriverField> Field;
+  vtkNew<vtkBubbleSeedSource> Seed;
+  vtkNew<vtkBubbleFlowFilter> Flow;
+  explicit SeedThenFlow(bool withTarget)
+  {
+    this->Seed->SetDimension(3);
+    this->Seed->SetRadius(1.0);
+    this->Seed->SetCenter(0.0, 0.0, 0.0);
+    if (withTarget)
+    {
+      this->Mask->SetOutput(DiskMask(64, 32, 32, 12));
+      this->Field->SetInputConnection(this->Mask->GetOutputPort());
+      this->Seed->SetInputConnection(0, this->Field->GetOutputPort());
+    }
+    this->Flow->SetInputConnection(0, this->Seed->GetOutputPort());
+    this->Flow->SetNumberOfFrames(2);
+  }
+};
+} // namespace
+
+TEST(BadInputs, SeedDimension3WithA2DTargetIsRefused)
+{
+  Deadline d;
+  SeedThenFlow s(true);
+  MessageCatcher seedMessages(s.Seed);
+  MessageCatcher flowMessages(s.Flow);
+  s.Flow->UpdateTimeStep(1e300);
+  EXPECT_TRUE(seedMessages.ErrorContains("Dimension is 3 but a Target is connected")) << seedMessages.All();
+  EXPECT_EQ(s.Seed->GetOutput()->GetNumberOfPoints(), 0);
+  EXPECT_EQ(s.Flow->GetOutput()->GetNumberOfPoints(), 0);
+  std::cout << "seed: " << seedMessages.All() << "\nflow: " << flowMessages.All() << "\n";
+}
+
+TEST(BadInputs, SeedDimension3WithNaNRadiusIsRefused)
+{
+  Deadline d;
+  SeedThenFlow s(false);
+  s.Seed->SetRadius(std::numeric_limits<double>::quiet_NaN());
+  MessageCatcher seedMessages(s.Seed);
+  MessageCatcher flowMessages(s.Flow);
+  s.Flow->UpdateTimeStep(1e300);
+  EXPECT_TRUE(seedMessages.ErrorContains("Radius must be finite")) << seedMessages.All();
+  EXPECT_EQ(s.Seed->GetOutput()->GetNumberOfPoints(), 0);
+  EXPECT_EQ(s.Flow->GetOutput()->GetNumberOfPoints(), 0);
+  std::cout << "seed: " << seedMessages.All() << "\nflow: " << flowMessages.All() << "\n";
 }
 
 // --- Driver field filter ---------------------------------------------------
