@@ -225,7 +225,7 @@
       </IntVectorProperty>
       <DoubleVectorProperty name="SeedScale" command="SetSeedScale" number_of_elements="1" default_values="1">
         <DoubleRangeDomain name="range" min="0.01" max="1"/>
-        <Documentation>Start the filled foam smaller: it is shrunk about the Target's area centroid by this factor, in (0, 1] (other values are an error), while each bubble's TargetArea stays its full cell's area, so Bubble Flow's area ramp grows the foam back into the target and the driver field steers its outer films onto the outline. 1 (default): the foam fills the target from the start. 0.6 starts it at 60 % of the size (36 % of the area). EdgeLength is the spacing of the shrunk foam. Used with a Target.</Documentation>
+        <Documentation>Start the filled foam smaller: it is shrunk about the Target's area centroid by this factor, in (0, 1] (other values are an error), while each bubble's TargetArea stays its full cell's area, so Bubble Flow's area ramp grows the foam back into the target and the driver field steers its outer films onto the outline. 1 (default): the foam fills the target from the start. 0.6 starts it at 60 % of the size (36 % of the area). The shrink is about the centroid, so a thin curved shape (a spiral band, an S) moves off itself: keep 0.9 or more for those; compact shapes (a star, a heart, a hand) grow back from 0.6. EdgeLength is the spacing of the shrunk foam. Used with a Target.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="EdgeLength" command="SetEdgeLength" number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0"/>

@@ -15,12 +15,8 @@
 #include <cmath>
 #include <limits>
 
-#include <cstdio>
-#include <cstdlib>
 namespace bubbleflow
 {
-const std::size_t* DebugVertex = nullptr; // DEBUG
-std::vector<std::size_t> DebugVertices; // DEBUG
 
 using detail::ChordNormal;
 using detail::DriveSampler;
@@ -448,13 +444,13 @@ void FoamSolver::ComputeDrive(bool curvature)
   {
     return;
   }
-  // The drive is a force per unit length of outside film. A junction's
-  // lumped mass also holds half of every wall edge at it, while only its two
-  // outside half-edges carry the drive, so its acceleration is the share
-  // (outside half-edges) / mass of the films' one: the same share the
-  // pressure gets there (grad A / m). Driven at full strength, the junctions
-  // would outrun the films beside them whenever the area constraint holds a
-  // growing foam back (negative pressure), and pull them into spikes.
+  // The drive is a force per unit length of outside film: at a junction
+  // the force of its two outside half-edges, (|chord| / 2) along the chord's
+  // normal, over the junction's mass tensor, as the pressure acts there
+  // (grad A over the same mass). So the junction moves on with the outline
+  // films beside it; with the films' acceleration and the isotropic lumped
+  // mass instead, junctions outran the films (or lagged them) whenever the
+  // area constraint held a growing foam back, and pulled them into spikes.
   NodeMasses mass;
   LumpedMasses(this->Net.Films, x, this->EdgeLength, mass);
   for (std::size_t i = 0; i < prev.size(); ++i)
@@ -772,25 +768,13 @@ FoamSolver::Status FoamSolver::Step()
   }
   if (this->EdgeLength > 0.0)
   {
-    auto dbg = [&](const char* what) { // DEBUG
-      if (!std::getenv("FOAMDBG")) return;
-      auto loops = RegionLoopIds(this->Net);
-      auto A = RegionAreas(this->Net);
-      for (std::size_t r = 0; r < A.size(); ++r)
-        if (loops[r].empty() || !(A[r] > 0.0)) std::printf("DBG step %lld after %s: region %zu loop %zu area %g\n", this->Steps, what, r, loops[r].size(), A[r]);
-    };
-    dbg("start");
     if (this->Steps % PinchOffInterval == 0)
     {
       this->PinchOffFilms();
-      dbg("pinch");
       this->ZipJunctions();
-      dbg("zip");
     }
     this->PerformT1s();
-    dbg("t1");
     this->MergeContacts();
-    dbg("merge");
   }
   if (this->Orphans || (this->Params.Remesh && this->NeedsRemesh()))
   {
@@ -808,19 +792,9 @@ FoamSolver::Status FoamSolver::Step()
   this->ComputeDrive(false);
   this->BuildEdges();
   this->SolveTension();
-  std::vector<Vec2> DBG1 = this->Xs; // DEBUG
   if (!this->CorrectAreas(this->CurrentTime + this->Params.TimeStep))
   {
     return Status::NonFinite;
-  }
-  if (DebugVertex && *DebugVertex < n) // DEBUG
-  {
-    for (std::size_t w : DebugVertices)
-    {
-      const Vec2 a = DBG1[w] - this->Net.X[w], b = this->Xs[w] - DBG1[w], v = this->Net.V[w];
-      std::printf("  v%zu tension+drive+pred (%.4f,%.4f) corr (%.4f,%.4f) dtv (%.4f,%.4f) drive*dt2 (%.4f,%.4f) m=%.3f\n", w, a.x, a.y, b.x, b.y,
-        0.1*v.x, 0.1*v.y, 0.01*this->DriveData[w].x, 0.01*this->DriveData[w].y, this->Mass.M[w]);
-    }
   }
   const Status st = this->Move();
   if (st != Status::Ok)

@@ -5,7 +5,11 @@
  * area constraint per bubble, free junctions and T1 transitions.
  *
  * VTK-free. One Step() has BubbleSolver's stages (METHOD.md sections 1, 6):
- *   0. T1: an open film between two junctions shorter than 0.1 x EdgeLength
+ *   0. every 4th step, pinch-off (FoamPinch.cxx): a film that crosses
+ *      itself loses the fold between its crossing edges (a lone bubble keeps
+ *      its largest positive piece, as BubbleSolver), and a junction whose
+ *      films cross each other moves to the crossing, the sliver between cut;
+ *      T1: an open film between two junctions shorter than 0.1 x EdgeLength
  *      (HGF's threshold) collapses into a four-fold vertex that splits the
  *      other way (a short film perpendicular to the old one, between the two
  *      regions that did not touch). Contact: outside films of two different
@@ -16,7 +20,8 @@
  *   2. v* = v + dt (a_tension + a_drive), x* = x + dt v*. Tension is the
  *      negative length gradient over lumped masses on every vertex (sigma
  *      kappa N inside a film, sigma times the sum of the unit tangents of its
- *      films at a junction: zero exactly at 120 deg), treated semi-implicitly
+ *      films at a junction: zero exactly at 120 deg; masses as NodeMasses:
+ *      a junction's is the normal mass of its film ends), treated semi-implicitly
  *      over the whole network: (M + sigma dt^2 K) x* = M (x + dt v + dt^2
  *      a_drive), K the edge-length-weighted graph Laplacian, solved by
  *      Jacobi-preconditioned conjugate gradients (symmetric positive

@@ -33,6 +33,8 @@ public:
     , T(topology)
     , Split2(SplitRatio * SplitRatio * L * L)
     , Collapse2(CollapseRatio * CollapseRatio * L * L)
+    , FirstNewVertex(mesh.X.size())
+    , FirstNewFace(mesh.Triangles.size())
   {
     this->M.V.resize(this->M.X.size(), Vec3{});
   }
@@ -45,6 +47,8 @@ public:
   {
     const std::size_t nf = this->M.Triangles.size();
     this->Flags.resize(nf);
+    // Raw pointers and values: a store through unsigned char may alias
+    // anything, so through `this` every load would be repeated per face.
     const Vec3* x = this->M.X.data();
     const Triangle* tri = this->M.Triangles.data();
     unsigned char* flags = this->Flags.data();
@@ -54,24 +58,36 @@ public:
     for (long long jf = 0; jf < count; ++jf)
     {
       const std::size_t f = static_cast<std::size_t>(jf);
-      const Vec3 p0 = x[tri[f][0]], p1 = x[tri[f][1]], p2 = x[tri[f][2]];
-      const Vec3 e[3] = { p1 - p0, p2 - p1, p0 - p2 };
-      const double l2[3] = { Dot(e[0], e[0]), Dot(e[1], e[1]), Dot(e[2], e[2]) };
-      unsigned char bits = 0;
-      double shortest = l2[0], longest = l2[0];
-      for (int k = 0; k < 3; ++k)
-      {
-        bits |= l2[k] > split2 ? (1u << k) : 0u;
-        // The corner facing edge k sees it between e[k+2] and -e[k+1].
-        bits |= -Dot(e[(k + 2) % 3], e[(k + 1) % 3]) < 0.0 ? (8u << k) : 0u;
-        shortest = std::min(shortest, l2[k]);
-        longest = std::max(longest, l2[k]);
-      }
-      // An angle under 3 degrees needs its opposite edge below sin(3 deg)
-      // of the longer side.
-      bits |= (shortest < collapse2 || shortest < 0.0028 * longest) ? 64u : 0u;
-      flags[f] = bits;
+      flags[f] = FaceFlags(x, tri[f], split2, collapse2);
     }
+  }
+
+  void ClassifyFace(std::size_t f)
+  {
+    this->Flags[f] = FaceFlags(this->M.X.data(), this->M.Triangles[f], this->Split2, this->Collapse2);
+  }
+
+  static unsigned char FaceFlags(const Vec3* x, const Triangle& t, double split2, double collapse2)
+  {
+    // References, not copies: GCC moves copied Vec3s through the stack with
+    // overlapping loads that stall store forwarding (see ComputeGeometry).
+    const Vec3 &p0 = x[t[0]], &p1 = x[t[1]], &p2 = x[t[2]];
+    const Vec3 e[3] = { p1 - p0, p2 - p1, p0 - p2 };
+    const double l2[3] = { Dot(e[0], e[0]), Dot(e[1], e[1]), Dot(e[2], e[2]) };
+    unsigned char bits = 0;
+    double shortest = l2[0], longest = l2[0];
+    for (int k = 0; k < 3; ++k)
+    {
+      bits |= l2[k] > split2 ? (1u << k) : 0u;
+      // The corner facing edge k sees it between e[k+2] and -e[k+1].
+      bits |= -Dot(e[(k + 2) % 3], e[(k + 1) % 3]) < 0.0 ? (8u << k) : 0u;
+      shortest = std::min(shortest, l2[k]);
+      longest = std::max(longest, l2[k]);
+    }
+    // An angle under 3 degrees needs its opposite edge below sin(3 deg)
+    // of the longer side.
+    bits |= (shortest < collapse2 || shortest < 0.0028 * longest) ? 64u : 0u;
+    return bits;
   }
 
   void SplitPass(RemeshStats& stats)
@@ -95,8 +111,9 @@ public:
     }
   }
 
-  /// Returns whether the mesh was compacted (face indices changed).
-  bool CollapsePass(RemeshStats& stats)
+  /// Compacts and renumbers the mesh when anything changed, the marks
+  /// following their faces (those of touched faces computed afresh).
+  void CollapsePass(RemeshStats& stats)
   {
     const std::size_t nf = this->M.Triangles.size();
     this->DeadFace.assign(nf, 0);
@@ -136,11 +153,10 @@ public:
       }
     }
     stats.Collapses += collapses;
-    if (collapses > 0)
+    if (collapses > 0 || stats.Splits > 0)
     {
       this->Compact();
     }
-    return collapses > 0;
   }
 
   void FlipPass(RemeshStats& stats)
@@ -201,11 +217,25 @@ private:
   bool CollapseAllowed(std::size_t h, std::size_t& valenceA);
   bool TryCollapse(std::size_t h);
   bool TryFlip(std::size_t h);
+  /// Order of the elements: each old one followed by what was split off it
+  /// (directly or not); order[i] is the old index of new element i, index
+  /// the inverse (None for the dead).
+  static void ParentOrder(std::size_t count, std::size_t firstNew, const std::vector<std::size_t>& parent,
+    const std::vector<char>& dead, std::vector<std::size_t>& order, std::vector<std::size_t>& index);
   void Compact();
 
   SurfaceMesh& M;
   HalfedgeTopology& T;
   double Split2, Collapse2;
+  /// Elements from these indices on were made by splits in this pass; their
+  /// parents (the split edge's origin, the split faces) are recorded so that
+  /// Compact can put them next to those in memory.
+  std::size_t FirstNewVertex, FirstNewFace;
+  std::vector<std::size_t> VertexParent, FaceParent;
+  /// Faces made or reshaped by splits and collapses since Classify (old
+  /// numbering; the dead ones among them are skipped): the only ones whose
+  /// marks can have changed.
+  std::vector<std::size_t> Touched;
   std::vector<char> DeadFace, DeadVertex;
   std::vector<unsigned char> Flags;
   std::vector<unsigned> Stamp;
@@ -223,6 +253,9 @@ void Remesher::Split(std::size_t h)
   const std::size_t oBC = this->Opp(NextHalfedge(h)), oCA = this->Opp(PrevHalfedge(h));
   const std::size_t oAD = this->Opp(NextHalfedge(g)), oDB = this->Opp(PrevHalfedge(g));
   const std::size_t m = this->M.X.size();
+  this->VertexParent.push_back(a);
+  this->FaceParent.push_back(f0);
+  this->FaceParent.push_back(f1);
   this->M.X.push_back(0.5 * (this->M.X[a] + this->M.X[b]));
   this->M.V.push_back(0.5 * (this->M.V[a] + this->M.V[b]));
   this->T.VertexHalfedge.push_back(None);
@@ -231,6 +264,7 @@ void Remesher::Split(std::size_t h)
   this->M.Component.push_back(this->M.Component[f0]);
   this->M.Component.push_back(this->M.Component[f1]);
   this->T.Opposite.resize(3 * (f2 + 2), None);
+  this->Touched.insert(this->Touched.end(), { f0, f1, f2, f3 });
   this->M.Triangles[f0] = { a, m, c };
   this->M.Triangles[f2] = { m, b, c };
   this->M.Triangles[f1] = { b, m, d };
@@ -358,6 +392,10 @@ bool Remesher::TryCollapse(std::size_t h)
   this->M.X[b] = p;
   this->DeadFace[f0] = this->DeadFace[f1] = 1;
   this->DeadVertex[a] = 1;
+  for (std::size_t r : this->Ring)
+  {
+    this->Touched.push_back(r / 3);
+  }
   return true;
 }
 
@@ -424,56 +462,104 @@ bool Remesher::TryFlip(std::size_t h)
   return true;
 }
 
+void Remesher::ParentOrder(std::size_t count, std::size_t firstNew, const std::vector<std::size_t>& parent,
+  const std::vector<char>& dead, std::vector<std::size_t>& order, std::vector<std::size_t>& index)
+{
+  // Each new element goes after the old element it descends from (through
+  // splits of split-off elements too), in creation order: only the few new
+  // ones are sorted, the old ones are merged in one sweep.
+  static thread_local std::vector<std::pair<std::size_t, std::size_t>> fresh;
+  fresh.clear();
+  for (std::size_t e = firstNew; e < count; ++e)
+  {
+    const std::size_t p = parent[e - firstNew];
+    fresh.emplace_back(p < firstNew ? p : fresh[p - firstNew].first, e);
+  }
+  std::sort(fresh.begin(), fresh.end());
+  order.clear();
+  index.resize(count);
+  std::size_t next = 0;
+  auto place = [&](std::size_t e) {
+    index[e] = dead[e] ? None : order.size();
+    if (!dead[e])
+    {
+      order.push_back(e);
+    }
+  };
+  for (std::size_t root = 0; root < firstNew; ++root)
+  {
+    place(root);
+    for (; next < fresh.size() && fresh[next].first == root; ++next)
+    {
+      place(fresh[next].second);
+    }
+  }
+}
+
 void Remesher::Compact()
 {
+  // Drops the collapsed elements and renumbers the rest so that what the
+  // splits appended sits beside its parent: with new vertices and faces left
+  // at the end, every ring that touches them jumps across the arrays, and the
+  // per-vertex passes of later steps slowed down by more than half after a
+  // few dozen deforming steps (cache misses, not arithmetic).
   const std::size_t nf = this->M.Triangles.size(), nv = this->M.X.size();
-  std::vector<std::size_t> faceIndex(nf, None), vertexIndex(nv, None);
-  std::size_t liveFaces = 0, liveVertices = 0;
-  for (std::size_t f = 0; f < nf; ++f)
+  static thread_local std::vector<std::size_t> faceOrder, faceIndex, vertexOrder, vertexIndex, opp2, vh2;
+  static thread_local std::vector<Vec3> x2, v2;
+  static thread_local std::vector<Triangle> tri2;
+  static thread_local std::vector<int> comp2;
+  ParentOrder(nf, this->FirstNewFace, this->FaceParent, this->DeadFace, faceOrder, faceIndex);
+  ParentOrder(nv, this->FirstNewVertex, this->VertexParent, this->DeadVertex, vertexOrder, vertexIndex);
+  const std::size_t liveFaces = faceOrder.size(), liveVertices = vertexOrder.size();
+  const std::vector<std::size_t>& opp = this->T.Opposite;
+  x2.resize(liveVertices);
+  v2.resize(liveVertices);
+  vh2.resize(liveVertices);
+  for (std::size_t i = 0; i < liveVertices; ++i)
   {
-    if (!this->DeadFace[f])
-    {
-      faceIndex[f] = liveFaces++;
-    }
+    const std::size_t v = vertexOrder[i];
+    const std::size_t h = this->T.VertexHalfedge[v];
+    x2[i] = this->M.X[v];
+    v2[i] = this->M.V[v];
+    vh2[i] = 3 * faceIndex[h / 3] + h % 3;
   }
-  for (std::size_t v = 0; v < nv; ++v)
+  tri2.resize(liveFaces);
+  comp2.resize(liveFaces);
+  opp2.resize(3 * liveFaces);
+  for (std::size_t i = 0; i < liveFaces; ++i)
   {
-    if (!this->DeadVertex[v])
-    {
-      this->M.X[liveVertices] = this->M.X[v];
-      this->M.V[liveVertices] = this->M.V[v];
-      vertexIndex[v] = liveVertices++;
-    }
-  }
-  this->M.X.resize(liveVertices);
-  this->M.V.resize(liveVertices);
-  std::vector<std::size_t>& opp = this->T.Opposite;
-  for (std::size_t f = 0; f < nf; ++f)
-  {
-    const std::size_t to = faceIndex[f];
-    if (to == None)
-    {
-      continue;
-    }
-    Triangle t = this->M.Triangles[f];
+    const std::size_t f = faceOrder[i];
+    const Triangle& t = this->M.Triangles[f];
     for (int k = 0; k < 3; ++k)
     {
-      t[k] = vertexIndex[t[k]];
+      tri2[i][k] = vertexIndex[t[k]];
       const std::size_t o = opp[3 * f + k];
-      opp[3 * to + k] = 3 * faceIndex[o / 3] + o % 3;
+      opp2[3 * i + k] = 3 * faceIndex[o / 3] + o % 3;
     }
-    this->M.Triangles[to] = t;
-    this->M.Component[to] = this->M.Component[f];
+    comp2[i] = this->M.Component[f];
   }
-  this->M.Triangles.resize(liveFaces);
-  this->M.Component.resize(liveFaces);
-  opp.resize(3 * liveFaces);
-  this->T.VertexHalfedge.assign(liveVertices, None);
-  for (std::size_t f = 0; f < liveFaces; ++f)
+  // Swapped, not copied: the old storage is the next call's scratch.
+  this->M.X.swap(x2);
+  this->M.V.swap(v2);
+  this->M.Triangles.swap(tri2);
+  this->M.Component.swap(comp2);
+  this->T.Opposite.swap(opp2);
+  this->T.VertexHalfedge.swap(vh2);
+  // The marks follow their faces; the touched ones are computed afresh
+  // (every other face kept its corners and their positions).
+  static thread_local std::vector<unsigned char> flags2;
+  flags2.assign(liveFaces, 0);
+  for (std::size_t i = 0; i < liveFaces; ++i)
   {
-    for (int k = 0; k < 3; ++k)
+    const std::size_t f = faceOrder[i];
+    flags2[i] = f < this->Flags.size() ? this->Flags[f] : 0;
+  }
+  this->Flags.swap(flags2);
+  for (std::size_t f : this->Touched)
+  {
+    if (faceIndex[f] != None)
     {
-      this->T.VertexHalfedge[this->M.Triangles[f][k]] = 3 * f + k;
+      this->ClassifyFace(faceIndex[f]);
     }
   }
 }
@@ -550,10 +636,7 @@ RemeshStats RemeshSurface(SurfaceMesh& mesh, HalfedgeTopology& topology, double 
   Remesher r(mesh, topology, L);
   r.Classify(t);
   r.SplitPass(stats);
-  if (r.CollapsePass(stats))
-  {
-    r.Classify(t); // compacted: the marks are for the old face numbers
-  }
+  r.CollapsePass(stats);
   r.FlipPass(stats);
   r.Relax(t);
   return stats;

@@ -199,19 +199,48 @@ double SurfaceSolver::TargetVolumeAt(int component, double t) const
   return start + (target - start) * s * s * (3.0 - 2.0 * s);
 }
 
+namespace
+{
+/// RowStart of the CSR rows (one entry per ring neighbour): valences counted
+/// from the triangles, then summed up.
+void RowStarts(const std::vector<Triangle>& triangles, std::size_t nv, std::vector<std::size_t>& rowStart)
+{
+  rowStart.assign(nv + 1, 0);
+  std::size_t* count = rowStart.data() + 1;
+  for (const Triangle& t : triangles)
+  {
+    ++count[t[0]];
+    ++count[t[1]];
+    ++count[t[2]];
+  }
+  for (std::size_t v = 0; v < nv; ++v)
+  {
+    rowStart[v + 1] += rowStart[v];
+  }
+}
+} // namespace
+
 void SurfaceSolver::ComputeGeometry()
 {
   const SurfaceMesh& m = this->Mesh;
   const std::size_t nf = m.Triangles.size(), nv = m.X.size();
   const int threads = this->ThreadCount();
+  const double s = this->Params.TimeStep * this->Params.TimeStep * this->Params.SurfaceTension;
+  // The rows' extents first, so that the ring pass can write the tension
+  // matrix M + s K directly (a separate assembly pass gathered the weights
+  // a second time).
+  RowStarts(m.Triangles, nv, this->RowStart);
   this->FaceCross.resize(nf);
   this->FaceArea2.resize(nf);
   this->HalfWeight.resize(3 * nf);
   this->Mass.resize(nv);
   this->Normal.resize(nv);
   this->StiffX.resize(nv);
+  this->Curvature.resize(nv);
+  this->Diagonal.resize(nv);
   this->VertexComponent.resize(nv);
-  this->RowStart.resize(nv + 1);
+  this->Column.resize(this->RowStart[nv]);
+  this->Value.resize(this->RowStart[nv]);
   // Raw pointers: through `this` the compiler reloads every vector's data
   // pointer after each store (measured: a third of these loops' time).
   const Vec3* x = m.X.data();
@@ -219,17 +248,24 @@ void SurfaceSolver::ComputeGeometry()
   const int* component = m.Component.data();
   const std::size_t* opp = this->Topology.Opposite.data();
   const std::size_t* vh = this->Topology.VertexHalfedge.data();
+  const std::size_t* rowStart = this->RowStart.data();
   Vec3* faceCross = this->FaceCross.data();
   double* faceArea2 = this->FaceArea2.data();
   double* weight = this->HalfWeight.data();
   double* mass = this->Mass.data();
   Vec3* normal = this->Normal.data();
   Vec3* stiffX = this->StiffX.data();
+  double* curvature = this->Curvature.data();
+  double* diagonal = this->Diagonal.data();
   int* vertexComponent = this->VertexComponent.data();
-  std::size_t* rowStart = this->RowStart.data();
+  ColumnIndex* column = this->Column.data();
+  double* value = this->Value.data();
   ParallelFor(nf, threads, [=](std::size_t f) {
     const Triangle& t = tri[f];
-    const Vec3 a = x[t[0]], b = x[t[1]], c = x[t[2]];
+    // References, not copies: GCC moved copied Vec3s through the stack with
+    // overlapping 16-byte loads, a store-forwarding stall each (measured:
+    // over half of this loop's time).
+    const Vec3 &a = x[t[0]], &b = x[t[1]], &c = x[t[2]];
     const Vec3 cross = Cross(b - a, c - a);
     const double area2 = Norm(cross);
     faceCross[f] = cross;
@@ -243,33 +279,32 @@ void SurfaceSolver::ComputeGeometry()
   });
   ParallelFor(nv, threads, [=](std::size_t v) {
     const std::size_t h0 = vh[v];
-    std::size_t h = h0, valence = 0;
-    double area = 0.0;
+    std::size_t h = h0, e = rowStart[v];
+    double area = 0.0, sum = 0.0;
     Vec3 n{}, kx{};
     const Vec3 xv = x[v];
     do
     {
       const std::size_t f = h / 3, k = h - 3 * f;
+      const std::size_t target = tri[f][k == 2 ? 0 : k + 1];
+      const double w = weight[h] + weight[opp[h]];
       area += faceArea2[f];
       n += faceCross[f];
-      kx += (weight[h] + weight[opp[h]]) * (xv - x[tri[f][k == 2 ? 0 : k + 1]]);
-      ++valence;
+      kx += w * (xv - x[target]);
+      column[e] = static_cast<ColumnIndex>(target);
+      value[e] = -s * w;
+      sum += w;
+      ++e;
       h = opp[k == 0 ? h + 2 : h - 1];
     } while (h != h0);
     mass[v] = area / 6.0;
     const double ln = Norm(n);
     normal[v] = ln > 0.0 ? (1.0 / ln) * n : Vec3{};
     stiffX[v] = kx;
-    rowStart[v + 1] = valence;
+    diagonal[v] = mass[v] + s * sum;
+    curvature[v] = mass[v] > 0.0 ? Dot(kx, normal[v]) / mass[v] : 0.0;
     vertexComponent[v] = component[h0 / 3];
   });
-  rowStart[0] = 0;
-  this->Curvature.resize(nv);
-  for (std::size_t v = 0; v < nv; ++v)
-  {
-    rowStart[v + 1] += rowStart[v];
-    this->Curvature[v] = mass[v] > 0.0 ? Dot(stiffX[v], normal[v]) / mass[v] : 0.0;
-  }
 }
 
 void SurfaceSolver::ComputeDriveAcceleration()
@@ -312,7 +347,6 @@ bool SurfaceSolver::SolveTension()
   const SolverParameters& p = this->Params;
   const double dt = p.TimeStep;
   const double s = dt * dt * p.SurfaceTension;
-  this->AssembleTension(s);
   std::vector<Vec3>& y = this->ScratchXs;
   y.resize(nv);
   this->ScratchQ.resize(nv);
@@ -344,33 +378,6 @@ bool SurfaceSolver::SolveTension()
   return this->ConjugateGradient(tol2);
 }
 
-void SurfaceSolver::AssembleTension(double s)
-{
-  const SurfaceMesh& m = this->Mesh;
-  const std::size_t nv = m.X.size();
-  const int threads = this->ThreadCount();
-  const std::vector<std::size_t>& opp = this->Topology.Opposite;
-  // (M + s K) as a diagonal plus CSR off-diagonals, built from the rings.
-  this->Column.resize(this->RowStart[nv]);
-  this->Value.resize(this->RowStart[nv]);
-  this->Diagonal.resize(nv);
-  ParallelFor(nv, threads, [&](std::size_t v) {
-    const std::size_t h0 = this->Topology.VertexHalfedge[v];
-    std::size_t h = h0, e = this->RowStart[v];
-    double sum = 0.0;
-    do
-    {
-      const double w = this->HalfWeight[h] + this->HalfWeight[opp[h]];
-      this->Column[e] = HalfedgeTarget(m, h);
-      this->Value[e] = -s * w;
-      sum += w;
-      ++e;
-      h = opp[PrevHalfedge(h)];
-    } while (h != h0);
-    this->Diagonal[v] = this->Mass[v] + s * sum;
-  });
-}
-
 bool SurfaceSolver::ConjugateGradient(double tol2)
 {
   // Jacobi-preconditioned CG from the guess in ScratchXs for the right-hand
@@ -382,7 +389,7 @@ bool SurfaceSolver::ConjugateGradient(double tol2)
   this->ScratchP.resize(nv);
   const double* diagonal = this->Diagonal.data();
   const double* value = this->Value.data();
-  const std::size_t* column = this->Column.data();
+  const ColumnIndex* column = this->Column.data();
   const std::size_t* rowStart = this->RowStart.data();
   auto multiply = [=](const Vec3* p, std::size_t v) {
     Vec3 out = diagonal[v] * p[v];
@@ -540,17 +547,43 @@ bool SurfaceSolver::VolumeOffsets()
   {
     const std::size_t lo = nf * static_cast<std::size_t>(b) / SumBlocks;
     const std::size_t hi = nf * static_cast<std::size_t>(b + 1) / SumBlocks;
+    // Sums in registers over each run of one component's triangles (a
+    // store to the partial array per triangle made every term a round trip
+    // through memory).
+    std::size_t c = nc;
+    std::array<double, 4> acc{};
     for (std::size_t f = lo; f < hi; ++f)
     {
       const Triangle& t = m.Triangles[f];
-      const std::size_t c = static_cast<std::size_t>(m.Component[f]);
-      const Vec3 p0 = xs[t[0]] - origin[c], p1 = xs[t[1]] - origin[c], p2 = xs[t[2]] - origin[c];
-      const Vec3 n0 = n[t[0]], n1 = n[t[1]], n2 = n[t[2]];
-      std::array<double, 4>& acc = partial[static_cast<std::size_t>(b) * nc + c];
+      const std::size_t cf = static_cast<std::size_t>(m.Component[f]);
+      if (cf != c)
+      {
+        if (c < nc)
+        {
+          std::array<double, 4>& out = partial[static_cast<std::size_t>(b) * nc + c];
+          for (int j = 0; j < 4; ++j)
+          {
+            out[j] += acc[j];
+          }
+        }
+        c = cf;
+        acc = {};
+      }
+      const Vec3& o = origin[c];
+      const Vec3 p0 = xs[t[0]] - o, p1 = xs[t[1]] - o, p2 = xs[t[2]] - o;
+      const Vec3 &n0 = n[t[0]], &n1 = n[t[1]], &n2 = n[t[2]];
       acc[0] += Dot(p0, Cross(p1, p2));
       acc[1] += Dot(n0, Cross(p1, p2)) + Dot(p0, Cross(n1, p2)) + Dot(p0, Cross(p1, n2));
       acc[2] += Dot(p0, Cross(n1, n2)) + Dot(n0, Cross(p1, n2)) + Dot(n0, Cross(n1, p2));
       acc[3] += Dot(n0, Cross(n1, n2));
+    }
+    if (c < nc)
+    {
+      std::array<double, 4>& out = partial[static_cast<std::size_t>(b) * nc + c];
+      for (int j = 0; j < 4; ++j)
+      {
+        out[j] += acc[j];
+      }
     }
   }
   this->Corrections.assign(nc, 0.0);
@@ -649,7 +682,8 @@ SurfaceSolver::Status SurfaceSolver::Step()
     this->Remeshed = RemeshSurface(this->Mesh, this->Topology, L, this->ThreadCount());
   }
   const std::size_t nv = this->Mesh.X.size();
-  if (nv > std::max(RunawayMinimumVertices, RunawayGrowthFactor * this->InitialVertexCount))
+  if (nv > std::max(RunawayMinimumVertices, RunawayGrowthFactor * this->InitialVertexCount) ||
+    nv > std::numeric_limits<ColumnIndex>::max())
   {
     this->Error = "the surface wrinkled into " + std::to_string(nv) + " vertices (from " +
       std::to_string(this->InitialVertexCount) +

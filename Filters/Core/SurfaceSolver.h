@@ -32,6 +32,7 @@
 #include "BubbleSolver.h"
 #include "SurfaceMesh.h"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -140,14 +141,13 @@ public:
   void UpdateDiagnostics();
 
 private:
-  /// Lumped masses, cotangent edge weights, unit normals and K x at the
-  /// current positions (into the scratch arrays).
+  /// Lumped masses, unit normals, K x, the mean curvature and the tension
+  /// matrix M + s K (s = dt^2 sigma; Diagonal plus CSR off-diagonals) at the
+  /// current positions.
   void ComputeGeometry();
   void ComputeDriveAcceleration();
   /// Step 1 into ScratchXs; false if the solve did not produce finite values.
   bool SolveTension();
-  /// M + s K as a diagonal and CSR off-diagonals (s = dt^2 sigma).
-  void AssembleTension(double s);
   /// CG from the guess in ScratchXs for the right-hand side in ScratchQ, until
   /// the squared residual is below tol2.
   bool ConjugateGradient(double tol2);
@@ -182,7 +182,12 @@ private:
   // scratch reused across steps
   std::vector<double> Mass, HalfWeight, FaceArea2;
   std::vector<Vec3> FaceCross, Normal, StiffX, ScratchXs, ScratchR, ScratchZ, ScratchP, ScratchQ;
-  std::vector<std::size_t> RowStart, Column;
+  /// Column indices of the tension matrix: 32 bits halve their share of
+  /// the memory traffic of each CG product (a surface this solver can step
+  /// has far fewer than 2^32 vertices).
+  using ColumnIndex = std::uint32_t;
+  std::vector<std::size_t> RowStart;
+  std::vector<ColumnIndex> Column;
   std::vector<double> Value, Diagonal;
   std::vector<int> VertexComponent;
 };
