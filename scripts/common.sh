@@ -14,7 +14,7 @@ BF_PACKAGES=(
   libdouble-conversion-dev liblzma-dev libexpat1-dev zlib1g-dev
   libfreetype-dev libjpeg-dev libtiff-dev libpng-dev libeigen3-dev
   libglew-dev libgl-dev libx11-dev libxt-dev python3-dev libxml2-dev
-  cmake ninja-build g++ clang libclang-rt-14-dev
+  cmake ninja-build g++ clang libclang-rt-14-dev libomp-dev
   ffmpeg x11-apps xdotool
   fonts-dejavu-core
 )
