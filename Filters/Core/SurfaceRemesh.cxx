@@ -25,6 +25,23 @@ constexpr double RelaxWeight = 0.25;
 /// make worse triangles that the next flips must undo).
 constexpr std::size_t MaxValence = 12;
 
+/// A pass's working arrays, kept per thread across calls: allocated afresh
+/// every step they cost page faults on every first touch.
+struct RemeshScratch
+{
+  std::vector<std::size_t> VertexParent, FaceParent, Touched, Ring;
+  std::vector<char> DeadFace, DeadVertex;
+  std::vector<unsigned char> Flags;
+  std::vector<unsigned> Stamp;
+  unsigned StampValue{ 0 };
+};
+
+RemeshScratch& Scratch()
+{
+  static thread_local RemeshScratch scratch;
+  return scratch;
+}
+
 class Remesher
 {
 public:
@@ -35,7 +52,20 @@ public:
     , Collapse2(CollapseRatio * CollapseRatio * L * L)
     , FirstNewVertex(mesh.X.size())
     , FirstNewFace(mesh.Triangles.size())
+    , S(Scratch())
+    , VertexParent(S.VertexParent)
+    , FaceParent(S.FaceParent)
+    , Touched(S.Touched)
+    , DeadFace(S.DeadFace)
+    , DeadVertex(S.DeadVertex)
+    , Flags(S.Flags)
+    , Stamp(S.Stamp)
+    , StampValue(S.StampValue)
+    , Ring(S.Ring)
   {
+    this->VertexParent.clear();
+    this->FaceParent.clear();
+    this->Touched.clear();
     this->M.V.resize(this->M.X.size(), Vec3{});
   }
 
@@ -231,16 +261,17 @@ private:
   /// parents (the split edge's origin, the split faces) are recorded so that
   /// Compact can put them next to those in memory.
   std::size_t FirstNewVertex, FirstNewFace;
-  std::vector<std::size_t> VertexParent, FaceParent;
+  RemeshScratch& S;
+  std::vector<std::size_t>&VertexParent, &FaceParent;
   /// Faces made or reshaped by splits and collapses since Classify (old
   /// numbering; the dead ones among them are skipped): the only ones whose
   /// marks can have changed.
-  std::vector<std::size_t> Touched;
-  std::vector<char> DeadFace, DeadVertex;
-  std::vector<unsigned char> Flags;
-  std::vector<unsigned> Stamp;
-  unsigned StampValue{ 0 };
-  std::vector<std::size_t> Ring;
+  std::vector<std::size_t>& Touched;
+  std::vector<char>&DeadFace, &DeadVertex;
+  std::vector<unsigned char>& Flags;
+  std::vector<unsigned>& Stamp;
+  unsigned& StampValue;
+  std::vector<std::size_t>& Ring;
 };
 
 void Remesher::Split(std::size_t h)

@@ -142,11 +142,14 @@ void BM_SurfaceStepDeforming(benchmark::State& state)
   state.counters["vertex_steps_per_s"] = benchmark::Counter(vertices, benchmark::Counter::kIsRate);
   state.counters["remesh_ops"] = ops / steps;
 }
+// A fixed number of steps: the forcing grows the deformation without bound
+// (past step ~50 the bubble wrinkles into millions of vertices), so the
+// benchmark times the first 30 steps, 4 000-5 000 remesh operations each.
 BENCHMARK(BM_SurfaceStepDeforming)
   ->Args({ 100, 1 })
   ->Args({ 100, 2 })
   ->Unit(benchmark::kMillisecond)
-  ->MinTime(2.0)
+  ->Iterations(30)
   ->UseRealTime();
 
 // 10^4 and 10^5 vertices, 1 and 2 threads, CG; Cholesky at 10^4 and 10^5 on

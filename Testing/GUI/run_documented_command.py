@@ -206,7 +206,10 @@ def drive(args, out):
 
         # Play, and watch.
         xgui.click(gui.main, *buttons["play"])
-        played_full, played, distinct = gui.settle(3.0, 180)
+        # Play has ended when the view stays still for a while: long enough
+        # that a few frames which look alike (a foam that has settled) and
+        # are slow to compute on a loaded machine are not taken for the end.
+        played_full, played, distinct = gui.settle(8.0, 240)
         gui.save(played_full, "window_after_play")
         check(distinct >= 4, "Play animated the bubble (%d distinct pictures seen)" % distinct)
 
