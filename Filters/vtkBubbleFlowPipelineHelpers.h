@@ -25,6 +25,53 @@ inline void RequestWholeImage(vtkInformation* inInfo)
   inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
   inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
 }
+/// A seed's optional target is read where the simulation starts: at the
+/// first of its TIME_STEPS, or its TIME_RANGE's start (Bubble Seed, Foam
+/// Seed). From RequestInformation: whether the target input `inInfo` is
+/// temporal and that start time; the seed itself publishes no time.
+inline bool TargetStartTime(vtkInformation* inInfo, vtkInformation* outInfo, double& start)
+{
+  using SDDP = vtkStreamingDemandDrivenPipeline;
+  bool temporal = false;
+  if (inInfo && inInfo->Has(SDDP::TIME_STEPS()) && inInfo->Length(SDDP::TIME_STEPS()) > 0)
+  {
+    const double* steps = inInfo->Get(SDDP::TIME_STEPS());
+    start = steps[0];
+    for (int k = 1; k < inInfo->Length(SDDP::TIME_STEPS()); ++k)
+    {
+      start = steps[k] < start ? steps[k] : start;
+    }
+    temporal = true;
+  }
+  else if (inInfo && inInfo->Has(SDDP::TIME_RANGE()) && inInfo->Length(SDDP::TIME_RANGE()) >= 2)
+  {
+    start = inInfo->Get(SDDP::TIME_RANGE())[0];
+    temporal = true;
+  }
+  outInfo->Remove(SDDP::TIME_STEPS());
+  outInfo->Remove(SDDP::TIME_RANGE());
+  return temporal;
+}
+
+/// From RequestUpdateExtent: asks the target for the whole image at its
+/// start time (TargetStartTime), or at no particular time if it is static.
+inline void RequestTargetAtStart(vtkInformation* inInfo, bool temporal, double start)
+{
+  if (!inInfo)
+  {
+    return;
+  }
+  if (temporal)
+  {
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP(), start);
+  }
+  else
+  {
+    inInfo->Remove(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
+  }
+  RequestWholeImage(inInfo);
+}
+
 /// The core's description of a 2D image's lattice: its point (i, j) is at
 /// origin + (extent min + (i, j)) x spacing, in vtkImageData point order.
 inline Grid2D ImageGrid(vtkImageData* image)

@@ -91,40 +91,18 @@ int vtkBubbleSeedSource::RequestInformation(
 {
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   outInfo->Set(CAN_HANDLE_PIECE_REQUEST(), 1);
-  // The seed is where the bubble starts: a temporal target is read at its
+  // The seed is where the flow starts: a temporal target is read at its
   // first time, and the seed itself is static.
-  using SDDP = vtkStreamingDemandDrivenPipeline;
-  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
-  this->TargetIsTemporal = false;
-  if (inInfo && inInfo->Has(SDDP::TIME_STEPS()) && inInfo->Length(SDDP::TIME_STEPS()) > 0)
-  {
-    const double* steps = inInfo->Get(SDDP::TIME_STEPS());
-    this->TargetStartTime = *std::min_element(steps, steps + inInfo->Length(SDDP::TIME_STEPS()));
-    this->TargetIsTemporal = true;
-  }
-  else if (inInfo && inInfo->Has(SDDP::TIME_RANGE()) && inInfo->Length(SDDP::TIME_RANGE()) >= 2)
-  {
-    this->TargetStartTime = inInfo->Get(SDDP::TIME_RANGE())[0];
-    this->TargetIsTemporal = true;
-  }
-  outInfo->Remove(SDDP::TIME_STEPS());
-  outInfo->Remove(SDDP::TIME_RANGE());
+  this->TargetIsTemporal = bubbleflow::TargetStartTime(
+    inputVector[0]->GetInformationObject(0), outInfo, this->TargetStartTime);
   return 1;
 }
 
 int vtkBubbleSeedSource::RequestUpdateExtent(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
 {
-  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
-  if (inInfo && this->TargetIsTemporal)
-  {
-    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP(), this->TargetStartTime);
-  }
-  else if (inInfo)
-  {
-    inInfo->Remove(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
-  }
-  bubbleflow::RequestWholeImage(inInfo);
+  bubbleflow::RequestTargetAtStart(
+    inputVector[0]->GetInformationObject(0), this->TargetIsTemporal, this->TargetStartTime);
   return 1;
 }
 

@@ -20,11 +20,6 @@ inline Vec2 Perp(Vec2 t)
   return { t.y, -t.x };
 }
 
-inline double Norm(Vec2 a)
-{
-  return std::sqrt(a.x * a.x + a.y * a.y);
-}
-
 inline bool Finite(Vec2 a)
 {
   return std::isfinite(a.x) && std::isfinite(a.y);

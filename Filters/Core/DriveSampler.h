@@ -28,11 +28,6 @@ inline Vec2 Perp(Vec2 t)
   return { t.y, -t.x };
 }
 
-inline double Norm(Vec2 a)
-{
-  return std::sqrt(a.x * a.x + a.y * a.y);
-}
-
 /// Unit outward vertex normal from the chord x_{i+1} - x_{i-1}: the
 /// length-weighted mean of the two edge normals (zero for a zero chord).
 inline Vec2 ChordNormal(Vec2 chord)

@@ -5,6 +5,7 @@
  * renumbered compactly.
  */
 #include "FoamSolver.h"
+#include "CurveMath.h"
 
 #include <cmath>
 #include <limits>
@@ -14,23 +15,6 @@ namespace bubbleflow
 
 namespace
 {
-inline double Norm(Vec2 a)
-{
-  return std::sqrt(a.x * a.x + a.y * a.y);
-}
-
-/// Catmull-Rom point between p1 and p2 at parameter u in [0,1] (as BubbleRemesh.cxx).
-inline Vec2 CatmullRom(Vec2 p0, Vec2 p1, Vec2 p2, Vec2 p3, double u)
-{
-  const double u2 = u * u;
-  const double u3 = u2 * u;
-  const double w0 = -0.5 * u3 + u2 - 0.5 * u;
-  const double w1 = 1.5 * u3 - 2.5 * u2 + 1.0;
-  const double w2 = -1.5 * u3 + 2.0 * u2 + 0.5 * u;
-  const double w3 = 0.5 * u3 - 0.5 * u2;
-  return { w0 * p0.x + w1 * p1.x + w2 * p2.x + w3 * p3.x, w0 * p0.y + w1 * p1.y + w2 * p2.y + w3 * p3.y };
-}
-
 /// Largest number of new vertices one film may get by splitting (memory
 /// guard; the solver reports a runaway long before).
 constexpr double MaxFilmVertices = 2e7;

@@ -20,7 +20,6 @@ namespace bubbleflow
 
 using detail::ChordNormal;
 using detail::DriveSampler;
-using detail::Norm;
 using detail::NodeMasses;
 using detail::Perp;
 

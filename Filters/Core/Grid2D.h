@@ -9,6 +9,7 @@
 #ifndef bubbleflow_Grid2D_h
 #define bubbleflow_Grid2D_h
 
+#include <cmath>
 #include <cstddef>
 
 namespace bubbleflow
@@ -25,6 +26,7 @@ inline Vec2 operator-(Vec2 a, Vec2 b) { return { a.x - b.x, a.y - b.y }; }
 inline Vec2 operator*(double s, Vec2 a) { return { s * a.x, s * a.y }; }
 inline double Dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 inline double Cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+inline double Norm(Vec2 a) { return std::sqrt(a.x * a.x + a.y * a.y); }
 
 struct Grid2D
 {

@@ -21,8 +21,6 @@ using bubbleflow::FoamNetwork;
 using bubbleflow::Vec2;
 constexpr double Pi = 3.14159265358979323846;
 
-double Norm(Vec2 a) { return std::sqrt(bubbleflow::Dot(a, a)); }
-
 /// Junction vertices (degree >= 3) of a network.
 std::vector<std::size_t> Junctions(const FoamNetwork& net)
 {

@@ -21,11 +21,6 @@ using foamtest::Pi;
 
 namespace
 {
-inline double Norm(Vec2 a)
-{
-  return std::sqrt(Dot(a, a));
-}
-
 SolverParameters TensionOnly(double sigma, double dt, double gamma)
 {
   SolverParameters p;
