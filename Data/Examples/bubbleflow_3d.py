@@ -1,5 +1,6 @@
 # ParaView Python state: a 3D soap bubble oscillating into a sphere.
 # GUI check: surface
+# GUI ways: state
 #
 # A sphere (ParaView's Sphere source) squashed into an ellipsoid of semi-axes
 # 1.3 x 1 x 0.77 and triangulated is the bubble. Bubble Flow sees triangles

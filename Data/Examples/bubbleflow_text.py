@@ -8,6 +8,7 @@
 # colour of its own (BubbleId, categorical).
 #
 # GUI check: foam
+# GUI ways: state
 #
 #
 # Laid out as the states ParaView itself writes (File > Save State, .py):

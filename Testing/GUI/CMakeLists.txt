@@ -50,7 +50,18 @@ file(GLOB gui_examples "${PROJECT_SOURCE_DIR}/Data/Examples/*.py")
 set(gui_display 121)
 foreach (example IN LISTS gui_examples)
   get_filename_component(example_name "${example}" NAME_WE)
-  foreach (way state script load-state)
+  # A state may list the ways it is tested in ("# GUI ways: state"): the
+  # --script and Load State ways run the same self-locating and plugin
+  # loading code in every state, and each way costs a GUI run (about 35 s
+  # serialised on the lock), so they are exercised on the star, motion and
+  # morph states and the newer states are opened with --state.
+  set(ways state script load-state)
+  file(STRINGS "${example}" ways_line REGEX "^# GUI ways:")
+  if (ways_line)
+    string(REGEX REPLACE "^# GUI ways: *" "" ways "${ways_line}")
+    string(REPLACE " " ";" ways "${ways}")
+  endif ()
+  foreach (way IN LISTS ways)
     string(REPLACE "load-state" "LoadState" way_name "${way}")
     string(REPLACE "state" "State" way_name "${way_name}")
     string(REPLACE "script" "Script" way_name "${way_name}")

@@ -39,6 +39,7 @@ It passes only if
 Pictures of every stage are left in DIR.
 """
 import argparse
+import hashlib
 import os
 import sys
 import time
@@ -204,12 +205,31 @@ def drive(args, out):
             return
         print("VCR buttons:", buttons)
 
-        # Play, and watch.
-        xgui.click(gui.main, *buttons["play"])
-        # Play has ended when the view stays still for a while: long enough
-        # that a few frames which look alike (a foam that has settled) and
-        # are slow to compute on a loaded machine are not taken for the end.
-        played_full, played, distinct = gui.settle(8.0, 240)
+        # Play, and watch. While it plays ParaView shows Pause in place of
+        # Play; the animation has ended when the Play icon is back (frames
+        # that look alike, a settled foam computed slowly, cannot be taken
+        # for the end), and the view has then stayed still.
+        px, py = buttons["play"]
+        icon = lambda rgb: rgb[py - 8:py + 9, px - 8:px + 9].copy()
+        play_icon = icon(full)
+        xgui.click(gui.main, px, py)
+        # The pointer off the tool bar: a hovered button is drawn highlighted.
+        xgui.move(gui.main, gui.main.width // 3, gui.main.height - 8)
+        # (A short animation may be over before the first look: the checks
+        # below then judge the picture it ended on.)
+        playing = xgui.wait_for("Play to start (the Pause icon)",
+                                lambda: not (icon(xgui.capture(gui.main)) == play_icon).all(), 10)
+        print("Play %s" % ("started: the Play button shows Pause" if playing else "not seen playing"))
+        seen = set()
+
+        def ended():
+            full_now, view_now = gui.view()
+            if view_now is not None:
+                seen.add(hashlib.sha1(view_now.tobytes()).hexdigest())
+            return (icon(full_now) == play_icon).all()
+        xgui.wait_for("Play to end (the Play icon back)", ended, 300, interval=0.5)
+        played_full, played, distinct = gui.settle(2.0, 60)
+        distinct = max(distinct, len(seen))
         gui.save(played_full, "window_after_play")
         check(distinct >= 4, "Play animated the bubble (%d distinct pictures seen)" % distinct)
 

@@ -132,6 +132,12 @@ def click(window, x, y, button=1):
     _run(["xdotool", "click", str(button)])
 
 
+def move(window, x, y):
+    """Moves the pointer to (x, y) in the window's coordinates (off a
+    button, so that its hover highlight goes away)."""
+    _run(["xdotool", "mousemove", str(window.x + x), str(window.y + y)])
+
+
 def key(*keys):
     _run(["xdotool", "key", "--delay", "60"] + list(keys))
 
