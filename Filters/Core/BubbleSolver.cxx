@@ -229,10 +229,10 @@ double BubbleSolver::TargetAreaAt(std::size_t k, double t) const
   if (loop.FollowsTarget && this->Target)
   {
     // RampedArea is affine in its start area: a share of it ramps from this
-    // loop's own start to its share of the target's area.
+    // loop's own start to its share of the target's area (a share of 1 is
+    // exact: x / 1 and 1 * x are x).
     const double s = loop.AreaShare;
-    return s == 1.0 ? this->Target->RampedArea(t, loop.StartArea, T)
-                    : s * this->Target->RampedArea(t, loop.StartArea / s, T);
+    return s * this->Target->RampedArea(t, loop.StartArea / s, T);
   }
   if (T <= 0.0 || t >= T)
   {
