@@ -54,7 +54,7 @@ find_package(ParaView REQUIRED COMPONENTS RemotingCore RemotingServerManager)
 find_package(VTK REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMisc
   FiltersCore FiltersSources FiltersGeneral ImagingCore ImagingGeneral
-  IOImage IOXML RenderingCore RenderingOpenGL2 RenderingFreeType
+  IOImage IOXML IOGeometry IOPLY RenderingCore RenderingOpenGL2 RenderingFreeType
   InteractionStyle TestingRendering)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Threads REQUIRED)

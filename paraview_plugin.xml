@@ -33,14 +33,21 @@
       </IntVectorProperty>
       <IdTypeVectorProperty name="MaximumPixels" command="SetMaximumPixels" number_of_elements="1" default_values="67108864" panel_visibility="advanced">
         <IntRangeDomain name="range" min="1"/>
-        <Documentation>Largest accepted image, in pixels (width times height), at least 1; default 67108864 (64 Mpixel). Larger images are refused from their header before decoding, protecting the session's memory; downscale the image or raise this if the machine has the memory.</Documentation>
+        <Documentation>Largest accepted image, in pixels (width times height), at least 1; default 67108864 (64 Mpixel); for an image stack, the whole volume (width times height times slices). Larger images are refused from their header before decoding, protecting the session's memory; downscale the image or raise this if the machine has the memory.</Documentation>
       </IdTypeVectorProperty>
+      <StringVectorProperty name="FileNames" command="AddFileName" clean_command="RemoveAllFileNames" repeat_command="1" number_of_elements="1" animateable="0" panel_visibility="never">
+        <Documentation>The slices of an image stack (linked to Target Image Reader's FileName list); read only with ReadAsImageStack on.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="ReadAsImageStack" command="SetReadAsImageStack" number_of_elements="1" default_values="0" panel_visibility="never">
+        <BooleanDomain name="bool"/>
+        <Documentation>On: read FileNames as the slices of one volume (linked to Target Image Reader's ReadAsImageStack).</Documentation>
+      </IntVectorProperty>
     </SourceProxy>
   </ProxyGroup>
 
   <ProxyGroup name="sources">
     <!-- ============================================================ -->
-    <SourceProxy name="TargetImageReader" class="vtkFileSeriesReader" si_class="vtkSIMetaReaderProxy" file_name_method="SetFileName" label="Target Image Reader">
+    <SourceProxy name="TargetImageReader" class="vtkImageFileSeriesReader" si_class="vtkSIMetaReaderProxy" file_name_method="SetFileName" label="Target Image Reader">
       <Documentation short_help="Reads a target shape image (PNG, JPEG, BMP, TIFF, PGM, PPM, PBM), or a series of them in time."
                      long_help="Reads the picture of the shape a bubble should take; a series of pictures gives a target that changes in time.">
         Reads a target image with OpenCV into vtkImageData: one point per pixel,
@@ -63,7 +70,12 @@
         its own times. A request between two times gets the file at or before
         it. A single file publishes no time. The images of a series must share
         their size: a file of another size than the first is an error naming
-        both.
+        both. ReadAsImageStack (as ParaView's own image readers): the list
+        of files (numbered files grouped in the Open dialog) is read as the
+        slices of one 3D volume instead of time steps, slice k at
+        z = k x PixelSize (cubic voxels), with field data TargetVolume (inside
+        voxels times PixelSize cubed) instead of TargetArea and no time
+        steps; the volume goes to Image To Driver Field as a 3D target.
       </Documentation>
       <SubProxy>
         <Proxy name="Reader" proxygroup="internal_sources" proxyname="TargetImageReaderCore"/>
@@ -73,7 +85,15 @@
           <Property name="InvertMask"/>
           <Property name="MaximumPixels"/>
         </ExposedProperties>
+        <LinkProperties>
+          <Property name="FileNames" with_property="FileName"/>
+          <Property name="ReadAsImageStack" with_property="ReadAsImageStack"/>
+        </LinkProperties>
       </SubProxy>
+      <IntVectorProperty name="ReadAsImageStack" command="SetReadAsImageStack" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Off (default): a list of files is a series in time, one time step per file. On: the files, in the order given, are the slices of one 3D volume (slice k at z = k x PixelSize, cubic voxels), with no time steps and field data TargetVolume (world units cubed) instead of TargetArea. All slices must have the first one's size (an error names both files and sizes otherwise) and MaximumPixels caps the whole volume. A NAME.png.series file is a time series and is refused here: open the slice images themselves. One file gives its 2D image either way.</Documentation>
+      </IntVectorProperty>
       <StringVectorProperty name="FileNameInfo" command="GetCurrentFileName" information_only="1">
         <SimpleStringInformationHelper/>
         <Documentation>The file read for the current time step.</Documentation>
@@ -144,12 +164,13 @@
         <BooleanDomain name="bool"/>
         <Documentation>With a Target of several connected parts (8-connected, e.g. the letters of a Text Target word): one bubble per part, left to right, each placed on its part with TargetArea its part's area; parts under 1 % of the largest are skipped with a warning. Off: one bubble on the largest part with the whole target's area. Default on.</Documentation>
       </IntVectorProperty>
-      <IntVectorProperty name="Dimension" command="SetDimension" number_of_elements="1" default_values="2">
+      <IntVectorProperty name="Dimension" command="SetDimension" number_of_elements="1" default_values="0">
         <EnumerationDomain name="enum">
+          <Entry value="0" text="Automatic"/>
           <Entry value="2" text="2D"/>
           <Entry value="3" text="3D"/>
         </EnumerationDomain>
-        <Documentation>2D (default): loops in z = 0 (a circle, or placed on the Target). 3D: a 3D bubble, a geodesic icosphere of Radius about Center (z used), with about Resolution triangle edges along each great circle (0: 96, about 3200 points); Bubble Flow then runs the 3D flow. A 2D Target cannot place a 3D bubble: disconnect it or turn PlaceOnTarget off.</Documentation>
+        <Documentation>Automatic (default): 3D with a 3D Target (a volume: a .vti mask, an image stack, Surface To Target Volume or Image To Driver Field of one) and PlaceOnTarget on, else 2D. 2D: loops in z = 0 (a circle, or placed on the Target). 3D: a 3D bubble, a geodesic icosphere with about Resolution triangle edges along each great circle (0: 96, about 3200 points); on a 3D Target it sits at the inside voxel farthest from the target's surface with half that distance as radius and, with Resolution 0, edges of about one voxel (Center and Radius ignored) and carries the target's volume in the cell array TargetVolume; without one, Radius about Center (z used). Bubble Flow then runs the 3D flow and grows it to the target's volume. A 2D Target with 3D, or a 3D Target with 2D, is an error that says what to change.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="Center" command="SetCenter" number_of_elements="3" default_values="128 128 0">
         <DoubleRangeDomain name="range"/>
@@ -334,8 +355,9 @@
     <SourceProxy name="ImageToDriverField" class="vtkImageToDriverField" label="Image To Driver Field">
       <Documentation short_help="Turns a target mask into the blurred outline band that drives a bubble."
                      long_help="Computes the driver field of a target shape.">
-        Input: a single-slice vtkImageData with square pixels and a one-component
-        mask point array (a value above 0.5 is inside; NaN is outside).
+        Input: a vtkImageData with square pixels (cubic voxels) and a
+        one-component mask point array (a value above 0.5 is inside; NaN is
+        outside): a single slice is a 2D target, more slices a 3D volume.
         Output: the same geometry with point arrays DriverField (the band of
         full width BandWidth along the outline, blurred with a Gaussian of
         standard deviation BlurSigma, maximum 1; active scalars),
@@ -349,6 +371,19 @@
         outside pixel uses the image border as its outline. The whole image is always requested
         and the field computed on it, so any number of MPI ranks give the same
         values (each rank's output is cropped to its requested extent).
+        3D volume (a .vti mask, a thresholded scalar, or Target Image Reader
+        with ReadAsImageStack): the same arrays computed in 3D (exact
+        Euclidean signed distance, band, Gaussian blur), DriverGradient has
+        three components (d/dx, d/dy, d/dz), no coarse arrays (CoarseBlurSigma
+        is 2D-only: a warning), and field data TargetVolume (inside voxels
+        times voxel volume, world units cubed) replaces TargetArea, with
+        TargetGenus, the number of handles of the target's surface (inside
+        voxels 26-connected, outside 6-connected). A target with handles (a
+        torus, genus above 0) gives a warning: a bubble that starts as a
+        sphere cannot take it. A volume all inside has its surface along the
+        volume's faces. Anisotropic voxels are refused (resample to cubic
+        voxels with Resample To Image), and so is a volume over MaximumVoxels,
+        before anything is allocated.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -359,7 +394,7 @@
           <DataType value="vtkImageData"/>
         </DataTypeDomain>
         <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1"/>
-        <Documentation>A single-slice target image, typically from Target Image Reader.</Documentation>
+        <Documentation>A target image (one slice) or volume (several), typically from Target Image Reader or a .vti mask.</Documentation>
       </InputProperty>
       <StringVectorProperty name="MaskArray" command="SetInputArrayToProcess" number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
         <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
@@ -379,13 +414,18 @@
       </DoubleVectorProperty>
       <DoubleVectorProperty name="CoarseBlurSigma" command="SetCoarseBlurSigma" number_of_elements="1" default_values="0" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0" max="1000"/>
-        <Documentation>Standard deviation of a second, wider Gaussian blur of the same band, world units, 0 or more and at most the image's larger side. Default 0: off. Above 0 the output also has DriverFieldCoarse (maximum 1) and DriverGradientCoarse, which Bubble Flow's BlurAnnealTime blends into the fine field for the Gradient and Log-gradient models: the wide blur captures the bubble from about 6 x CoarseBlurSigma, the fine one then sharpens the corners. Typically 3 to 5 x BlurSigma.</Documentation>
+        <Documentation>Standard deviation of a second, wider Gaussian blur of the same band, world units, 0 or more and at most the image's larger side. Default 0: off. Above 0 the output also has DriverFieldCoarse (maximum 1) and DriverGradientCoarse, which Bubble Flow's BlurAnnealTime blends into the fine field for the Gradient and Log-gradient models: the wide blur captures the bubble from about 6 x CoarseBlurSigma, the fine one then sharpens the corners. Typically 3 to 5 x BlurSigma. 2D only: ignored with a warning on a 3D volume.</Documentation>
       </DoubleVectorProperty>
+      <IdTypeVectorProperty name="MaximumVoxels" command="SetMaximumVoxels" number_of_elements="1" default_values="67108864" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1"/>
+        <Documentation>Largest 3D volume accepted, in voxels (width x height x depth), at least 1; default 67108864 (2^26, as Target Image Reader's MaximumPixels). Larger volumes are refused before anything is allocated (the 3D field takes about 55 bytes per voxel); resample the volume (Resample To Image) or raise this if the machine has the memory. 2D images are not affected.</Documentation>
+      </IdTypeVectorProperty>
       <PropertyGroup label="Field">
         <Property name="MaskArray"/>
         <Property name="BandWidth"/>
         <Property name="BlurSigma"/>
         <Property name="CoarseBlurSigma"/>
+        <Property name="MaximumVoxels"/>
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="BubbleFlow"/>
@@ -682,6 +722,58 @@
     </SourceProxy>
 
     <!-- ============================================================ -->
+    <SourceProxy name="SurfaceToTargetVolume" class="vtkSurfaceToTargetVolume" label="Surface To Target Volume">
+      <Documentation short_help="Turns a closed triangle mesh (STL, OBJ, PLY) into a 3D target mask."
+                     long_help="Voxelises the inside of a closed surface mesh as a 3D target volume.">
+        Input: a closed triangle surface (polygons and strips are triangulated,
+        exactly coincident points merged, as an STL needs). Output: an image
+        with cubic voxels around the mesh's bounds and the unsigned char point
+        array TargetMask (1 where the voxel centre is inside the mesh, by an
+        exact winding-number test; active scalars), ready for Image To Driver
+        Field and Bubble Seed; field data TargetGenus (0 for a sphere-like
+        shape, 1 for a torus) and MeshVolume. An open mesh (holes: the number
+        of boundary edges is reported; close them with Fill Holes), a
+        non-manifold one, flipped triangles or a volume over MaximumVoxels are
+        refused with a message. The whole mesh is used on every MPI rank.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData"/>
+        </DataTypeDomain>
+        <Documentation>A closed triangle surface, e.g. an STL, OBJ or PLY file or a Sphere source.</Documentation>
+      </InputProperty>
+      <DoubleVectorProperty name="Spacing" command="SetSpacing" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="1e30"/>
+        <Documentation>Voxel size in world units. 0 (default): chosen from Dimensions.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Dimensions" command="SetDimensions" number_of_elements="1" default_values="96">
+        <IntRangeDomain name="range" min="3" max="1024"/>
+        <Documentation>Voxels along the largest side of the volume, padding included, when Spacing is 0. Default 96. The other sides get as many voxels as the mesh's extent needs at the same voxel size.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Padding" command="SetPadding" number_of_elements="1" default_values="4">
+        <IntRangeDomain name="range" min="0" max="256"/>
+        <Documentation>Voxels of empty room around the mesh's bounds on every side. Default 4 (the driver field's band and blur need some room outside the target).</Documentation>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="MaximumVoxels" command="SetMaximumVoxels" number_of_elements="1" default_values="67108864" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1"/>
+        <Documentation>Largest accepted number of voxels (default 2^26 = 67108864), checked before anything is allocated; a finer volume is refused with a message.</Documentation>
+      </IdTypeVectorProperty>
+      <PropertyGroup label="Volume">
+        <Property name="Spacing"/>
+        <Property name="Dimensions"/>
+        <Property name="Padding"/>
+        <Property name="MaximumVoxels"/>
+      </PropertyGroup>
+      <Hints>
+        <ShowInMenu category="BubbleFlow"/>
+      </Hints>
+    </SourceProxy>
+
+    <!-- ============================================================ -->
     <SourceProxy name="BubbleShapeMetrics" class="vtkBubbleShapeMetrics" label="Bubble Shape Metrics">
       <Documentation short_help="Measures how well a bubble matches its target shape: one table row."
                      long_help="Compares bubble loops with a target mask: overlap, distances, area and corner gaps.">
@@ -696,7 +788,11 @@
         convex target corner to the curve, pixels), CornerCount (convex target
         corners) and SimulationTime when the bubble carries it. Apply it to
         Bubble Flow and play the animation to follow convergence; Plot Data
-        Over Time charts the metrics against time.
+        Over Time charts the metrics against time. In 3D (a closed bubble
+        surface against a target volume with cubic voxels) the same columns
+        are in voxels, with VolumeError in place of AreaError and the corners
+        being the target's convex edge and corner voxels; a 2D bubble with a
+        3D target, or the reverse, is refused with a message.
       </Documentation>
       <InputProperty name="Input" port_index="0" command="SetInputConnection">
         <ProxyGroupDomain name="groups">

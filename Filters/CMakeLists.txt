@@ -2,6 +2,7 @@ set(classes
   vtkBubbleFlowFilter
   vtkBubbleSeedSource
   vtkBubbleShapeMetrics
+  vtkSurfaceToTargetVolume
   vtkFoamSeedSource
   vtkImageToDriverField
   vtkTargetMotion

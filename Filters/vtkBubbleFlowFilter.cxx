@@ -429,6 +429,10 @@ int vtkBubbleFlowFilter::Advance(vtkInformation* request, int frame, vtkPolyData
 bool vtkBubbleFlowFilter::ResetSimulation(vtkPolyData* input, vtkImageData* field, bool temporal)
 {
   Internals& I = *this->Internal;
+  if (field && bubbleflow::IsVolumeImage(field))
+  {
+    return this->ResetSurfaceSimulation(input, field, temporal);
+  }
   std::shared_ptr<bubbleflow::FieldArrays> staticField;
   if (field && !temporal)
   {
@@ -445,6 +449,78 @@ bool vtkBubbleFlowFilter::ResetSimulation(vtkPolyData* input, vtkImageData* fiel
   const bool followField = field && this->AreaMode == AREA_TARGET;
   if (!this->LoadBubbles(input, staticField.get(), temporal, followField))
   {
+    return false;
+  }
+  I.Simulation.Start(I.Frames);
+  return true;
+}
+
+bool vtkBubbleFlowFilter::ResetSurfaceSimulation(vtkPolyData* input, vtkImageData* field, bool temporal)
+{
+  Internals& I = *this->Internal;
+  std::string error;
+  const bubbleflow::InputDimension kind = bubbleflow::ClassifyBubbleInput(input, error);
+  if (kind == bubbleflow::InputDimension::Curves)
+  {
+    int dims[3];
+    field->GetDimensions(dims);
+    vtkErrorMacro(<< "The bubbles are 2D loops but the DriverField input is a 3D volume (" << dims[0]
+                  << " x " << dims[1] << " x " << dims[2]
+                  << " points); a 3D field drives 3D bubbles. Use Bubble Seed with Dimension 3 on "
+                     "the 3D target, or give a 2D target image.");
+    return false;
+  }
+  if (kind == bubbleflow::InputDimension::Empty)
+  {
+    vtkErrorMacro(<< error);
+    return false;
+  }
+  if (temporal)
+  {
+    vtkErrorMacro(<< "The 3D DriverField input changes in time; 3D targets that move or change are "
+                     "not supported yet. Give a static 3D field (one time step).");
+    return false;
+  }
+  const bool followField = this->AreaMode == AREA_TARGET;
+  auto field3D = std::make_shared<bubbleflow::FieldArrays3D>();
+  if (!bubbleflow::FieldArrays3DFromImage(field, this->ForceModel, followField, *field3D, error))
+  {
+    vtkErrorMacro(<< error);
+    return false;
+  }
+  I.Simulation.Reset(ParametersOf(this), this->StepsPerFrame);
+  I.Keyframes = nullptr;
+  I.Mode = Internals::TargetMode::None;
+  std::vector<std::string> warnings;
+  bubbleflow::SurfaceMesh mesh;
+  std::vector<double> seedVolumes;
+  bool ok = bubbleflow::SurfaceFromPolyData(input, mesh, error, warnings, &seedVolumes);
+  for (const std::string& w : warnings)
+  {
+    vtkWarningMacro(<< w);
+  }
+  std::vector<double> volumes;
+  if (ok && followField)
+  {
+    // Several closed surfaces share the target's volume in proportion to
+    // the seed's TargetVolume cell array (Bubble Seed's part volumes), else
+    // to their own volumes (as loops share a 2D target's area).
+    volumes = seedVolumes.empty() ? bubbleflow::ComponentVolumes(mesh) : seedVolumes;
+    double total = 0.0;
+    for (double v : volumes)
+    {
+      total += v;
+    }
+    for (double& v : volumes)
+    {
+      v *= field3D->TargetVolume / total;
+    }
+  }
+  ok = ok && I.Simulation.SetSurface(mesh, volumes, error) &&
+    I.Simulation.SetStaticField3D(std::move(field3D), error);
+  if (!ok)
+  {
+    vtkErrorMacro(<< error);
     return false;
   }
   I.Simulation.Start(I.Frames);
@@ -478,7 +554,8 @@ bool vtkBubbleFlowFilter::LoadBubbles(
       if (haveField)
       {
         error = "The bubbles are 3D surfaces but the DriverField input is a 2D image; a 2D field "
-                "cannot drive a 3D bubble. Disconnect the DriverField, or give 2D loops.";
+                "cannot drive a 3D bubble. Connect Image To Driver Field of a 3D target volume (a "
+                ".vti mask, an image stack, or Surface To Target Volume of a mesh), or give 2D loops.";
         return report(false);
       }
       bubbleflow::SurfaceMesh mesh;

@@ -34,7 +34,14 @@
  *    surface; remeshing to EdgeLength). Coincident points are merged and
  *    each surface oriented outward; open, non-manifold or self-intersecting
  *    surfaces are errors, as are 3D surfaces mixed with polylines and a 2D
- *    DriverField with a 3D bubble.
+ *    DriverField with a 3D bubble (and 2D loops with a 3D DriverField).
+ *    With a 3D DriverField (Image To Driver Field of a volume: more than
+ *    one point along z; field data TargetVolume) each surface is driven
+ *    along its vertex normals by the chosen ForceModel, sampled trilinearly
+ *    (SurfaceRegionDrive), and with AreaMode Target the surfaces share the
+ *    field's TargetVolume in proportion to their own volumes, ramped over
+ *    AreaRampTime. Cubic voxels only; a 3D field that changes in time is
+ *    refused (not supported yet).
  *
  * Port 1 (optional, "DriverField"): the output of vtkImageToDriverField
  * (point arrays DriverField, DriverGradient, SignedDistance, and with its
@@ -348,6 +355,8 @@ private:
   int Advance(vtkInformation* request, int frame, vtkPolyData* output);
   /// Rebuilds the simulation from the inputs (frame 0); false after an error.
   bool ResetSimulation(vtkPolyData* input, vtkImageData* field, bool temporal);
+  /// ResetSimulation for a 3D DriverField: closed surfaces driven by it.
+  bool ResetSurfaceSimulation(vtkPolyData* input, vtkImageData* field, bool temporal);
   /// The input's bubbles into the (reset) simulation, as loops, a film
   /// network or surfaces; false after an error.
   bool LoadBubbles(vtkPolyData* input, const bubbleflow::FieldArrays* staticField, bool temporal, bool followField);

@@ -1,7 +1,9 @@
 #include "vtkBubbleSeedSource.h"
 
+#include "DriverField3D.h"
 #include "InsetSeed.h"
 #include "SeedPlacement.h"
+#include "SeedPlacement3D.h"
 #include "SurfaceMesh.h"
 #include "vtkBubbleFlowPipelineHelpers.h"
 
@@ -120,7 +122,9 @@ bool vtkBubbleSeedSource::PlaceOnTargetImage(
   target->GetDimensions(dims);
   if (dims[2] != 1)
   {
-    vtkErrorMacro(<< "The Target input must be a 2D image (it has " << dims[2] << " slices).");
+    vtkErrorMacro(<< "The Target input is a 3D volume (" << dims[2]
+                  << " slices) but Dimension is 2; set Dimension to 3 for a 3D bubble, or give a "
+                     "2D target image.");
     return false;
   }
   const bubbleflow::Grid2D grid = bubbleflow::ImageGrid(target);
@@ -221,9 +225,26 @@ int vtkBubbleSeedSource::RequestData(
   vtkImageData* target = inputVector[0]->GetNumberOfInformationObjects() > 0
     ? vtkImageData::GetData(inputVector[0], 0)
     : nullptr;
-  if (this->Dimension == 3)
+  if (this->Dimension == 1)
   {
-    return this->MakeSphere(target, output) ? 1 : 0;
+    vtkErrorMacro(<< "Dimension is 1; use 2 (loops), 3 (a surface) or 0 (automatic: 3 on a 3D "
+                     "Target, else 2).");
+    return 0;
+  }
+  const bool haveTarget = target && target->GetNumberOfPoints() > 0;
+  int dimension = this->Dimension;
+  if (dimension == DIMENSION_AUTOMATIC)
+  {
+    int dims[3] = { 1, 1, 1 };
+    if (haveTarget)
+    {
+      target->GetDimensions(dims);
+    }
+    dimension = haveTarget && this->PlaceOnTarget && dims[2] > 1 ? DIMENSION_3D : DIMENSION_2D;
+  }
+  if (dimension == DIMENSION_3D)
+  {
+    return this->MakeSphere(target, inputVector, output) ? 1 : 0;
   }
   if (target && target->GetNumberOfPoints() > 0)
   {
@@ -310,48 +331,130 @@ int vtkBubbleSeedSource::RequestData(
   return 1;
 }
 
-bool vtkBubbleSeedSource::MakeSphere(vtkImageData* target, vtkPolyData* output)
+bool vtkBubbleSeedSource::PlaceSpheresOnTarget(
+  vtkImageData* target, vtkInformationVector** inputVector, std::vector<SeedSphere>& spheres)
 {
-  if (target && target->GetNumberOfPoints() > 0 && this->PlaceOnTarget)
+  int dims[3];
+  target->GetDimensions(dims);
+  if (dims[2] < 2)
   {
-    vtkErrorMacro(<< "Dimension is 3 but a Target is connected: a 2D target image cannot place a 3D "
-                     "bubble. Disconnect the Target (or turn PlaceOnTarget off) and set Center and "
-                     "Radius, or set Dimension to 2.");
+    vtkErrorMacro(<< "Dimension is 3 but the Target is a 2D image (" << dims[0] << " x " << dims[1]
+                  << "); a 3D bubble needs a 3D target volume (a .vti mask, an image stack, or "
+                     "Surface To Target Volume of a mesh). Set Dimension to 2 for a 2D target.");
     return false;
   }
-  if (!std::isfinite(this->Center[0]) || !std::isfinite(this->Center[1]) ||
-    !std::isfinite(this->Center[2]) || !std::isfinite(this->Radius) || !(this->Radius > 0.0))
+  vtkDataArray* maskArray = this->GetInputArrayToProcess(0, inputVector);
+  if (!maskArray || maskArray->GetNumberOfTuples() != target->GetNumberOfPoints())
   {
-    vtkErrorMacro(<< "Center and Radius must be finite and Radius positive.");
+    vtkErrorMacro(<< "The 3D Target input has no mask point array (default 'TargetMask'); connect "
+                     "a target volume or the output of Image To Driver Field.");
     return false;
+  }
+  bubbleflow::Grid3D grid;
+  grid.nx = dims[0];
+  grid.ny = dims[1];
+  grid.nz = dims[2];
+  const int* extent = target->GetExtent();
+  for (int c = 0; c < 3; ++c)
+  {
+    grid.spacing[c] = target->GetSpacing()[c];
+    grid.origin[c] = target->GetOrigin()[c] + extent[2 * c] * grid.spacing[c];
+  }
+  const std::size_t n = grid.Size();
+  std::vector<std::uint8_t> mask(n);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    mask[k] = maskArray->GetComponent(static_cast<vtkIdType>(k), 0) > 0.5 ? 1 : 0;
+  }
+  // The field's own exact inside distance, so the seed and the drive agree
+  // on where the surface is (the blur is not needed; it checks the voxel
+  // cap and the spacing before allocating).
+  bubbleflow::DriverField3DParameters params;
+  params.BlurSigma = 1e-3;
+  params.BandWidth = grid.spacing[0];
+  bubbleflow::DriverField3DResult field;
+  bubbleflow::SphereSeedOptions options;
+  options.OnePerComponent = this->OneBubblePerComponent != 0;
+  bubbleflow::SphereSeeds placed;
+  std::string error;
+  if (!bubbleflow::ComputeDriverField3D(grid, mask.data(), params, field, error) ||
+    !bubbleflow::PlaceSpheres(grid, mask.data(), field.SignedDistance.data(), options, placed, error))
+  {
+    vtkErrorMacro(<< "Cannot place the 3D bubble: " << error << ".");
+    return false;
+  }
+  if (placed.Specks > 0)
+  {
+    vtkWarningMacro(<< placed.Specks << " of the target's " << placed.Components
+                    << " parts are under 1 % of the largest part's volume and get no bubble.");
+  }
+  for (const bubbleflow::SphereSeed& p : placed.Seeds)
+  {
+    spheres.push_back({ { p.Center.x, p.Center.y, p.Center.z }, p.Radius, p.TargetVolume, grid.spacing[0] });
+  }
+  return true;
+}
+
+bool vtkBubbleSeedSource::MakeSphere(
+  vtkImageData* target, vtkInformationVector** inputVector, vtkPolyData* output)
+{
+  std::vector<SeedSphere> spheres;
+  const bool onTarget = target && target->GetNumberOfPoints() > 0 && this->PlaceOnTarget;
+  if (onTarget)
+  {
+    if (!this->PlaceSpheresOnTarget(target, inputVector, spheres))
+    {
+      return false;
+    }
+  }
+  else
+  {
+    spheres.push_back({ { this->Center[0], this->Center[1], this->Center[2] }, this->Radius, 0.0, 0.0 });
   }
   if (this->Resolution != 0 && this->Resolution < 6)
   {
     vtkErrorMacro(<< "Resolution must be at least 6 edges per great circle in 3D (or 0 for 96).");
     return false;
   }
-  // A geodesic icosphere of frequency f has a mean edge of about 1.18 R / f
-  // once projected onto the sphere (IcosphereFrequencyForEdgeLength), so
-  // about 2 pi f / 1.18 = 5.3 f edges along a great circle.
-  const int perCircle = this->Resolution > 0 ? this->Resolution : 96;
-  const int frequency = std::max(1, static_cast<int>(std::lround(perCircle * 1.18 / (2.0 * vtkMath::Pi()))));
-  if (frequency > 1000)
+  bubbleflow::SurfaceMesh mesh;
+  std::vector<double> targetVolumes;
+  for (const SeedSphere& s : spheres)
   {
-    vtkErrorMacro(<< "Resolution " << this->Resolution << " would make " << 10.0 * frequency * frequency
-                  << " vertices; use at most 6000 edges per great circle.");
-    return false;
+    if (!std::isfinite(s.Center[0]) || !std::isfinite(s.Center[1]) || !std::isfinite(s.Center[2]) ||
+      !std::isfinite(s.Radius) || !(s.Radius > 0.0))
+    {
+      vtkErrorMacro(<< "Center and Radius must be finite and Radius positive.");
+      return false;
+    }
+    // A geodesic icosphere of frequency f has a mean edge of about 1.18 R / f
+    // once projected onto the sphere (IcosphereFrequencyForEdgeLength), so
+    // about 2 pi f / 1.18 = 5.3 f edges along a great circle. On a 3D target
+    // with Resolution 0 the edges are about one voxel long, the field's own
+    // resolution (the flow keeps the seed's edge length unless its
+    // EdgeLength is set), however large the target.
+    const int perCircle = this->Resolution > 0 ? this->Resolution : 96;
+    const int frequency = this->Resolution == 0 && s.VoxelSize > 0.0
+      ? bubbleflow::IcosphereFrequencyForEdgeLength(s.Radius, s.VoxelSize)
+      : std::max(1, static_cast<int>(std::lround(perCircle * 1.18 / (2.0 * vtkMath::Pi()))));
+    if (frequency > 1000)
+    {
+      vtkErrorMacro(<< "Resolution " << this->Resolution << " would make " << 10.0 * frequency * frequency
+                    << " vertices; use at most 6000 edges per great circle.");
+      return false;
+    }
+    bubbleflow::AppendSurface(
+      mesh, bubbleflow::MakeIcosphere({ s.Center[0], s.Center[1], s.Center[2] }, s.Radius, frequency));
+    targetVolumes.resize(mesh.Triangles.size(), s.TargetVolume);
   }
-  const bubbleflow::SurfaceMesh sphere = bubbleflow::MakeIcosphere(
-    { this->Center[0], this->Center[1], this->Center[2] }, this->Radius, frequency);
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(static_cast<vtkIdType>(sphere.X.size()));
-  for (std::size_t i = 0; i < sphere.X.size(); ++i)
+  points->SetNumberOfPoints(static_cast<vtkIdType>(mesh.X.size()));
+  for (std::size_t i = 0; i < mesh.X.size(); ++i)
   {
-    points->SetPoint(static_cast<vtkIdType>(i), sphere.X[i].x, sphere.X[i].y, sphere.X[i].z);
+    points->SetPoint(static_cast<vtkIdType>(i), mesh.X[i].x, mesh.X[i].y, mesh.X[i].z);
   }
   vtkNew<vtkCellArray> polys;
-  for (const bubbleflow::Triangle& t : sphere.Triangles)
+  for (const bubbleflow::Triangle& t : mesh.Triangles)
   {
     const vtkIdType ids[3] = { static_cast<vtkIdType>(t[0]), static_cast<vtkIdType>(t[1]),
       static_cast<vtkIdType>(t[2]) };
@@ -359,11 +462,24 @@ bool vtkBubbleSeedSource::MakeSphere(vtkImageData* target, vtkPolyData* output)
   }
   output->SetPoints(points);
   output->SetPolys(polys);
+  if (onTarget)
+  {
+    // The volume each bubble is meant to reach: its part of the target
+    // (Bubble Flow shares the driver field's TargetVolume in proportion).
+    vtkNew<vtkDoubleArray> targetVolume;
+    targetVolume->SetName("TargetVolume");
+    targetVolume->SetNumberOfTuples(static_cast<vtkIdType>(targetVolumes.size()));
+    for (std::size_t t = 0; t < targetVolumes.size(); ++t)
+    {
+      targetVolume->SetValue(static_cast<vtkIdType>(t), targetVolumes[t]);
+    }
+    output->GetCellData()->AddArray(targetVolume);
+  }
   for (int c = 0; c < 3; ++c)
   {
-    this->PlacedCenter[c] = this->Center[c];
+    this->PlacedCenter[c] = spheres.front().Center[c];
   }
-  this->PlacedRadius = this->Radius;
+  this->PlacedRadius = spheres.front().Radius;
   return true;
 }
 

@@ -61,11 +61,32 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
-  /// 2 (default): loops in z = 0, as described above. 3: a 3D bubble, a
+  /// DIMENSION_AUTOMATIC (0, default): 3 with a 3D Target (a volume, more
+  /// than one point along z) and PlaceOnTarget on, else 2; so a user who
+  /// connects a 3D target gets a 3D bubble without setting anything.
+  /// 2: loops in z = 0, as described above. 3: a 3D bubble, a
   /// geodesic icosphere of Radius about Center (z used) whose triangles make
   /// about Resolution edges per great circle (0: 96), for Bubble Flow's 3D
-  /// flow; a Target cannot place a 3D seed (an error).
-  vtkSetClampMacro(Dimension, int, 2, 3);
+  /// flow. With a 3D Target (a volume with a mask point array, e.g. a .vti
+  /// TargetMask, Surface To Target Volume or the 3D Image To Driver Field
+  /// output) and PlaceOnTarget on, Center and Radius are ignored
+  /// (Filters/Core/SeedPlacement3D.h): each 26-connected part of the target
+  /// (with OneBubblePerComponent; parts under 1 % of the largest are skipped
+  /// with a warning; off: the largest part only, with the whole volume) gets
+  /// a sphere at its inside voxel farthest from the target's surface (the
+  /// exact signed distance of Filters/Core/DriverField3D.h), of radius half
+  /// that distance (at most the radius of a sphere of the part's volume),
+  /// with Resolution 0 edges of about one voxel; the cell array TargetVolume
+  /// holds each sphere's part volume, which Bubble Flow grows it to over
+  /// AreaRampTime. A 2D Target with Dimension 3, or a 3D Target with
+  /// Dimension 2, is an error (1 is an error too).
+  enum DimensionType
+  {
+    DIMENSION_AUTOMATIC = 0,
+    DIMENSION_2D = 2,
+    DIMENSION_3D = 3
+  };
+  vtkSetClampMacro(Dimension, int, DIMENSION_AUTOMATIC, DIMENSION_3D);
   vtkGetMacro(Dimension, int);
   ///@}
 
@@ -151,9 +172,20 @@ protected:
   bool SeedOnPart(const bubbleflow::MaskComponent& part, double pixel, SeedLoop& seed);
 
   /// The Dimension 3 seed: an icosphere; false after reporting an error.
-  bool MakeSphere(vtkImageData* target, vtkPolyData* output);
+  bool MakeSphere(vtkImageData* target, vtkInformationVector** inputVector, vtkPolyData* output);
+  struct SeedSphere
+  {
+    std::array<double, 3> Center{};
+    double Radius = 0.0;
+    double TargetVolume = 0.0; ///< 0: no target
+    double VoxelSize = 0.0;    ///< the 3D Target's spacing (0: no target)
+  };
+  /// The Dimension 3 seeds on a 3D Target (one per part with
+  /// OneBubblePerComponent); false after reporting an error.
+  bool PlaceSpheresOnTarget(
+    vtkImageData* target, vtkInformationVector** inputVector, std::vector<SeedSphere>& spheres);
 
-  int Dimension = 2;
+  int Dimension = DIMENSION_AUTOMATIC;
   double Center[3] = { 128.0, 128.0, 0.0 };
   double Radius = 40.0;
   int Resolution = 0;

@@ -4,6 +4,8 @@
 #include "vtkBubbleFlowPipelineHelpers.h"
 
 #include "ShapeMetrics.h"
+#include "ShapeMetrics3D.h"
+#include "vtkSurfaceConversion.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
@@ -83,6 +85,56 @@ void AddColumn(vtkTable* table, const char* name, double value)
   a->InsertNextValue(value);
   table->AddColumn(a);
 }
+
+void AddSimulationTime(vtkPolyData* poly, vtkTable* table)
+{
+  vtkFieldData* fd = poly->GetFieldData();
+  vtkDataArray* time = fd ? fd->GetArray("SimulationTime") : nullptr;
+  if (time && time->GetNumberOfTuples() > 0 && time->GetNumberOfComponents() > 0)
+  {
+    AddColumn(table, "SimulationTime", time->GetComponent(0, 0));
+  }
+}
+
+/// The 3D row: a closed surface against a volume mask (ShapeMetrics3D.h).
+bool Metrics3D(vtkPolyData* poly, vtkImageData* image, const std::vector<std::uint8_t>& mask, vtkTable* table,
+  std::string& error)
+{
+  bubbleflow::SurfaceMesh surface;
+  std::vector<std::string> warnings;
+  if (!bubbleflow::SurfaceFromPolyData(poly, surface, error, warnings))
+  {
+    error = "The bubble is not a closed surface: " + error;
+    return false;
+  }
+  int extent[6];
+  image->GetExtent(extent);
+  bubbleflow::Grid3D grid;
+  grid.nx = extent[1] - extent[0] + 1;
+  grid.ny = extent[3] - extent[2] + 1;
+  grid.nz = extent[5] - extent[4] + 1;
+  for (int a = 0; a < 3; ++a)
+  {
+    grid.spacing[a] = image->GetSpacing()[a];
+    grid.origin[a] = image->GetOrigin()[a] + extent[2 * a] * grid.spacing[a];
+  }
+  bubbleflow::ShapeMetrics3DResult r;
+  if (!bubbleflow::ComputeShapeMetrics3D(grid, mask.data(), surface, r, error))
+  {
+    error = "3D shape metrics: " + error;
+    return false;
+  }
+  AddColumn(table, "IoU", r.IoU);
+  AddColumn(table, "HausdorffDistance", r.Hausdorff);
+  AddColumn(table, "MeanDistance", r.MeanDistance);
+  AddColumn(table, "VolumeError", r.VolumeError);
+  AddColumn(table, "MaxCornerGap", r.CornerGap);
+  vtkNew<vtkIntArray> corners;
+  corners->SetName("CornerCount");
+  corners->InsertNextValue(static_cast<int>(r.CornerVoxels));
+  table->AddColumn(corners);
+  return true;
+}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -138,13 +190,9 @@ int vtkBubbleShapeMetrics::RequestData(
   image->GetExtent(extent);
   const int nx = extent[1] - extent[0] + 1;
   const int ny = extent[3] - extent[2] + 1;
-  if (extent[5] != extent[4])
-  {
-    vtkErrorMacro("The target image has " << (extent[5] - extent[4] + 1)
-                                          << " z slices; shape metrics need a 2D image (one slice).");
-    return 0;
-  }
-  if (nx <= 0 || ny <= 0)
+  const int nz = extent[5] - extent[4] + 1;
+  const bool volume = nz > 1; // a 3D target: the bubble must be a closed surface
+  if (nx <= 0 || ny <= 0 || nz <= 0)
   {
     vtkErrorMacro("The target image is empty.");
     return 0;
@@ -176,18 +224,58 @@ int vtkBubbleShapeMetrics::RequestData(
       << name << "'. Choose the mask array (MaskArray), e.g. TargetMask from Target Image Reader.");
     return 0;
   }
-  const vtkIdType count = static_cast<vtkIdType>(nx) * ny;
+  const vtkIdType count = static_cast<vtkIdType>(nx) * ny * nz;
   if (maskArray->GetNumberOfComponents() != 1 || maskArray->GetNumberOfTuples() != count)
   {
-    vtkErrorMacro("Mask array '" << name << "' must have one component and one value per pixel ("
+    vtkErrorMacro("Mask array '" << name << "' must have one component and one value per "
+                                 << (volume ? "voxel" : "pixel") << " ("
                                  << maskArray->GetNumberOfComponents() << " components, "
                                  << maskArray->GetNumberOfTuples() << " values for " << count
-                                 << " pixels).");
+                                 << (volume ? " voxels)." : " pixels)."));
     return 0;
   }
 
   try
   {
+    std::string error;
+    const bubbleflow::InputDimension dimension = bubbleflow::ClassifyBubbleInput(poly, error);
+    if (!error.empty())
+    {
+      vtkErrorMacro(<< error);
+      return 0;
+    }
+    if (volume && dimension != bubbleflow::InputDimension::Surface)
+    {
+      vtkErrorMacro("The target is a 3D volume (" << nz << " z slices) but the bubble is not a closed 3D "
+                                                  << "surface (2D loops or nothing). Compare 2D loops with a 2D "
+                                                  << "target image, or run the bubble in 3D (Bubble Seed with "
+                                                  << "Dimension 3).");
+      return 0;
+    }
+    if (!volume && dimension == bubbleflow::InputDimension::Surface)
+    {
+      vtkErrorMacro("The bubble is a closed 3D surface but the target image is 2D (one z slice). Compare it "
+                    "with a 3D target volume (e.g. Surface To Target Volume, or a .vti mask).");
+      return 0;
+    }
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(count));
+    for (vtkIdType k = 0; k < count; ++k)
+    {
+      mask[static_cast<std::size_t>(k)] = maskArray->GetComponent(k, 0) > 0.5 ? 1 : 0;
+    }
+    vtkNew<vtkTable> table;
+    if (volume)
+    {
+      if (!Metrics3D(poly, image, mask, table, error))
+      {
+        vtkErrorMacro(<< error);
+        return 0;
+      }
+      AddSimulationTime(poly, table);
+      output->ShallowCopy(table);
+      return 1;
+    }
+
     const auto loops = ExtractLoops(poly);
     if (loops.empty())
     {
@@ -202,16 +290,9 @@ int vtkBubbleShapeMetrics::RequestData(
       return 0;
     }
 
-    std::vector<std::uint8_t> mask(static_cast<std::size_t>(count));
-    for (vtkIdType k = 0; k < count; ++k)
-    {
-      mask[static_cast<std::size_t>(k)] = maskArray->GetComponent(k, 0) > 0.5 ? 1 : 0;
-    }
-
     const bubbleflow::ShapeMetricsResult r =
       bubbleflow::ComputeShapeMetrics(grid, mask.data(), loops, this->CornerAngle);
 
-    vtkNew<vtkTable> table;
     AddColumn(table, "IoU", r.IoU);
     AddColumn(table, "HausdorffDistance", r.Hausdorff);
     AddColumn(table, "MeanDistance", r.MeanDistance);
@@ -221,12 +302,7 @@ int vtkBubbleShapeMetrics::RequestData(
     corners->SetName("CornerCount");
     corners->InsertNextValue(r.CornerCount);
     table->AddColumn(corners);
-    vtkFieldData* fd = poly->GetFieldData();
-    vtkDataArray* time = fd ? fd->GetArray("SimulationTime") : nullptr;
-    if (time && time->GetNumberOfTuples() > 0 && time->GetNumberOfComponents() > 0)
-    {
-      AddColumn(table, "SimulationTime", time->GetComponent(0, 0));
-    }
+    AddSimulationTime(poly, table);
     output->ShallowCopy(table);
   }
   catch (const std::exception& e)

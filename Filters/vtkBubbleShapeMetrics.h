@@ -30,9 +30,19 @@
  *   `SimulationTime` (first value).
  * Undefined values (an empty mask) are NaN.
  *
+ * 3D: with a target volume (more than one z slice, cubic voxels) the
+ * bubble must be a closed triangle surface (Bubble Flow in 3D, a source);
+ * bubbleflow::ComputeShapeMetrics3D (ShapeMetrics3D.h) fills the same
+ * columns in voxels: `IoU` (voxel centres inside the surface, exact
+ * winding number), `HausdorffDistance` and `MeanDistance` (surface vertices
+ * <-> the mask's boundary faces), `VolumeError` (relative, in place of
+ * AreaError), `MaxCornerGap` (largest distance from a convex corner or edge
+ * voxel's outer corner to the surface) and `CornerCount` (those voxels).
+ *
  * Errors (vtkErrorMacro, RequestData returns 0, empty table): a missing
  * input, a missing or multi-component mask array, a polydata without any
- * loop of at least 3 points, an image with more than one z slice or an
+ * loop of at least 3 points, 2D loops with a 3D target or a 3D surface with
+ * a 2D target, a surface that is not closed, non-cubic voxels, or an
  * oriented (non-identity direction) image. No exception escapes.
  *
  * @sa vtkTargetImageReader vtkImageToDriverField vtkBubbleFlowFilter

@@ -11,6 +11,7 @@
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
+#include "vtkIntArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkObjectFactory.h"
@@ -18,10 +19,18 @@
 #include "vtkStreamingDemandDrivenPipeline.h"
 
 #include "DriverField.h"
+#include "DriverField3D.h"
+#include "MaskTopology.h"
 
+#include <algorithm>
+#include <climits>
 #include <cstring>
 #include <exception>
 #include <string>
+#include <vector>
+#include <chrono>
+#include <cstdio>
+static double Now(){return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();}
 
 vtkStandardNewMacro(vtkImageToDriverField);
 
@@ -36,10 +45,63 @@ constexpr const char* kSignedDistanceName = "SignedDistance";
 constexpr const char* kFieldCoarseName = "DriverFieldCoarse";
 constexpr const char* kGradientCoarseName = "DriverGradientCoarse";
 constexpr const char* kTargetAreaName = "TargetArea";
+constexpr const char* kTargetVolumeName = "TargetVolume";
+constexpr const char* kTargetGenusName = "TargetGenus";
+
+/// True when the mask array's name is one of the output arrays (it is then
+/// replaced by them instead of passed through).
+bool MaskNameClashes(const char* maskName, bool coarse)
+{
+  return maskName &&
+    (std::strcmp(maskName, kFieldName) == 0 || std::strcmp(maskName, kGradientName) == 0 ||
+      std::strcmp(maskName, kSignedDistanceName) == 0 ||
+      (coarse &&
+        (std::strcmp(maskName, kFieldCoarseName) == 0 ||
+          std::strcmp(maskName, kGradientCoarseName) == 0)));
+}
+
+vtkSmartPointer<vtkDoubleArray> OneDouble(const char* name, double value)
+{
+  auto a = vtkSmartPointer<vtkDoubleArray>::New();
+  a->SetName(name);
+  a->SetNumberOfTuples(1);
+  a->SetValue(0, value);
+  return a;
+}
+
+vtkSmartPointer<vtkFloatArray> FloatArray(const char* name, const std::vector<float>& values)
+{
+  auto a = vtkSmartPointer<vtkFloatArray>::New();
+  a->SetName(name);
+  a->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
+  std::memcpy(a->GetPointer(0), values.data(), values.size() * sizeof(float));
+  return a;
+}
+
+/// The core's description of a volume's lattice: its point (i, j, k) is at
+/// origin + (extent min + (i, j, k)) x spacing, in vtkImageData point order.
+bubbleflow::Grid3D VolumeGrid(vtkImageData* image)
+{
+  int extent[6];
+  image->GetExtent(extent);
+  const double* origin = image->GetOrigin();
+  const double* spacing = image->GetSpacing();
+  bubbleflow::Grid3D grid;
+  grid.nx = extent[1] - extent[0] + 1;
+  grid.ny = extent[3] - extent[2] + 1;
+  grid.nz = extent[5] - extent[4] + 1;
+  for (int a = 0; a < 3; ++a)
+  {
+    grid.spacing[a] = spacing[a];
+    grid.origin[a] = origin[a] + extent[2 * a] * spacing[a];
+  }
+  return grid;
+}
 }
 
 //------------------------------------------------------------------------------
 vtkImageToDriverField::vtkImageToDriverField()
+  : MaximumVoxels(static_cast<vtkIdType>(bubbleflow::kDefaultMaximumVoxels))
 {
   this->SetInputArrayToProcess(
     0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, kDefaultMaskArray);
@@ -52,6 +114,7 @@ void vtkImageToDriverField::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "BandWidth: " << this->BandWidth << "\n";
   os << indent << "BlurSigma: " << this->BlurSigma << "\n";
   os << indent << "CoarseBlurSigma: " << this->CoarseBlurSigma << "\n";
+  os << indent << "MaximumVoxels: " << this->MaximumVoxels << "\n";
 }
 
 //------------------------------------------------------------------------------
@@ -128,12 +191,6 @@ int vtkImageToDriverField::Execute(
   const int nx = extent[1] - extent[0] + 1;
   const int ny = extent[3] - extent[2] + 1;
   const int nz = extent[5] - extent[4] + 1;
-  if (nz != 1)
-  {
-    vtkErrorMacro(<< "the input is a 3D image (" << nz
-                  << " slices); the driver field needs a single-slice XY image");
-    return 0;
-  }
 
   vtkDataArray* maskArray = this->GetInputArrayToProcess(0, inputVector);
   const char* name = nullptr;
@@ -157,6 +214,17 @@ int vtkImageToDriverField::Execute(
 
   this->SetProgressText("Driver field");
   this->UpdateProgress(0.0);
+  if (nz > 1)
+  {
+    if (!this->Execute3D(input, maskArray, output))
+    {
+      output->Initialize();
+      return 0;
+    }
+    CropToUpdateExtent(output, extent, outputVector);
+    this->UpdateProgress(1.0);
+    return 1;
+  }
 
   cv::Mat mask;
   std::string error;
@@ -211,14 +279,7 @@ int vtkImageToDriverField::Execute(
 
   output->CopyStructure(input);
   vtkPointData* pd = output->GetPointData();
-  const char* maskName = maskArray->GetName();
-  const bool maskNameClashes = maskName &&
-    (std::strcmp(maskName, kFieldName) == 0 || std::strcmp(maskName, kGradientName) == 0 ||
-      std::strcmp(maskName, kSignedDistanceName) == 0 ||
-      (coarse &&
-        (std::strcmp(maskName, kFieldCoarseName) == 0 ||
-          std::strcmp(maskName, kGradientCoarseName) == 0)));
-  if (!maskNameClashes)
+  if (!MaskNameClashes(maskArray->GetName(), coarse))
   {
     pd->AddArray(maskArray);
   }
@@ -237,12 +298,17 @@ int vtkImageToDriverField::Execute(
     fd->ShallowCopy(inFd);
   }
   fd->RemoveArray(kTargetAreaName);
-  auto area = vtkSmartPointer<vtkDoubleArray>::New();
-  area->SetName(kTargetAreaName);
-  area->SetNumberOfTuples(1);
-  area->SetValue(0, result.TargetArea);
-  fd->AddArray(area);
+  fd->AddArray(OneDouble(kTargetAreaName, result.TargetArea));
 
+  CropToUpdateExtent(output, extent, outputVector);
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkImageToDriverField::CropToUpdateExtent(
+  vtkImageData* output, const int extent[6], vtkInformationVector* outputVector)
+{
   // Deliver what was asked: the field was computed on the whole image, so a
   // cropped piece has the same values as the whole run.
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
@@ -263,6 +329,129 @@ int vtkImageToDriverField::Execute(
       output->Crop(update);
     }
   }
-  this->UpdateProgress(1.0);
+}
+
+//------------------------------------------------------------------------------
+int vtkImageToDriverField::Execute3D(
+  vtkImageData* input, vtkDataArray* maskArray, vtkImageData* output)
+{
+  const bubbleflow::Grid3D grid = VolumeGrid(input);
+  // The cap is checked before the mask, the field or the topology allocate
+  // anything (the core checks it again for its own callers).
+  const std::size_t voxels = grid.Size();
+  if (voxels > static_cast<std::size_t>(this->MaximumVoxels))
+  {
+    vtkErrorMacro(<< "the input volume has " << voxels << " voxels (" << grid.nx << " x "
+                  << grid.ny << " x " << grid.nz << "), over MaximumVoxels = "
+                  << this->MaximumVoxels
+                  << "; resample it to fewer voxels (vtkImageResample, ParaView's Resample To "
+                     "Image) or raise MaximumVoxels if the machine has the memory (about 55 "
+                     "bytes per voxel)");
+    return 0;
+  }
+  if (static_cast<long long>(grid.ny) * grid.nz > INT_MAX)
+  {
+    vtkErrorMacro(<< "the input volume " << grid.nx << " x " << grid.ny << " x " << grid.nz
+                  << " has too many rows; resample it to fewer voxels");
+    return 0;
+  }
+  if (this->CoarseBlurSigma > 0.0)
+  {
+    vtkWarningMacro(<< "CoarseBlurSigma " << this->CoarseBlurSigma
+                    << " is ignored for a 3D input: the coarse field is 2D-only, so no "
+                       "DriverFieldCoarse/DriverGradientCoarse arrays are made; set it to 0 "
+                       "to silence this warning");
+  }
+
+  double T0 = Now();
+  // One row of the cv::Mat per (j, k) line of voxels: vtkImageData point order.
+  cv::Mat mask;
+  std::string error;
+  if (!vtkOpenCVImageBridge::ArrayToMask(
+        maskArray, grid.nx, grid.ny * grid.nz, kMaskInsideThreshold, mask, error))
+  {
+    vtkErrorMacro(<< error << "; choose the mask array in MaskArray");
+    return 0;
+  }
+  const std::uint8_t* maskData = mask.ptr<std::uint8_t>();
+
+  bubbleflow::DriverField3DParameters params;
+  params.BandWidth = this->BandWidth;
+  params.BlurSigma = this->BlurSigma;
+  params.ComputeSignedDistance = true;
+  params.MaximumVoxels = static_cast<std::size_t>(this->MaximumVoxels);
+  bubbleflow::DriverField3DResult result;
+  if (!bubbleflow::ComputeDriverField3D(grid, maskData, params, result, error))
+  {
+    vtkErrorMacro(<< error);
+    return 0;
+  }
+  result.Scratch.reset(); // the working arrays are not needed any more
+  double T1 = Now(); fprintf(stderr, "field %.3f (mask %.3f dist %.3f blur %.3f)\n", T1 - T0, result.Seconds.Mask, result.Seconds.Distance, result.Seconds.Blur);
+  this->UpdateProgress(0.7);
+
+  bubbleflow::MaskTopology topology;
+  const bool haveTopology =
+    bubbleflow::ComputeMaskTopology(grid, maskData, topology, error, params.MaximumVoxels);
+  if (!haveTopology)
+  {
+    vtkWarningMacro(<< "the target's genus was not computed (" << error
+                    << "); the field is complete, only TargetGenus is missing");
+  }
+  else if (topology.Genus > 0)
+  {
+    vtkWarningMacro(<< "the target has " << topology.Genus << " handle(s) (genus "
+                    << topology.Genus
+                    << ", e.g. a torus); a bubble that starts as a sphere cannot take it: the "
+                       "flow keeps the sphere's topology, so each hole stays covered by a film. "
+                       "Fill the holes, or cut each ring open, for a target a bubble can take");
+  }
+  this->UpdateProgress(0.8);
+  double T2 = Now(); fprintf(stderr, "topology %.3f\n", T2 - T1);
+  vtkSmartPointer<vtkFloatArray> field = FloatArray(kFieldName, result.Field);
+  vtkSmartPointer<vtkFloatArray> distance = FloatArray(kSignedDistanceName, result.SignedDistance);
+  result.Field = std::vector<float>();
+  result.SignedDistance = std::vector<float>();
+  auto gradient = vtkSmartPointer<vtkFloatArray>::New();
+  gradient->SetName(kGradientName);
+  gradient->SetNumberOfComponents(3);
+  gradient->SetNumberOfTuples(static_cast<vtkIdType>(voxels));
+  float* g = gradient->GetPointer(0);
+  for (std::size_t v = 0; v < voxels; ++v)
+  {
+    g[3 * v] = result.GradientX[v];
+    g[3 * v + 1] = result.GradientY[v];
+    g[3 * v + 2] = result.GradientZ[v];
+  }
+
+  fprintf(stderr, "arrays %.3f\n", Now() - T2);
+  output->CopyStructure(input);
+  vtkPointData* pd = output->GetPointData();
+  if (!MaskNameClashes(maskArray->GetName(), false))
+  {
+    pd->AddArray(maskArray);
+  }
+  pd->SetScalars(field);
+  pd->SetVectors(gradient);
+  pd->AddArray(distance);
+
+  vtkFieldData* fd = output->GetFieldData();
+  if (vtkFieldData* inFd = input->GetFieldData())
+  {
+    fd->ShallowCopy(inFd);
+  }
+  // A volume has no area; TargetVolume and TargetGenus are this target's.
+  fd->RemoveArray(kTargetAreaName);
+  fd->RemoveArray(kTargetVolumeName);
+  fd->RemoveArray(kTargetGenusName);
+  fd->AddArray(OneDouble(kTargetVolumeName, result.TargetVolume));
+  if (haveTopology)
+  {
+    auto genus = vtkSmartPointer<vtkIntArray>::New();
+    genus->SetName(kTargetGenusName);
+    genus->SetNumberOfTuples(1);
+    genus->SetValue(0, static_cast<int>(std::min<long long>(topology.Genus, INT_MAX)));
+    fd->AddArray(genus);
+  }
   return 1;
 }

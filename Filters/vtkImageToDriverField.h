@@ -3,13 +3,14 @@
  * @class   vtkImageToDriverField
  * @brief   Turns a target mask image into the driver field a bubble follows.
  *
- * Input: a single-slice vtkImageData (z extent of one point) with a numeric,
- * one-component mask point array chosen with SetInputArrayToProcess(0, ...)
- * (default: point array "TargetMask"). A value > 0.5 is inside the target;
- * anything else, NaN included, is outside. Square pixels only.
+ * Input: a vtkImageData with a numeric, one-component mask point array
+ * chosen with SetInputArrayToProcess(0, ...) (default: point array
+ * "TargetMask"). A value > 0.5 is inside the target; anything else, NaN
+ * included, is outside. Square pixels (cubic voxels in 3D) only. A single
+ * slice (one point along z) is a 2D image, more is a 3D volume.
  *
- * Output: the input geometry (extent, origin, spacing, direction) with point
- * arrays
+ * 2D output: the input geometry (extent, origin, spacing, direction) with
+ * point arrays
  *  - "DriverField" (float, active scalars): the band of full width BandWidth
  *    along the target outline, Gaussian-blurred with standard deviation
  *    BlurSigma, normalised to a maximum of 1 (dimensionless);
@@ -27,6 +28,27 @@
  * data is passed through. Definitions, border handling and scaling are in
  * Filters/Core/DriverField.h (bubbleflow::ComputeDriverField does the work).
  *
+ * 3D output (a volume, e.g. a .vti mask, a thresholded scalar, or a stack of
+ * slices from the Target Image Reader's ReadAsImageStack): the same geometry
+ * and arrays computed in 3D by bubbleflow::ComputeDriverField3D
+ * (Filters/Core/DriverField3D.h: exact Euclidean signed distance, band,
+ * separable Gaussian, central-difference gradient):
+ *  - "DriverField" (float, active scalars), "SignedDistance" (float, world
+ *    units, < 0 inside) and the mask array, as in 2D;
+ *  - "DriverGradient" (float 3-vector, active vectors): (d/dx, d/dy, d/dz)
+ *    per world unit;
+ *  - no coarse arrays: CoarseBlurSigma > 0 gives a warning (the coarse field
+ *    is 2D-only) and is otherwise ignored;
+ * field data "TargetVolume" (double, world units cubed: inside voxels times
+ * voxel volume) and "TargetGenus" (int: the number of handles of the
+ * target's surface, bubbleflow::ComputeMaskTopology, inside voxels
+ * 26-connected, outside 6-connected); an input "TargetArea" is removed (a
+ * volume has none). A genus above 0 (a torus) gives a warning: a bubble that
+ * starts as a sphere keeps its topology and cannot take such a target. A
+ * volume that is all inside is valid: its surface runs along the volume's
+ * faces. Volumes over MaximumVoxels are refused before anything is
+ * allocated.
+ *
  * Lengths (BandWidth, BlurSigma) are world units: pixels times spacing.
  * The defaults (4 and 3) suit a target of a few hundred pixels at spacing 1.
  *
@@ -40,10 +62,11 @@
  * mpiexec, cv::setNumThreads is the application's decision).
  *
  * Errors (vtkErrorMacro, RequestData returns 0): no input, missing or
- * multi-component mask array, a 3D image, a mask without inside pixels,
- * non-square pixels, non-positive or NaN BandWidth/BlurSigma, a BlurSigma or
- * CoarseBlurSigma larger than the image. An image with
- * no points (an empty piece) gives an empty output without error.
+ * multi-component mask array, a mask without inside pixels (voxels),
+ * non-square pixels or anisotropic voxels (resample first), a volume over
+ * MaximumVoxels, non-positive or NaN BandWidth/BlurSigma, a BlurSigma or
+ * (2D) CoarseBlurSigma larger than the image or volume. An image with no
+ * points (an empty piece) gives an empty output without error.
  */
 #ifndef vtkImageToDriverField_h
 #define vtkImageToDriverField_h
@@ -91,6 +114,17 @@ public:
   vtkGetMacro(CoarseBlurSigma, double);
   ///@}
 
+  ///@{
+  /**
+   * Largest 3D input accepted, in voxels (nx x ny x nz, at least 1),
+   * checked before anything is allocated. Default 67108864 (2^26, the Target
+   * Image Reader's pixel cap); the 3D field needs about 35 bytes per voxel,
+   * so the default allows about 2.3 GB. 2D images are not affected.
+   */
+  vtkSetClampMacro(MaximumVoxels, vtkIdType, 1, VTK_ID_MAX);
+  vtkGetMacro(MaximumVoxels, vtkIdType);
+  ///@}
+
 protected:
   vtkImageToDriverField();
   ~vtkImageToDriverField() override = default;
@@ -102,9 +136,15 @@ protected:
   double BandWidth = 4.0;
   double BlurSigma = 3.0;
   double CoarseBlurSigma = 0.0;
+  vtkIdType MaximumVoxels = vtkIdType(1) << 26;
 
 private:
   int Execute(vtkInformationVector** inputVector, vtkInformationVector* outputVector);
+  /// The 3D path of Execute (nz > 1); the output structure is not yet set.
+  int Execute3D(vtkImageData* input, vtkDataArray* maskArray, vtkImageData* output);
+  /// Crops the output to the UPDATE_EXTENT when it asks for a sub-extent.
+  static void CropToUpdateExtent(
+    vtkImageData* output, const int extent[6], vtkInformationVector* outputVector);
 
   vtkImageToDriverField(const vtkImageToDriverField&) = delete;
   void operator=(const vtkImageToDriverField&) = delete;

@@ -1,13 +1,17 @@
 // BubbleFlow: triangle surfaces <-> the 3D core. See vtkSurfaceConversion.h.
 #include "vtkSurfaceConversion.h"
 
+#include "BubbleSolver.h"
 #include "SurfaceSolver.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
+#include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
+#include "vtkImageData.h"
 #include "vtkIntArray.h"
+#include "vtkMatrix3x3.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
@@ -76,8 +80,8 @@ InputDimension ClassifyBubbleInput(vtkPolyData* input, std::string& error)
   return InputDimension::Surface;
 }
 
-bool SurfaceFromPolyData(
-  vtkPolyData* input, SurfaceMesh& mesh, std::string& error, std::vector<std::string>& warnings)
+bool SurfaceFromPolyData(vtkPolyData* input, SurfaceMesh& mesh, std::string& error,
+  std::vector<std::string>& warnings, std::vector<double>* componentTargetVolumes)
 {
   mesh = SurfaceMesh();
   const vtkIdType np = input->GetNumberOfPoints();
@@ -122,6 +126,35 @@ bool SurfaceFromPolyData(
   if (!os.str().empty())
   {
     warnings.push_back("Input surface repaired: " + os.str());
+  }
+  if (componentTargetVolumes)
+  {
+    componentTargetVolumes->clear();
+    vtkDataArray* cellTarget = input->GetCellData()->GetArray("TargetVolume");
+    const vtkIdType first = input->GetVerts()->GetNumberOfCells() + input->GetLines()->GetNumberOfCells();
+    if (cellTarget && report.DroppedTriangles == 0 &&
+      cellTarget->GetNumberOfTuples() >= first + static_cast<vtkIdType>(mesh.Triangles.size()))
+    {
+      // CleanSurface keeps the triangles in input order and numbers the
+      // components by their first triangle.
+      std::vector<double> values(static_cast<std::size_t>(ComponentCount(mesh)), 0.0);
+      std::vector<bool> seen(values.size(), false);
+      bool usable = true;
+      for (std::size_t t = 0; t < mesh.Triangles.size(); ++t)
+      {
+        const std::size_t c = static_cast<std::size_t>(mesh.Component[t]);
+        if (!seen[c])
+        {
+          seen[c] = true;
+          values[c] = cellTarget->GetComponent(first + static_cast<vtkIdType>(t), 0);
+          usable = usable && values[c] > 0.0 && std::isfinite(values[c]);
+        }
+      }
+      if (usable)
+      {
+        *componentTargetVolumes = std::move(values);
+      }
+    }
   }
   return true;
 }
@@ -204,4 +237,131 @@ void PolyDataFromSurface(SurfaceSolver& solver, vtkPolyData* output)
   output->GetFieldData()->AddArray(time);
   output->GetFieldData()->AddArray(steps);
 }
+//------------------------------------------------------------------------------
+bool IsVolumeImage(vtkImageData* image)
+{
+  int dims[3];
+  image->GetDimensions(dims);
+  return dims[2] > 1;
+}
+
+namespace
+{
+/// One component of a point array into a float vector (missing: empty).
+void CopyComponent3D(vtkDataArray* a, int component, std::vector<float>& out)
+{
+  out.clear();
+  if (!a)
+  {
+    return;
+  }
+  const vtkIdType n = a->GetNumberOfTuples();
+  out.resize(static_cast<std::size_t>(n));
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    out[static_cast<std::size_t>(i)] = static_cast<float>(a->GetComponent(i, component));
+  }
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+bool FieldArrays3DFromImage(
+  vtkImageData* field, int forceModel, bool needVolume, FieldArrays3D& out, std::string& error)
+{
+  out = FieldArrays3D();
+  int dims[3];
+  field->GetDimensions(dims);
+  std::ostringstream os;
+  if (dims[0] < 2 || dims[1] < 2 || dims[2] < 2)
+  {
+    os << "The 3D DriverField input is " << dims[0] << " x " << dims[1] << " x " << dims[2]
+       << " points; a volume needs at least 2 along every side.";
+    error = os.str();
+    return false;
+  }
+  const double* h = field->GetSpacing();
+  const double hmax = std::max({ std::abs(h[0]), std::abs(h[1]), std::abs(h[2]) });
+  if (!(h[0] > 0.0 && h[1] > 0.0 && h[2] > 0.0) || !std::isfinite(hmax))
+  {
+    os << "The 3D DriverField input has spacing (" << h[0] << ", " << h[1] << ", " << h[2]
+       << "); every spacing must be positive.";
+    error = os.str();
+    return false;
+  }
+  if (hmax - std::min({ h[0], h[1], h[2] }) > 1e-6 * hmax)
+  {
+    os << "The 3D DriverField input has spacing (" << h[0] << ", " << h[1] << ", " << h[2]
+       << "); the bubble needs cubic voxels. Resample the target (Resample To Image) before Image "
+          "To Driver Field.";
+    error = os.str();
+    return false;
+  }
+  vtkMatrix3x3* dir = field->GetDirectionMatrix();
+  if (dir && !dir->IsIdentity())
+  {
+    error = "The 3D DriverField input has a rotated direction matrix; the bubble flow needs an "
+            "axis-aligned volume (reset the image's direction, or resample it).";
+    return false;
+  }
+  vtkPointData* pd = field->GetPointData();
+  const auto model = static_cast<ForceModel>(forceModel);
+  const bool distanceModel = model == ForceModel::Region || model == ForceModel::SignedDistance;
+  vtkDataArray* phi = pd->GetArray("SignedDistance");
+  vtkDataArray* rho = pd->GetArray("DriverField");
+  vtkDataArray* grad = pd->GetArray("DriverGradient");
+  if (distanceModel && !phi)
+  {
+    error = "The 3D DriverField input has no point array 'SignedDistance', which the chosen "
+            "ForceModel needs; connect the output of Image To Driver Field.";
+    return false;
+  }
+  if (!distanceModel && (!rho || !grad || grad->GetNumberOfComponents() != 3))
+  {
+    error = "The 3D DriverField input needs point arrays 'DriverField' and 'DriverGradient' (3 "
+            "components) for the chosen ForceModel; connect the output of Image To Driver Field.";
+    return false;
+  }
+  if (distanceModel)
+  {
+    CopyComponent3D(phi, 0, out.SignedDistance);
+  }
+  else
+  {
+    CopyComponent3D(rho, 0, out.Field);
+    CopyComponent3D(grad, 0, out.GradientX);
+    CopyComponent3D(grad, 1, out.GradientY);
+    CopyComponent3D(grad, 2, out.GradientZ);
+  }
+  out.Grid.nx = dims[0];
+  out.Grid.ny = dims[1];
+  out.Grid.nz = dims[2];
+  field->GetOrigin(out.Grid.origin);
+  // A cropped extent starts at its own first point.
+  const int* extent = field->GetExtent();
+  for (int c = 0; c < 3; ++c)
+  {
+    out.Grid.origin[c] += extent[2 * c] * h[c];
+    out.Grid.spacing[c] = h[c];
+  }
+  if (needVolume)
+  {
+    vtkDataArray* tv = field->GetFieldData()->GetArray("TargetVolume");
+    out.TargetVolume = tv && tv->GetNumberOfTuples() > 0 ? tv->GetComponent(0, 0) : 0.0;
+    if (!tv)
+    {
+      error = "The 3D DriverField input has no 'TargetVolume' field data; produce it with Image To "
+              "Driver Field, or set AreaMode to Input.";
+      return false;
+    }
+    if (!(out.TargetVolume > 0.0) || !std::isfinite(out.TargetVolume))
+    {
+      os << "The driver field's TargetVolume is " << out.TargetVolume
+         << "; the target volume is empty. Check the mask (Threshold, InvertMask).";
+      error = os.str();
+      return false;
+    }
+  }
+  return true;
+}
+
 } // namespace bubbleflow

@@ -9,11 +9,13 @@
 #ifndef vtkSurfaceConversion_h
 #define vtkSurfaceConversion_h
 
+#include "FieldArrays3D.h"
 #include "SurfaceMesh.h"
 
 #include <string>
 #include <vector>
 
+class vtkImageData;
 class vtkPolyData;
 
 namespace bubbleflow
@@ -37,8 +39,25 @@ InputDimension ClassifyBubbleInput(vtkPolyData* input, std::string& error);
 /// The input's triangles as a cleaned surface (CleanSurface: coincident
 /// points merged, each component oriented outward); `warnings` says what
 /// was repaired. False with `error` when it cannot be a bubble.
-bool SurfaceFromPolyData(
-  vtkPolyData* input, SurfaceMesh& mesh, std::string& error, std::vector<std::string>& warnings);
+/// With `componentTargetVolumes`: the input's cell array TargetVolume per
+/// connected surface (Bubble Seed's part volumes; the value of the
+/// surface's first triangle), or empty when the array is missing, not
+/// positive, or triangles were dropped by the repair.
+bool SurfaceFromPolyData(vtkPolyData* input, SurfaceMesh& mesh, std::string& error,
+  std::vector<std::string>& warnings, std::vector<double>* componentTargetVolumes = nullptr);
+
+/// True for an image with more than one point along z (a 3D driver field or
+/// target volume); a 2D image has one.
+bool IsVolumeImage(vtkImageData* image);
+
+/// A 3D DriverField image (Image To Driver Field of a volume) into core
+/// arrays: SignedDistance for the Region and SignedDistance models,
+/// DriverField + DriverGradient (3 components) for Gradient and LogGradient,
+/// and with `needVolume` the field data TargetVolume (> 0). False with
+/// `error` saying what is missing or wrong (non-cubic or non-positive
+/// spacing, fewer than 2 points along a side, a non-identity direction).
+bool FieldArrays3DFromImage(
+  vtkImageData* field, int forceModel, bool needVolume, FieldArrays3D& out, std::string& error);
 
 /// The solver's surfaces as triangles: point arrays Velocity (3), Curvature
 /// (mean curvature H = kappa_1 + kappa_2, 2/R on a sphere), DrivingForce (3),

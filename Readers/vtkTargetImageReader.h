@@ -43,6 +43,23 @@
  * error naming both files and both sizes ("The images of a series must share
  * their size: ..."), and a failing file leaves the series' WHOLE_EXTENT in
  * place so the other time steps still read. Outside a series nothing changes.
+ *
+ * Image stack (ReadAsImageStack on, as ParaView's own image readers): the
+ * files given with AddFileName (or FileName alone when none were added) are
+ * the slices of one 3D volume, in the order given, instead of time steps:
+ * extent (0..w-1, 0..h-1, 0..n-1), spacing (PixelSize, PixelSize,
+ * PixelSize), slice k at z = k * PixelSize (cubic voxels, as the 3D driver
+ * field needs), the same TargetMask and Intensity arrays, and field data
+ * `TargetVolume` (inside voxels times PixelSize^3, world units cubed)
+ * instead of TargetArea. A stack of one file is that file's 2D image,
+ * exactly as with ReadAsImageStack off. Every slice must have the first
+ * one's size (checked from the headers, before decoding: an error names
+ * both files and both sizes) and MaximumPixels caps the whole stack's voxel
+ * count. A NAME.png.series file lists a time series and is refused in a
+ * stack. In ParaView the Target Image Reader proxy (vtkImageFileSeriesReader)
+ * hands the whole file list to this reader when its ReadAsImageStack is on
+ * and publishes no time steps. Off (default): FileName is read, the file
+ * list is ignored, nothing changes.
  */
 #ifndef vtkTargetImageReader_h
 #define vtkTargetImageReader_h
@@ -51,6 +68,7 @@
 #include "vtkImageAlgorithm.h"
 
 #include <string> // for std::string
+#include <vector> // for std::vector
 
 class BUBBLEFLOWREADERS_EXPORT vtkTargetImageReader : public vtkImageAlgorithm
 {
@@ -92,9 +110,28 @@ public:
 
   ///@{
   /// Images with more pixels than this are refused before decoding.
-  /// Default 64 Mpixel (64*1024*1024); at least 1.
+  /// Default 64 Mpixel (64*1024*1024); at least 1. For an image stack the
+  /// cap applies to the whole volume (width x height x slices).
   vtkSetClampMacro(MaximumPixels, vtkIdType, 1, VTK_ID_MAX);
   vtkGetMacro(MaximumPixels, vtkIdType);
+  ///@}
+
+  ///@{
+  /// Off (default): read FileName as one 2D image. On: read the file list
+  /// (AddFileName; FileName when the list is empty) as the slices of one 3D
+  /// volume, slice k at z = k * PixelSize.
+  vtkSetMacro(ReadAsImageStack, vtkTypeBool);
+  vtkGetMacro(ReadAsImageStack, vtkTypeBool);
+  vtkBooleanMacro(ReadAsImageStack, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// The slices of an image stack, bottom (z = 0) first; only read with
+  /// ReadAsImageStack on. GetFileNameAt returns nullptr out of range.
+  void AddFileName(const char* fileName);
+  void RemoveAllFileNames();
+  int GetNumberOfFileNames() const { return static_cast<int>(this->FileNames.size()); }
+  const char* GetFileNameAt(int index) const;
   ///@}
 
 protected:
@@ -112,6 +149,8 @@ protected:
   double Threshold;
   vtkTypeBool InvertMask;
   vtkIdType MaximumPixels;
+  vtkTypeBool ReadAsImageStack = 0;
+  std::vector<std::string> FileNames;
 
 private:
   vtkTargetImageReader(const vtkTargetImageReader&) = delete;
@@ -124,6 +163,12 @@ private:
   /// file series RequestData keeps it, since it is the series' extent.
   void Fail(vtkInformationVector* outputVector, const std::string& message,
     bool keepWholeExtent = false);
+  /// The files to read: the stack's slices, or the one file.
+  std::vector<std::string> FilesToRead() const;
+  /// RequestInformation and RequestData of a stack of two or more slices.
+  int RequestStackInformation(vtkInformationVector* outputVector,
+    const std::vector<std::string>& files);
+  int RequestStackData(vtkInformationVector* outputVector, const std::vector<std::string>& files);
 };
 
 #endif

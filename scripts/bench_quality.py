@@ -390,6 +390,330 @@ def main_tracking(args):
     return 0
 
 
+# --- 3D targets (--3d, issue 13) ----------------------------------------------
+#
+# One bubble per 3D target (a .vti TargetMask volume, or a closed .stl/.obj/.ply
+# voxelised by Surface To Target Volume), the pipeline of
+# bubbleflow_pipeline.build_pipeline_3d. Bubble Shape Metrics measures the
+# surface against the mask in voxels (ShapeMetrics3D.h).
+
+GOALS_3D = {"iou": (">=", 0.95), "hausdorff_vox": ("<=", 2.0), "volume_error": ("<=", 1e-3),
+            "jitter_vox_per_time": ("<=", 0.01)}
+# Simulated end time of a 3D run. The volume ramp ends at t = 20 (AreaRampTime)
+# and every shipped target is within its goals' reach there; the 10 more let
+# the flow settle so the jitter over the last 20 % of the frames (t = 24..30)
+# measures the settled bubble, not the end of the growth.
+END_TIME_3D = 30.0
+
+
+def meets_3d(row):
+    if row.get("genus"):
+        return ["not takeable: genus %d" % row["genus"]]
+    fails = []
+    for key, (op, limit) in GOALS_3D.items():
+        v = row.get(key)
+        ok = v is not None and not (isinstance(v, float) and math.isnan(v)) and (
+            v >= limit if op == ">=" else v <= limit)
+        if not ok:
+            fails.append(key)
+    return fails
+
+
+def surface_centroid(poly):
+    """(centroid, volume) of a closed triangle surface, from the signed
+    tetrahedra of its triangles with the origin."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    import numpy
+    pts = vtk_to_numpy(poly.GetPoints().GetData()).astype(float)
+    conn = vtk_to_numpy(poly.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+    a, b, c = pts[conn[:, 0]], pts[conn[:, 1]], pts[conn[:, 2]]
+    v = numpy.einsum("ij,ij->i", a, numpy.cross(b, c)) / 6.0
+    total = v.sum()
+    if total == 0:
+        return (0.0, 0.0, 0.0), 0.0
+    return tuple((v[:, None] * (a + b + c)).sum(axis=0) / (4.0 * total)), total
+
+
+def surface_displacement(poly, previous):
+    """RMS distance of `poly`'s vertices to the `previous` frame's surface."""
+    from vtkmodules.vtkFiltersCore import vtkImplicitPolyDataDistance
+    import numpy
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    dist = vtkImplicitPolyDataDistance()
+    dist.SetInput(previous)
+    pts = vtk_to_numpy(poly.GetPoints().GetData()).astype(float)
+    d = numpy.array([dist.EvaluateFunction(*p) for p in pts])
+    return float(numpy.sqrt(numpy.mean(d * d)))
+
+
+def copy_poly(poly):
+    from vtkmodules.vtkCommonDataModel import vtkPolyData
+    out = vtkPolyData()
+    out.DeepCopy(poly)
+    return out
+
+
+def run_target_3d(path, preset, end_time, overrides=None, field_overrides=None,
+                  seed_overrides=None, volume_overrides=None, name=None):
+    """One 3D row: the bubble at the frames to `end_time`, judged at the last."""
+    start = time.time()
+    p = bf.build_pipeline_3d(path, preset, dict({"NumberOfFrames": 1}, **(overrides or {})),
+                             field_overrides, seed_overrides, volume_overrides)
+    p.flow.NumberOfFrames = int(math.ceil(end_time / bf.frame_interval(p.flow) - 1e-9))
+    p.flow.UpdatePipelineInformation()
+    info = {"target": name or os.path.splitext(os.path.basename(path))[0], "preset": preset,
+            "kind": "3d"}
+    metrics = simple.BubbleShapeMetrics(Input=p.flow, Target=p.field)
+    try:
+        p.field.UpdatePipeline()
+        fd = servermanager.Fetch(p.field).GetFieldData()
+        genus = fd.GetArray("TargetGenus")
+        volume = fd.GetArray("TargetVolume")
+        info["genus"] = int(genus.GetValue(0)) if genus is not None else None
+        info["target_volume_vox"] = volume.GetValue(0) if volume is not None else None
+        p.seed.UpdatePipeline()
+        if p.seed.GetDataInformation().GetNumberOfPoints() == 0:
+            raise RuntimeError("the seed is empty (see the error above)")
+        return dict(info, **play_3d(p, metrics, start))
+    finally:
+        for proxy in (metrics, p.flow, p.seed, p.field, p.reader):
+            simple.Delete(proxy)
+
+
+def play_3d(p, metrics, start, fraction=0.2):
+    times = p.times
+    spacing = servermanager.Fetch(p.field).GetSpacing()[0]
+    first_jitter = max(1, int(math.floor(len(times) * (1.0 - fraction))))
+    centroids, series, shifts = [], [], []
+    t95 = wall95 = None
+    last = previous = poly = None
+    for k, t in enumerate(times):
+        metrics.UpdatePipeline(t)
+        table = servermanager.Fetch(metrics)
+        row = {table.GetColumnName(i): table.GetColumn(i).GetValue(0)
+               for i in range(table.GetNumberOfColumns()) if table.GetColumn(i).GetNumberOfTuples()}
+        poly = bf.fetch(p.flow, t)
+        if poly.GetNumberOfPolys() == 0 or not row:
+            e = RuntimeError("the simulation stopped at t = %g" % t)
+            e.iou_series = series
+            raise e
+        centroids.append(surface_centroid(poly)[0])
+        if k >= first_jitter and previous is not None and t > times[k - 1]:
+            shifts.append(surface_displacement(poly, previous) / (t - times[k - 1]))
+        if k >= first_jitter - 1:
+            previous = copy_poly(poly)
+        series.append([t, row.get("IoU", float("nan"))])
+        if t95 is None and row.get("IoU", 0.0) >= 0.95:
+            t95, wall95 = t, time.time() - start
+        last = row
+    return {
+        "iou": last.get("IoU"),
+        "hausdorff_vox": last.get("HausdorffDistance"),
+        "mean_distance_vox": last.get("MeanDistance"),
+        "volume_error": last.get("VolumeError"),
+        "max_corner_gap_vox": last.get("MaxCornerGap") if last.get("CornerCount", 0) > 0 else 0.0,
+        "corners": int(last.get("CornerCount", 0)),
+        "jitter_vox_per_time": jitter_3d(centroids, times, fraction) / spacing,
+        "surface_jitter_vox_per_time": (math.sqrt(sum(s * s for s in shifts) / len(shifts)) / spacing
+                                        if shifts else None),
+        "time_to_iou95": t95,
+        "wall_to_iou95_s": wall95,
+        "simulated_time": times[-1],
+        "wall_time_s": time.time() - start,
+        "vertices": poly.GetNumberOfPoints(),
+        "bubbles": 1,
+        "iou_series": series,
+    }
+
+
+def jitter_3d(centroids, times, fraction=0.2):
+    """bf.jitter in 3D: RMS speed of the volume centroid over the last
+    `fraction` of the frames, world units per time unit."""
+    n = len(centroids)
+    first = max(1, int(math.floor(n * (1.0 - fraction))))
+    speeds = []
+    for k in range(first, n):
+        dt = times[k] - times[k - 1]
+        if dt > 0:
+            speeds.append(sum((a - b) ** 2 for a, b in zip(centroids[k], centroids[k - 1])) / (dt * dt))
+    return math.sqrt(sum(speeds) / len(speeds)) if speeds else 0.0
+
+
+def failed_row_3d(info, error):
+    nan = float("nan")
+    return dict(info, failed=str(error), iou=nan, hausdorff_vox=nan, mean_distance_vox=nan,
+                volume_error=nan, max_corner_gap_vox=nan, corners=0, jitter_vox_per_time=nan,
+                surface_jitter_vox_per_time=None, time_to_iou95=None, wall_to_iou95_s=None,
+                simulated_time=None, wall_time_s=nan, vertices=None, bubbles=1,
+                iou_series=getattr(error, "iou_series", []))
+
+
+def markdown_3d(rows):
+    lines = ["| target | preset | IoU | Hausdorff vox | mean vox | volume err | corner gap vox | "
+             "jitter vox/t | surface jitter vox/t | t(IoU 0.95) | wall(IoU 0.95) s | vertices | "
+             "wall s | goals |", "|" + "---|" * 14]
+    for r in rows:
+        fails = meets_3d(r)
+        if r.get("failed"):
+            verdict = "failed: " + r["failed"]
+        elif r.get("genus"):
+            verdict = fails[0] + " (not judged)"
+        else:
+            verdict = "met" if not fails else "missed: " + ", ".join(fails)
+        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            r["target"], r["preset"], fmt(r["iou"], "%.4f"), fmt(r["hausdorff_vox"], "%.2f"),
+            fmt(r["mean_distance_vox"], "%.3f"), fmt(r["volume_error"], "%.1e"),
+            fmt(r["max_corner_gap_vox"], "%.2f") if r["corners"] else "-",
+            fmt(r["jitter_vox_per_time"], "%.1e"),
+            fmt(r.get("surface_jitter_vox_per_time"), "%.1e"),
+            fmt(r["time_to_iou95"], "%.0f"), fmt(r["wall_to_iou95_s"], "%.1f"),
+            "%d" % r["vertices"] if r.get("vertices") else "-", fmt(r["wall_time_s"], "%.1f"),
+            verdict))
+    return "\n".join(lines) + "\n"
+
+
+# Shapes of --unseen: none is in Data/Targets3D and none was tuned for. Each a
+# mask by voxel centres (spacing 1, origin 0) as make-targets-3d makes its
+# own, except the star prism, written as an STL and voxelised by Surface To
+# Target Volume at its default Dimensions.
+def _unseen_masks():
+    import numpy
+
+    def grid(n):
+        z, y, x = numpy.mgrid[0:n[2], 0:n[1], 0:n[0]].astype(float)
+        return x, y, z
+
+    shapes = {}
+    x, y, z = grid((80, 80, 80))
+    c = 39.5
+    # regular tetrahedron, circumradius 32: four half-spaces n_i . p <= 32/3
+    normals = numpy.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]]) / math.sqrt(3.0)
+    inside = numpy.ones(x.shape, bool)
+    for nx, ny, nz in normals:
+        inside &= -(nx * (x - c) + ny * (y - c) + nz * (z - c)) <= 32.0 / 3.0
+    shapes["tetrahedron"] = inside
+    # ellipsoid, semi-axes 30, 18, 12
+    shapes["ellipsoid"] = ((x - c) / 30) ** 2 + ((y - c) / 18) ** 2 + ((z - c) / 12) ** 2 <= 1
+    # cube of side 36 turned 30 degrees about z, then 20 about x
+    a, b = math.radians(30), math.radians(20)
+    u = math.cos(a) * (x - c) + math.sin(a) * (y - c)
+    v = -math.sin(a) * (x - c) + math.cos(a) * (y - c)
+    w = z - c
+    v, w = math.cos(b) * v + math.sin(b) * w, -math.sin(b) * v + math.cos(b) * w
+    shapes["rotated_cube"] = (abs(u) < 18) & (abs(v) < 18) & (abs(w) < 18)
+    # plus sign (arms 14 wide, 60 across) extruded 20 along z
+    shapes["plus_prism"] = (((abs(x - c) < 7) & (abs(y - c) < 30)) | ((abs(y - c) < 7) & (abs(x - c) < 30))) \
+        & (abs(z - c) < 10)
+    # L-bracket: two 12-thick plates 56 x 32, meeting at a right angle
+    x, y, z = grid((72, 72, 48))
+    shapes["l_bracket"] = (x >= 8) & (x < 64) & (z >= 8) & (z < 40) & \
+        (((y >= 8) & (y < 20)) | ((x >= 8) & (x < 20) & (y >= 8) & (y < 60)))
+    # dumbbell: balls r = 16 at x = 24 and 72, a bar of radius 6 between
+    x, y, z = grid((96, 48, 48))
+    r2 = (y - 23.5) ** 2 + (z - 23.5) ** 2
+    shapes["dumbbell"] = ((x - 24) ** 2 + r2 <= 256) | ((x - 72) ** 2 + r2 <= 256) | \
+        ((r2 <= 36) & (x >= 24) & (x <= 72))
+    return shapes
+
+
+def write_unseen_targets(directory):
+    """The --unseen shapes in `directory`: NAME.vti masks and star_prism.stl."""
+    import numpy
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+    from vtkmodules.vtkIOXML import vtkXMLImageDataWriter
+    os.makedirs(directory, exist_ok=True)
+    paths = []
+    for name, mask in sorted(_unseen_masks().items()):
+        image = vtkImageData()
+        image.SetDimensions(mask.shape[2], mask.shape[1], mask.shape[0])
+        array = numpy_to_vtk(mask.astype(numpy.uint8).ravel(), deep=1)
+        array.SetName("TargetMask")
+        image.GetPointData().SetScalars(array)
+        writer = vtkXMLImageDataWriter()
+        writer.SetFileName(os.path.join(directory, name + ".vti"))
+        writer.SetInputData(image)
+        writer.SetDataModeToBinary()  # see bf.XML_WRITE_OPTIONS
+        writer.Write()
+        paths.append(writer.GetFileName())
+    paths.append(write_star_prism_stl(os.path.join(directory, "star_prism.stl")))
+    return paths
+
+
+def write_star_prism_stl(path, tips=5, outer=30.0, inner=13.0, height=24.0):
+    """A five-pointed star extruded `height`: a closed triangle mesh (STL)."""
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+    from vtkmodules.vtkIOGeometry import vtkSTLWriter
+    ring = [(outer if k % 2 == 0 else inner, math.pi / 2 + k * math.pi / tips) for k in range(2 * tips)]
+    n = len(ring)
+    points = vtkPoints()
+    for zc in (0.0, height):
+        for r, a in ring:
+            points.InsertNextPoint(r * math.cos(a), r * math.sin(a), zc)
+        points.InsertNextPoint(0.0, 0.0, zc)  # cap centre: the star is star-shaped about it
+    tris = vtkCellArray()
+    bottom, top = n, 2 * n + 1
+    for k in range(n):
+        k1 = (k + 1) % n
+        tris.InsertNextCell(3, [bottom, k1, k])                      # bottom cap, facing -z
+        tris.InsertNextCell(3, [top, n + 1 + k, n + 1 + k1])         # top cap, facing +z
+        tris.InsertNextCell(3, [k, k1, n + 1 + k1])                  # side
+        tris.InsertNextCell(3, [k, n + 1 + k1, n + 1 + k])
+    poly = vtkPolyData()
+    poly.SetPoints(points)
+    poly.SetPolys(tris)
+    writer = vtkSTLWriter()
+    writer.SetFileName(path)
+    writer.SetInputData(poly)
+    writer.SetFileTypeToBinary()
+    writer.Write()
+    return path
+
+
+def main_3d(args, overrides, field_overrides, seed_overrides, presets):
+    targets = args.targets or sorted(glob.glob(os.path.join(bf.ROOT, "Data", "Targets3D", "*.vti")))
+    if args.unseen:
+        targets = list(args.targets) + write_unseen_targets(os.path.join(args.out, "unseen3d"))
+    for path in targets:
+        problem = bf.check_target_3d(path)
+        if problem:
+            sys.stderr.write("bench-quality: %s\n" % problem)
+            return 2
+    rows = []
+    for path in targets:
+        for preset in presets:
+            info = {"target": os.path.splitext(os.path.basename(path))[0], "preset": preset, "kind": "3d"}
+            try:
+                r = run_target_3d(path, preset, args.end_time, overrides, field_overrides, seed_overrides)
+            except RuntimeError as e:
+                r = failed_row_3d(info, e)
+                bf.log("%-12s %-8s FAILED: %s" % (info["target"], preset, e))
+            else:
+                bf.log("%-12s %-8s IoU %.4f  H %.2f vox  vol %.1e  jitter %.1e (surface %s)  t95 %s  "
+                       "%d vertices (%.1f s)%s" % (
+                           r["target"], preset, r["iou"], r["hausdorff_vox"], r["volume_error"],
+                           r["jitter_vox_per_time"], fmt(r["surface_jitter_vox_per_time"], "%.1e"),
+                           fmt(r["time_to_iou95"], "%.0f"), r["vertices"], r["wall_time_s"],
+                           "  genus %d: not takeable" % r["genus"] if r.get("genus") else ""))
+            rows.append(r)
+            bf.write_json(os.path.join(args.out, "quality3d.partial.json"), rows)
+    name = "quality3d_unseen" if args.unseen else "quality3d"
+    bf.write_json(os.path.join(args.out, name + ".json"), rows)
+    md = markdown_3d(rows)
+    with open(os.path.join(args.out, name + ".md"), "w") as f:
+        f.write(md)
+    sys.stdout.write("\n" + md)
+    plots = [os.path.join(args.out, name + "_iou.png")] + ([args.plot] if args.plot else [])
+    plot_iou(rows, plots, goal=GOALS_3D["iou"][1])
+    bf.log("IoU plot: %s" % ", ".join(plots))
+    mine = [r for r in rows if r["preset"] == "default" and not r.get("genus")]
+    bf.log("defaults meet every 3D goal on %d of %d takeable targets"
+           % (len([r for r in mine if not meets_3d(r)]), len(mine)))
+    os.remove(os.path.join(args.out, "quality3d.partial.json"))
+    return 0
+
+
 def parse_overrides(pairs):
     """PROPERTY=VALUE strings as a dict; numbers become floats."""
     overrides = {}
@@ -429,7 +753,26 @@ def main(argv):
                     help="also write the IoU plot here (it always goes to OUT/quality_iou.png)")
     ap.add_argument("--tracking", action="store_true",
                     help="follow moving targets instead (tracking.md: IoU during motion, centroid lag)")
+    ap.add_argument("--3d", dest="three_d", action="store_true",
+                    help="3D targets instead (quality3d.md): Data/Targets3D/*.vti, or the .vti, .stl, "
+                         ".obj, .ply targets given")
+    ap.add_argument("--unseen", action="store_true",
+                    help="with --3d: shapes not in the repository instead, made in OUT/unseen3d "
+                         "(quality3d_unseen.md)")
+    ap.add_argument("--end-time", type=float, default=END_TIME_3D, metavar="T",
+                    help="with --3d: simulated end time (default %(default)g)")
     args = ap.parse_args(argv)
+    if args.three_d:
+        presets = [q for q in args.presets.split(",") if q and q != "none"]
+        for q in presets:
+            if q not in bf.PRESETS:
+                ap.error("unknown preset '%s' (known: %s)" % (q, ", ".join(sorted(bf.PRESETS))))
+        if args.end_time <= 0:
+            ap.error("--end-time must be positive, got %g" % args.end_time)
+        os.makedirs(args.out, exist_ok=True)
+        bf.load_plugin()
+        return main_3d(args, parse_overrides(args.set), parse_overrides(args.field_set),
+                       parse_overrides(args.seed_set), presets)
     if args.tracking:
         os.makedirs(args.out, exist_ok=True)
         bf.load_plugin()

@@ -126,6 +126,60 @@ def build_pipeline(image_path, preset="default", flow_overrides=None, field_over
     return Pipeline(reader, field, seed, flow)
 
 
+# --- 3D targets: a voxel volume or a closed surface mesh ---------------------
+#
+#   .vti:           XMLImageDataReader (TargetMask) -> ImageToDriverField -> BubbleSeed (Dimension 3) -> BubbleFlow
+#   .stl/.obj/.ply: the mesh reader -> SurfaceToTargetVolume -> (the same)
+#
+# p.reader is the target volume (the reader, or Surface To Target Volume).
+
+DEFAULT_TARGET_3D = os.path.join(ROOT, "Data", "Targets3D", "jack.vti")
+VOLUME_EXTENSIONS = (".vti",)
+MESH_EXTENSIONS = (".stl", ".obj", ".ply")
+
+
+def check_target_3d(path):
+    """A clear message for a 3D target that cannot be read (None when fine)."""
+    problem = check_image(path)
+    if problem:
+        return problem.replace("target image", "3D target")
+    ext = os.path.splitext(path)[1].lower()
+    if ext not in VOLUME_EXTENSIONS + MESH_EXTENSIONS:
+        return ("3D target '%s' has extension '%s'; give a voxel volume (.vti with a TargetMask "
+                "point array) or a closed surface mesh (.stl, .obj, .ply)" % (path, ext))
+    return None
+
+
+def target_volume(path, volume_overrides=None):
+    """The target volume proxy of a .vti mask or a closed mesh (voxelised by
+    Surface To Target Volume with `volume_overrides`, e.g. Dimensions)."""
+    load_plugin()
+    path = os.path.abspath(path)
+    ext = os.path.splitext(path)[1].lower()
+    if ext in VOLUME_EXTENSIONS:
+        return simple.XMLImageDataReader(FileName=[path])
+    mesh = simple.OpenDataFile(path)
+    if mesh is None:
+        raise RuntimeError("ParaView has no reader for '%s'" % path)
+    volume = simple.SurfaceToTargetVolume(Input=mesh)
+    for k, v in (volume_overrides or {}).items():
+        setattr(volume, k, v)
+    return volume
+
+
+def build_pipeline_3d(path, preset="default", flow_overrides=None, field_overrides=None,
+                      seed_overrides=None, volume_overrides=None):
+    """One 3D bubble seeded inside a 3D target and steered onto it."""
+    target = target_volume(path, volume_overrides)
+    field = driver_field(target, preset, field_overrides)
+    simple.SetActiveSource(None)  # Bubble Seed takes the active source as its Target otherwise
+    seed = simple.BubbleSeed(Target=field, Dimension=3)
+    for k, v in (seed_overrides or {}).items():
+        setattr(seed, k, v)
+    flow = bubble_flow(seed, field, preset, flow_overrides)
+    return Pipeline(target, field, seed, flow)
+
+
 # --- Many bubbles: a foam filling a target, a word of bubbles ----------------
 #
 #   foam: TargetImageReader -> ImageToDriverField -> FoamSeed (SeedScale) -> BubbleFlow

@@ -6,6 +6,10 @@ pvpython and Xvfb). Usage:
     demo.py [TARGET_IMAGE] [--out DIR] [--preset NAME]
     demo.py --morph A.png,B.png[,C.png...] [--hold T] [--blend T] [--interpolation hold|linear]
     demo.py --motion [TARGET_IMAGE] [--interpolation smooth|linear]
+    demo.py --3d [TARGET.vti|.stl|.obj|.ply]
+
+--3d: a 3D bubble taking a 3D target (default Data/Targets3D/jack.vti), drawn
+over the target's translucent surface; see scripts/demo3d.py.
 
 --morph: the bubble morphs through keyframed targets (each held for --hold
 time units, blended into the next over --blend; a NAME.png.series file in the
@@ -84,8 +88,8 @@ def make_view(p, size, target_proxy=None, array="TargetMask", rgb_points=None, b
 def parse_args(argv):
     ap = argparse.ArgumentParser(
         prog="demo",
-        description="Run BubbleFlow on a target image, through a morph of several (--morph) "
-                    "or on a moving target (--motion).")
+        description="Run BubbleFlow on a target image, through a morph of several (--morph), "
+                    "on a moving target (--motion) or on a 3D target (--3d).")
     ap.add_argument("target", nargs="?", default=None,
                     help="target image (PNG, JPEG, BMP, TIFF, PGM, PBM); default %s" % bf.DEFAULT_TARGET)
     ap.add_argument("--out", default=os.path.join(bf.ROOT, "out"), help="output folder (default out/)")
@@ -105,13 +109,18 @@ def parse_args(argv):
                          "%g of its size" % (os.path.basename(bf.DEFAULT_TARGET), bf.FOAM_SEED_SCALE))
     ap.add_argument("--text", default=None, metavar="WORD",
                     help="WORD drawn by Text Target, one bubble per letter (Bubble Seed)")
+    ap.add_argument("--3d", dest="three_d", nargs="?", const="", default=None, metavar="TARGET",
+                    help="a 3D bubble taking a 3D TARGET: a voxel volume (.vti with a TargetMask "
+                         "point array) or a closed surface mesh (.stl, .obj, .ply); default %s"
+                         % os.path.relpath(bf.DEFAULT_TARGET_3D, bf.ROOT))
     ap.add_argument("--interpolation", default=None,
                     help="--morph: hold or linear (default linear); --motion: smooth or linear "
                          "(default smooth)")
     args = ap.parse_args(argv)
 
     modes = [name for name, value in (("--morph", args.morph), ("--motion", args.motion),
-                                      ("--foam", args.foam), ("--text", args.text))
+                                      ("--foam", args.foam), ("--text", args.text),
+                                      ("--3d", args.three_d))
              if value is not None]
     if len(modes) > 1:
         ap.error("%s and %s are %s different demos: give one of them"
@@ -139,6 +148,13 @@ def parse_args(argv):
             ap.error("--blend must be a number of time units >= 0, got %g" % args.blend)
         if args.blend == 0 and args.interpolation == "linear":
             ap.error("--blend 0 leaves nothing to blend: give --blend > 0 or --interpolation hold")
+    elif args.three_d is not None:
+        if args.interpolation is not None:
+            ap.error("--interpolation applies to --morph (hold, linear) and --motion (smooth, linear)")
+        if args.three_d and args.target is not None and args.three_d != args.target:
+            ap.error("give the --3d target once (--3d TARGET), got '%s' and '%s'"
+                     % (args.three_d, args.target))
+        args.target = args.three_d or args.target or bf.DEFAULT_TARGET_3D
     elif args.motion is not None:
         if args.motion and args.target is not None and args.motion != args.target:
             ap.error("give the --motion target once (--motion TARGET), got '%s' and '%s'"
@@ -527,6 +543,9 @@ def main(argv):
         return run_foam(args)
     if args.text is not None:
         return run_text(args)
+    if args.three_d is not None:
+        import demo3d
+        return demo3d.run_3d(args)
     return run_single(args)
 
 

@@ -18,15 +18,19 @@ add_library(BubbleFlowCore STATIC
   FoamSeed.cxx
   InsetSeed.cxx
   LoopChecks.cxx
+  MaskTopology.cxx
   MovedImage.cxx
   RigidMotion.cxx
   SeedPlacement.cxx
+  SeedPlacement3D.cxx
   SurfaceChecks.cxx
   SurfaceMesh.cxx
   SurfaceRegionDrive.cxx
   SurfaceRemesh.cxx
   SurfaceSolver.cxx
+  SurfaceVoxels.cxx
   ShapeMetrics.cxx
+  ShapeMetrics3D.cxx
   TargetField.cxx
   TextMask.cxx)
 add_library(BubbleFlow::FiltersCore ALIAS BubbleFlowCore)

@@ -16,6 +16,8 @@ void FlowSimulation::Reset(const SolverParameters& p, int stepsPerFrame)
   this->StaticField.reset();
   this->StaticView = DriverFieldView();
   this->TargetField.reset();
+  this->Field3D.reset();
+  this->Drive3D = SurfaceRegionDrive();
   BubbleSolver solver;
   solver.SetParameters(p);
   this->Solver_ = std::move(solver);
@@ -79,6 +81,30 @@ void FlowSimulation::SetStaticField(std::shared_ptr<const FieldArrays> field)
   this->Attach(this->Solver_);
 }
 
+bool FlowSimulation::SetStaticField3D(std::shared_ptr<const FieldArrays3D> field, std::string& error)
+{
+  this->Field3D.reset();
+  this->Drive3D = SurfaceRegionDrive();
+  if (field)
+  {
+    auto data = [](const std::vector<float>& v) { return v.empty() ? nullptr : v.data(); };
+    SurfaceFieldArrays arrays;
+    arrays.SignedDistance = data(field->SignedDistance);
+    arrays.Field = data(field->Field);
+    arrays.GradientX = data(field->GradientX);
+    arrays.GradientY = data(field->GradientY);
+    arrays.GradientZ = data(field->GradientZ);
+    if (!this->Drive3D.SetFields(field->Grid, arrays, this->Parameters(), error))
+    {
+      this->Drive3D = SurfaceRegionDrive();
+      return false;
+    }
+    this->Field3D = std::move(field);
+  }
+  this->Attach(this->Solver_);
+  return true;
+}
+
 void FlowSimulation::SetTarget(std::unique_ptr<TargetFieldProvider> target)
 {
   this->TargetField = std::move(target);
@@ -102,7 +128,11 @@ void FlowSimulation::Attach(AnySolver& solver) const
     foam->SetField(field);
     foam->SetTarget(this->TargetField.get());
   }
-  // Surfaces have no 2D field: the filter refuses one for a 3D input.
+  else if (auto* surface = std::get_if<SurfaceSolver>(&solver))
+  {
+    // Surfaces take only a 3D field (the filter refuses a 2D one).
+    surface->SetDrive(this->Field3D ? &this->Drive3D : nullptr);
+  }
 }
 
 void FlowSimulation::AddLoop(const std::vector<Vec2>& points, double targetArea)

@@ -24,7 +24,9 @@
 #define bubbleflow_FlowSimulation_h
 
 #include "BubbleSolver.h"
+#include "FieldArrays3D.h"
 #include "FoamSolver.h"
+#include "SurfaceRegionDrive.h"
 #include "SurfaceSolver.h"
 #include "TargetField.h"
 
@@ -48,6 +50,11 @@ public:
   void Reset(const SolverParameters& p, int stepsPerFrame);
   /// A static driver field (nullptr: none).
   void SetStaticField(std::shared_ptr<const FieldArrays> field);
+  /// A static 3D driver field for surfaces (nullptr: none); its drive
+  /// follows the parameters' ForceModel. False with `error` (no field kept)
+  /// when the drive cannot use it (an array the model needs is missing).
+  bool SetStaticField3D(std::shared_ptr<const FieldArrays3D> field, std::string& error);
+  const FieldArrays3D* StaticField3D() const { return this->Field3D.get(); }
   /// A target that changes in time (replaces the static field); owned.
   void SetTarget(std::unique_ptr<TargetFieldProvider> target);
   TargetFieldProvider* Target() const { return this->TargetField.get(); }
@@ -128,6 +135,8 @@ private:
   std::shared_ptr<const FieldArrays> StaticField;
   DriverFieldView StaticView;
   std::unique_ptr<TargetFieldProvider> TargetField;
+  std::shared_ptr<const FieldArrays3D> Field3D;
+  SurfaceRegionDrive Drive3D; ///< samples Field3D; every surface solver points here
   int Steps{ 1 };
   int CurrentFrame{ 0 };
   int Interval{ 1 };

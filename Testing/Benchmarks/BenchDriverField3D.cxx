@@ -1,23 +1,37 @@
 // 3D driver field speed: bubbleflow::ComputeDriverField3D (exact signed
 // distance, band, separable blur, gradient; the 2D filter's defaults: band 4,
 // sigma 3 voxels) against the VTK chain the issue names, on the same mask in
-// the same run: vtkImageGaussianSmooth (sigma 3, radius factor 3: the same
-// support) + vtkImageGradient (3D) on the band, and vtkImageEuclideanDistance
-// (Saito, 3D) on the mask. VTK's distance is unsigned and to one class only:
-// a signed distance needs two of them, so the VTK time counted against ours
-// (a lower bound) includes one. Threads: library defaults (OpenCV's pool for
-// ours, VTK's SMP backend for its imaging filters).
+// the same run. How VTK is configured (as close to ours as VTK allows):
+//  - vtkImageGaussianSmooth on float data (the 0/1 mask as float: VTK's
+//    smoothing is dense, its cost does not depend on what it smooths),
+//    Dimensionality 3, standard deviation 3 voxels and radius factor 3 on
+//    every axis (ours: 2 ceil(3 sigma) + 1 taps, the same support), then
+//    vtkImageGradient, Dimensionality 3 (central differences, as ours).
+//  - vtkImageEuclideanDistance (Saito, 3D, Initialize on) on the mask: the
+//    inside voxels' squared distance to the nearest outside voxel, the inside
+//    half of our signed distance. A signed distance needs a second one on the
+//    inverted mask (BM_VtkEuclideanDistanceOutside); the headline ratio
+//    counts only one (a lower bound for VTK), the table also shows both.
+//  - Threads: library defaults (OpenCV's pool for ours, VTK's as built: its
+//    imaging filters split over vtkMultiThreader's default thread count, the
+//    distance's Saito passes run on one thread), printed below the table.
+// Times are wall times (UseRealTime); the CPU column is the process's CPU time
+// over all threads (MeasureProcessCPUTime), the fair one on a shared machine.
 // Each benchmark runs once untimed first (first touch of fresh memory is slow
 // in this VM); ours reuses its result, VTK allocates its outputs each Update.
-//   bin/BenchDriverField3D --benchmark_min_time=0.5
+//   OMP_WAIT_POLICY=passive bin/BenchDriverField3D --benchmark_min_time=0.5
 #include "DriverField3D.h"
 
 #include "vtkImageData.h"
 #include "vtkImageEuclideanDistance.h"
 #include "vtkImageGaussianSmooth.h"
 #include "vtkImageGradient.h"
+#include "vtkFloatArray.h"
+#include "vtkMultiThreader.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
+#include "vtkSMPTools.h"
+#include "vtkThreadedImageAlgorithm.h"
 #include "vtkUnsignedCharArray.h"
 
 #include <opencv2/core.hpp>
@@ -106,13 +120,29 @@ vtkNew<vtkImageData> MaskImage(int n, const std::vector<std::uint8_t>& mask)
   return image;
 }
 
+// The 0/1 mask as float values (VTK's smoothing keeps the input's type).
+vtkNew<vtkImageData> FloatImage(int n, const std::vector<std::uint8_t>& mask)
+{
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(n, n, n);
+  vtkNew<vtkFloatArray> values;
+  values->SetName("Band");
+  values->SetNumberOfTuples(static_cast<vtkIdType>(mask.size()));
+  for (std::size_t i = 0; i < mask.size(); ++i)
+  {
+    values->SetValue(static_cast<vtkIdType>(i), mask[i] ? 1.0f : 0.0f);
+  }
+  image->GetPointData()->SetScalars(values);
+  return image;
+}
+
 void BM_VtkSmoothGradient(benchmark::State& state)
 {
   const int n = static_cast<int>(state.range(0));
   // VTK's smoothing is dense: its cost does not depend on what it smooths,
   // so the 0/1 mask stands for the band.
   const auto mask = BallLikeMask(n);
-  vtkNew<vtkImageData> image = MaskImage(n, mask);
+  vtkNew<vtkImageData> image = FloatImage(n, mask);
   vtkNew<vtkImageGaussianSmooth> smooth;
   smooth->SetInputData(image);
   smooth->SetDimensionality(3);
@@ -131,10 +161,19 @@ void BM_VtkSmoothGradient(benchmark::State& state)
   state.SetItemsProcessed(state.iterations() * n * n * n);
 }
 
-void BM_VtkEuclideanDistance(benchmark::State& state)
+// Inside voxels' distance to the outside (`inverted`: the outside voxels' to
+// the inside).
+void VtkDistance(benchmark::State& state, bool inverted)
 {
   const int n = static_cast<int>(state.range(0));
-  const auto mask = BallLikeMask(n);
+  auto mask = BallLikeMask(n);
+  if (inverted)
+  {
+    for (auto& v : mask)
+    {
+      v = v ? 0 : 1;
+    }
+  }
   vtkNew<vtkImageData> image = MaskImage(n, mask);
   vtkNew<vtkImageEuclideanDistance> distance;
   distance->SetInputData(image);
@@ -150,25 +189,37 @@ void BM_VtkEuclideanDistance(benchmark::State& state)
   state.SetItemsProcessed(state.iterations() * n * n * n);
 }
 
+void BM_VtkEuclideanDistance(benchmark::State& state)
+{
+  VtkDistance(state, false);
+}
+
+void BM_VtkEuclideanDistanceOutside(benchmark::State& state)
+{
+  VtkDistance(state, true);
+}
+
 void Sizes(benchmark::internal::Benchmark* b)
 {
   for (int n : kSizes)
   {
     b->Arg(n);
   }
-  b->Unit(benchmark::kMillisecond)->UseRealTime();
+  b->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 }
 
 BENCHMARK(BM_Ours)->Apply(Sizes);
 BENCHMARK(BM_Ours_OneThread)->Apply(Sizes);
 BENCHMARK(BM_VtkSmoothGradient)->Apply(Sizes);
 BENCHMARK(BM_VtkEuclideanDistance)->Apply(Sizes);
+BENCHMARK(BM_VtkEuclideanDistanceOutside)->Apply(Sizes);
 
-// Console output as usual, and the real time per (benchmark, size) in ms.
+// Console output as usual, and the real and process CPU time per
+// (benchmark, size) in ms.
 class TableReporter : public benchmark::ConsoleReporter
 {
 public:
-  std::map<std::string, std::map<int, double>> Milliseconds;
+  std::map<std::string, std::map<int, double>> Milliseconds, CpuMilliseconds;
 
   void ReportRuns(const std::vector<Run>& runs) override
   {
@@ -182,16 +233,20 @@ public:
       }
       const std::string name = run.run_name.str();
       const auto slash = name.find('/');
-      this->Milliseconds[name.substr(0, slash)][std::stoi(name.substr(slash + 1))] =
-        run.GetAdjustedRealTime(); // the unit is ms (Sizes)
+      const std::string family = name.substr(0, slash);
+      const int n = std::stoi(name.substr(slash + 1));
+      this->Milliseconds[family][n] = run.GetAdjustedRealTime(); // the unit is ms (Sizes)
+      this->CpuMilliseconds[family][n] = run.GetAdjustedCPUTime();
     }
   }
 
-  double Get(const char* family, int n) const
+  static double Get(const std::map<std::string, std::map<int, double>>& table, const char* family, int n)
   {
-    auto f = this->Milliseconds.find(family);
-    return f == this->Milliseconds.end() || !f->second.count(n) ? std::nan("") : f->second.at(n);
+    auto f = table.find(family);
+    return f == table.end() || !f->second.count(n) ? std::nan("") : f->second.at(n);
   }
+  double Real(const char* family, int n) const { return Get(this->Milliseconds, family, n); }
+  double Cpu(const char* family, int n) const { return Get(this->CpuMilliseconds, family, n); }
 };
 
 } // namespace
@@ -206,16 +261,25 @@ int main(int argc, char** argv)
   TableReporter t;
   benchmark::RunSpecifiedBenchmarks(&t);
   benchmark::Shutdown();
-  std::printf("\n3D driver field, sigma 3 voxels, band 4 voxels, %d OpenCV threads (ms)\n",
-    cv::getNumThreads());
+  std::printf("\n3D driver field, sigma 3 voxels, band 4 voxels: wall ms (process CPU ms)\n");
   std::printf("| size | ours (SD + band + blur + gradient) | ours, 1 thread | VTK smooth + gradient | "
-              "VTK Euclidean distance (one, unsigned) | VTK sum / ours |\n|---|---|---|---|---|---|\n");
+              "VTK distance, inside | VTK distance, outside | VTK (smooth + gradient + one distance) / ours | "
+              "with both distances | CPU ratio, one distance |\n|---|---|---|---|---|---|---|---|---|\n");
   for (int n : kSizes)
   {
-    const double ours = t.Get("BM_Ours", n);
-    const double vtk = t.Get("BM_VtkSmoothGradient", n) + t.Get("BM_VtkEuclideanDistance", n);
-    std::printf("| %d³ | %.1f | %.1f | %.1f | %.1f | %.1fx |\n", n, ours, t.Get("BM_Ours_OneThread", n),
-      t.Get("BM_VtkSmoothGradient", n), t.Get("BM_VtkEuclideanDistance", n), vtk / ours);
+    const double ours = t.Real("BM_Ours", n), oursCpu = t.Cpu("BM_Ours", n);
+    const double sg = t.Real("BM_VtkSmoothGradient", n), sgCpu = t.Cpu("BM_VtkSmoothGradient", n);
+    const double in = t.Real("BM_VtkEuclideanDistance", n), inCpu = t.Cpu("BM_VtkEuclideanDistance", n);
+    const double out = t.Real("BM_VtkEuclideanDistanceOutside", n);
+    const double outCpu = t.Cpu("BM_VtkEuclideanDistanceOutside", n);
+    std::printf("| %d³ | %.1f (%.1f) | %.1f | %.1f (%.1f) | %.1f (%.1f) | %.1f (%.1f) | %.1fx | %.1fx | %.1fx |\n", n,
+      ours, oursCpu, t.Real("BM_Ours_OneThread", n), sg, sgCpu, in, inCpu, out, outCpu, (sg + in) / ours,
+      (sg + in + out) / ours, (sgCpu + inCpu) / oursCpu);
   }
+  std::printf("Threads: OpenCV %d; VTK multithreader default %d, SMP backend %s (%d threads), "
+              "imaging SMP %s\n",
+    cv::getNumThreads(), vtkMultiThreader::GetGlobalDefaultNumberOfThreads(), vtkSMPTools::GetBackend(),
+    vtkSMPTools::GetEstimatedNumberOfThreads(),
+    vtkThreadedImageAlgorithm::GetGlobalDefaultEnableSMP() ? "on" : "off");
   return 0;
 }

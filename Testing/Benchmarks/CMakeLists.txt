@@ -25,3 +25,6 @@ target_link_libraries(BenchDriverField3D PRIVATE
   VTK::CommonCore VTK::CommonDataModel VTK::ImagingCore VTK::ImagingGeneral
   opencv_core
   benchmark::benchmark)
+
+add_executable(BenchMaskTopology BenchMaskTopology.cxx)
+target_link_libraries(BenchMaskTopology PRIVATE BubbleFlow::FiltersCore benchmark::benchmark)

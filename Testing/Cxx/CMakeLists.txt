@@ -7,6 +7,7 @@ foreach (src IN LISTS cxx_sources)
     BubbleFlow::Filters BubbleFlow::Readers BubbleFlow::FiltersCore
     VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel
     VTK::FiltersCore VTK::FiltersSources VTK::IOXML VTK::IOImage VTK::ImagingCore
+    VTK::IOGeometry VTK::IOPLY
     GTest::gtest_main)
   target_compile_definitions(Cxx${name} PRIVATE
     BUBBLEFLOW_DATA_DIR="${BUBBLEFLOW_DATA_DIR}"

@@ -542,7 +542,7 @@ TEST(BadInputs, SeedDimension3WithA2DTargetIsRefused)
   MessageCatcher seedMessages(s.Seed);
   MessageCatcher flowMessages(s.Flow);
   s.Flow->UpdateTimeStep(1e300);
-  EXPECT_TRUE(seedMessages.ErrorContains("Dimension is 3 but a Target is connected")) << seedMessages.All();
+  EXPECT_TRUE(seedMessages.ErrorContains("Dimension is 3 but the Target is a 2D image")) << seedMessages.All();
   EXPECT_EQ(s.Seed->GetOutput()->GetNumberOfPoints(), 0);
   EXPECT_EQ(s.Flow->GetOutput()->GetNumberOfPoints(), 0);
   std::cout << "seed: " << seedMessages.All() << "\nflow: " << flowMessages.All() << "\n";

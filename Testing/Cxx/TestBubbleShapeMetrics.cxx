@@ -1,6 +1,8 @@
 // vtkBubbleShapeMetrics in a pipeline: a circle polydata against a disk image.
 #include "vtkBubbleShapeMetrics.h"
 
+#include "PipelineTestUtilities.h"
+
 #include "vtkCellArray.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
@@ -11,6 +13,7 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSphereSource.h"
 #include "vtkTable.h"
 #include "vtkUnsignedCharArray.h"
 
@@ -189,4 +192,64 @@ TEST(BubbleShapeMetrics, PrintSelfNamesTheParameters)
   std::ostringstream os;
   f->Print(os);
   EXPECT_NE(os.str().find("CornerAngle: 60"), std::string::npos);
+}
+
+// 3D: a sphere surface against a voxel ball of the same radius (voxel
+// centres within r): the metrics of a near-perfect match, then a shifted one.
+TEST(BubbleShapeMetrics, SphereSurfaceAgainstABallMask)
+{
+  const int n = 40;
+  const double c = 19.3, r = 12.0;
+  auto ball = vtkSmartPointer<vtkImageData>::New();
+  ball->SetDimensions(n, n, n);
+  vtkNew<vtkUnsignedCharArray> mask;
+  mask->SetName("TargetMask");
+  mask->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+      {
+        const double d2 = (i - c) * (i - c) + (j - c) * (j - c) + (k - c) * (k - c);
+        mask->SetValue((static_cast<vtkIdType>(k) * n + j) * n + i, d2 <= r * r ? 1 : 0);
+      }
+  ball->GetPointData()->AddArray(mask);
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetCenter(c, c, c);
+  sphere->SetRadius(r);
+  sphere->SetThetaResolution(120);
+  sphere->SetPhiResolution(120);
+  sphere->Update();
+  vtkNew<vtkBubbleShapeMetrics> f;
+  bubbleflow_test::MessageCatcher messages(f);
+  vtkTable* t = RunMetrics(f, sphere->GetOutput(), ball);
+  ASSERT_TRUE(messages.Errors.empty()) << messages.All();
+  ASSERT_EQ(t->GetNumberOfRows(), 1);
+  std::printf("sphere vs ball: IoU %.4f Hausdorff %.3f mean %.3f volume error %.4f corner gap %.3f (%g)\n",
+    Value(t, "IoU"), Value(t, "HausdorffDistance"), Value(t, "MeanDistance"), Value(t, "VolumeError"),
+    Value(t, "MaxCornerGap"), Value(t, "CornerCount"));
+  EXPECT_GT(Value(t, "IoU"), 0.98);
+  EXPECT_LT(Value(t, "HausdorffDistance"), 1.0); // the staircase is within a voxel of the sphere
+  EXPECT_LT(Value(t, "MeanDistance"), 0.5);
+  EXPECT_LT(Value(t, "VolumeError"), 0.01);
+  EXPECT_EQ(Value(t, "CornerCount"), 0.0); // radius 12 voxels: no corner
+  EXPECT_EQ(t->GetColumnByName("AreaError"), nullptr);
+
+  // Shifted by 3 voxels along y: Hausdorff about 3.
+  sphere->SetCenter(c, c + 3.0, c);
+  sphere->Update();
+  t = RunMetrics(f, sphere->GetOutput(), ball);
+  EXPECT_NEAR(Value(t, "HausdorffDistance"), 3.0, 0.6);
+  EXPECT_LT(Value(t, "IoU"), 0.85);
+
+  // A 2D loop with this 3D target, and the sphere with a 2D image: clear errors.
+  {
+    bubbleflow_test::MessageCatcher wrong(f);
+    EXPECT_EQ(RunMetrics(f, Circle(16.0, 16.0, 8.0), ball)->GetNumberOfRows(), 0);
+    EXPECT_TRUE(wrong.ErrorContains("not a closed 3D surface")) << wrong.All();
+  }
+  {
+    bubbleflow_test::MessageCatcher wrong(f);
+    EXPECT_EQ(RunMetrics(f, sphere->GetOutput(), DiskImage(64, 1.0, 32.0, 32.0, 10.0))->GetNumberOfRows(), 0);
+    EXPECT_TRUE(wrong.ErrorContains("target image is 2D")) << wrong.All();
+  }
 }

@@ -359,7 +359,6 @@ TEST(ImageToDriverField, ErrorsAreReportedNotThrown)
   const std::vector<ErrorCase> cases = {
     { "missing array", MakeDisk(VTK_UNSIGNED_CHAR, "Other"), 4.0, 3.0,
       "the input has no point array 'TargetMask'; choose the mask array in MaskArray" },
-    { "3D image", MakeDisk(VTK_UNSIGNED_CHAR, "TargetMask", 1.0, 3), 4.0, 3.0, "3D image" },
     { "no inside pixel", empty, 4.0, 3.0,
       "the target mask has no inside pixels; check Threshold/InvertMask" },
     { "NaN BandWidth", MakeDisk(), nan, 3.0, "BandWidth" },

@@ -1,0 +1,267 @@
+"""@file demo3d.py
+@brief ./scripts/demo --3d [TARGET]: a 3D bubble taking a 3D target.
+
+The target is a voxel volume (.vti with a TargetMask point array, such as
+Data/Targets3D/*.vti) or a closed surface mesh (.stl, .obj, .ply, voxelised
+by Surface To Target Volume); the pipeline is bubbleflow_pipeline's
+build_pipeline_3d, the one a GUI user builds by hand. Writes the default
+demo's outputs into --out: bubble.pvd (+ bubble/*.vtp, the surface per
+frame), field.vti, frames/frame_NNNN.png (the bubble over the target's
+translucent surface, a 3/4 perspective view), final.png, bubble.avi and
+metrics.json (the shape metrics of the last frame against the goals, and
+the volume error and vertex count of every frame).
+"""
+import math
+import os
+import sys
+import time
+
+import bubbleflow_pipeline as bf
+import demo
+
+from paraview import servermanager, simple
+
+# Issue 13's goals for a 3D target (lengths in voxels).
+GOALS_3D = {"iou": 0.95, "hausdorff_vox": 2.0, "volume_error": 1e-3}
+
+# The thin-film palette of the bubble preset (Data/Examples/bubbleflow_3d.py)
+# at fractions of the mean curvature of the sphere of the target's volume:
+# where the film bends more than that sphere it turns green and gold, flat
+# faces and saddles violet.
+FILM_PALETTE = [(0.6, (0.85, 0.55, 0.95)), (0.85, (0.35, 0.55, 0.95)), (1.0, (0.35, 0.85, 0.95)),
+                (1.15, (0.55, 0.95, 0.55)), (1.5, (0.95, 0.85, 0.35))]
+BACKGROUND = [0.08, 0.09, 0.12]
+TARGET_GRAY = [0.78, 0.78, 0.78]
+TARGET_OPACITY = 0.25
+# The 3/4 view: from the +x, -y, +z octant, z up, so that three faces of a
+# box (and the corners between them) show.
+VIEW_DIRECTION = (0.72, -1.0, 0.62)
+VIEW_ANGLE = 30.0
+
+
+def film_lut(target_volume):
+    """The Curvature colour map scaled to the target's size."""
+    radius = (3.0 * target_volume / (4.0 * math.pi)) ** (1.0 / 3.0) if target_volume > 0 else 1.0
+    h = 2.0 / radius
+    lut = simple.GetColorTransferFunction("Curvature")
+    lut.RGBPoints = [c for f, rgb in FILM_PALETTE for c in (f * h,) + rgb]
+    lut.AutomaticRescaleRangeMode = "Never"
+    lut.RescaleTransferFunction(FILM_PALETTE[0][0] * h, FILM_PALETTE[-1][0] * h)
+    return lut
+
+
+def camera_3d(view, bounds):
+    """A perspective camera from VIEW_DIRECTION that fits the sphere about
+    `bounds` (the target surface's) with a small margin."""
+    c = [0.5 * (bounds[2 * i] + bounds[2 * i + 1]) for i in range(3)]
+    r = 0.5 * math.sqrt(sum((bounds[2 * i + 1] - bounds[2 * i]) ** 2 for i in range(3)))
+    n = math.sqrt(sum(d * d for d in VIEW_DIRECTION))
+    dist = 1.04 * r / math.sin(math.radians(0.5 * VIEW_ANGLE))
+    view.CameraFocalPoint = c
+    view.CameraPosition = [c[i] + dist * VIEW_DIRECTION[i] / n for i in range(3)]
+    view.CameraViewUp = [0.0, 0.0, 1.0]
+    view.CameraViewAngle = VIEW_ANGLE
+    view.CameraParallelProjection = 0
+    view.CenterOfRotation = c
+
+
+def make_view_3d(p, size, target_volume):
+    """The bubble (the preset's look) inside the target's surface (its
+    TargetMask contour at 0.5, light gray, translucent) on a dark background."""
+    view = simple.CreateView("RenderView")
+    view.ViewSize = size
+    view.OrientationAxesVisibility = 0
+    try:
+        view.UseColorPaletteForBackground = 0
+    except AttributeError:
+        pass
+    view.Background = BACKGROUND
+
+    surface = simple.Contour(Input=p.reader, ContourBy=["POINTS", "TargetMask"], Isosurfaces=[0.5],
+                             ComputeScalars=0)
+    target = simple.Show(surface, view)
+    target.Representation = "Surface"
+    target.ColorArrayName = ["POINTS", ""]  # (no scalars: ComputeScalars off)
+    target.AmbientColor = TARGET_GRAY
+    target.DiffuseColor = TARGET_GRAY
+    target.Opacity = TARGET_OPACITY
+
+    bubble = simple.Show(p.flow, view)
+    bubble.Representation = "Surface"
+    simple.ColorBy(bubble, ("POINTS", "Curvature"))
+    film_lut(target_volume)
+    bubble.SetScalarBarVisibility(view, False)
+    bubble.Opacity = 0.6
+    bubble.Specular = 0.8
+    bubble.SpecularPower = 60.0
+    bubble.Interpolation = "Gouraud"
+
+    surface.UpdatePipeline()
+    camera_3d(view, surface.GetDataInformation().GetBounds())
+    return view
+
+
+def surface_state(poly):
+    """(vertices, Volume, TargetVolume, volume centroid) of a Bubble Flow
+    surface output."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    fd = poly.GetFieldData()
+    value = lambda name: fd.GetArray(name).GetValue(0) if fd.GetArray(name) else float("nan")
+    n = poly.GetNumberOfPoints()
+    centroid = (float("nan"),) * 3
+    if n and poly.GetPolys().GetNumberOfCells():
+        pts = vtk_to_numpy(poly.GetPoints().GetData()).astype(float)
+        cells = vtk_to_numpy(poly.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+        a, b, c = pts[cells[:, 0]], pts[cells[:, 1]], pts[cells[:, 2]]
+        v6 = (a * (b[:, [1, 2, 0]] * c[:, [2, 0, 1]] - b[:, [2, 0, 1]] * c[:, [1, 2, 0]])).sum(axis=1)
+        total = v6.sum()
+        if total != 0:
+            centroid = tuple(((a + b + c) * v6[:, None]).sum(axis=0) / (4.0 * total))
+    return n, value("Volume"), value("TargetVolume"), centroid
+
+
+def jitter_3d(centroids, times, fraction=0.2):
+    """RMS centroid speed over the last `fraction` of the frames."""
+    first = max(1, int(math.floor(len(times) * (1.0 - fraction))))
+    speeds = [sum((centroids[k][i] - centroids[k - 1][i]) ** 2 for i in range(3))
+              / (times[k] - times[k - 1]) ** 2
+              for k in range(first, len(times)) if times[k] > times[k - 1]]
+    return math.sqrt(sum(speeds) / len(speeds)) if speeds else 0.0
+
+
+def voxel_size(field):
+    """The target volume's voxel edge (world units; cubic voxels)."""
+    img = servermanager.Fetch(field)
+    return img.GetSpacing()[0], img.GetDimensions()
+
+
+def shape_result(m, voxel):
+    """Bubble Shape Metrics' 3D row as metrics.json entries (voxels)."""
+    get = lambda *names: next((m[k] for k in names if k in m), float("nan"))
+    r = {"iou": get("IoU"),
+         "hausdorff_vox": get("HausdorffDistance") / voxel,
+         "mean_distance_vox": get("MeanDistance") / voxel,
+         "volume_error": get("VolumeError"),
+         "max_corner_gap_vox": get("MaxCornerGap", "CornerGap") / voxel}
+    met = {"iou": bool(r["iou"] >= GOALS_3D["iou"]),
+           "hausdorff_vox": bool(r["hausdorff_vox"] <= GOALS_3D["hausdorff_vox"]),
+           "volume_error": bool(r["volume_error"] <= GOALS_3D["volume_error"])}
+    return r, met
+
+
+def fail(message):
+    sys.stderr.write("demo: %s\n" % message)
+    return 2
+
+
+def build(args):
+    """The 3D pipeline for args.target, or (None, message)."""
+    ext = os.path.splitext(args.target)[1].lower()
+    if ext in bf.MESH_EXTENSIONS and not hasattr(simple, "SurfaceToTargetVolume"):
+        bf.load_plugin()
+        if not hasattr(simple, "SurfaceToTargetVolume"):
+            return None, ("this build of the plugin has no Surface To Target Volume, needed for "
+                          "the mesh '%s': rebuild it (./scripts/test)" % args.target)
+    try:
+        return bf.build_pipeline_3d(args.target, preset=args.preset), None
+    except RuntimeError as e:
+        return None, str(e)
+
+
+def check_inputs(args, p):
+    """None when the target volume, its field and the seed are fine."""
+    what = os.path.basename(args.target)
+    p.reader.UpdatePipeline()
+    if p.reader.GetDataInformation().GetNumberOfPoints() == 0:
+        return "could not read '%s' as a 3D target (see the error above)" % args.target
+    ext = p.reader.GetDataInformation().GetExtent()
+    if ext[5] - ext[4] < 1:
+        return ("'%s' is a 2D image (one z slice): --3d needs a volume; run ./scripts/demo "
+                "without --3d on a 2D target image" % args.target)
+    if p.reader.PointData.GetArray("TargetMask") is None:
+        return ("'%s' has no TargetMask point array: give a volume with TargetMask (1 inside, "
+                "0 outside; see Data/Targets3D/README.md)" % args.target)
+    for proxy, problem in ((p.field, "no driver field for %s" % what),
+                           (p.seed, "no seed bubble for %s" % what)):
+        proxy.UpdatePipeline()
+        if proxy.GetDataInformation().GetNumberOfPoints() == 0:
+            return "%s (see the error above)" % problem
+    return None
+
+
+def run_3d(args):
+    """--3d [TARGET]: one 3D bubble seeded inside a 3D target."""
+    problem = bf.check_target_3d(args.target)
+    if problem:
+        return fail(problem)
+    start = time.time()
+    p, problem = build(args)
+    if problem:
+        return fail(problem)
+    problem = check_inputs(args, p)
+    if problem:
+        return fail(problem)
+    out = demo.prepare_out(os.path.abspath(args.out))
+    times = p.times
+    voxel, dims = voxel_size(p.field)
+    bf.log("3D target %s (%d x %d x %d voxels of %g), %d frames to t = %g"
+           % (os.path.basename(args.target), dims[0], dims[1], dims[2], voxel, len(times), times[-1]))
+    simple.SaveData(os.path.join(out, "field.vti"), proxy=p.field, **bf.XML_WRITE_OPTIONS)
+
+    p.seed.UpdatePipeline()
+    _, _, target_volume, _ = surface_state(bf.fetch(p.flow, times[0]))
+    view = make_view_3d(p, [args.size, args.size], target_volume)
+    track = {"time": [], "vertices": [], "volume_error": []}
+    centroids = []
+    every = max(1, len(times) // 10)
+    for k, t in enumerate(times):
+        view.ViewTime = t
+        p.flow.UpdatePipeline(t)
+        simple.SaveScreenshot(os.path.join(out, "frames", "frame_%04d.png" % k), view,
+                              ImageResolution=[args.size, args.size])
+        n, volume, target_volume, centroid = surface_state(bf.fetch(p.flow, t))
+        if n == 0:
+            sys.stderr.write("demo: the simulation stopped at t = %g (see the error above)\n" % t)
+            return 1
+        track["time"].append(t)
+        track["vertices"].append(n)
+        track["volume_error"].append(abs(volume - target_volume) / target_volume)
+        centroids.append(centroid)
+        if k % every == 0 or k == len(times) - 1:
+            bf.log("frame %d/%d  t = %.2f  %d vertices  volume error %.1e  %.1f s"
+                   % (k, len(times) - 1, t, n, track["volume_error"][-1], time.time() - start))
+    movie = demo.write_series_outputs(view, p.flow, out, args.size, len(times))
+
+    probe = simple.BubbleShapeMetrics(Input=p.flow, Target=p.field)
+    row = demo.metrics_row(probe, times[-1])
+    # the solver's own volume (exact for the facets) when the table has none
+    row.setdefault("VolumeError", track["volume_error"][-1])
+    result, met = shape_result(row, voxel)
+    simple.Delete(probe)
+    metrics = {
+        "mode": "3d",
+        "target": os.path.abspath(args.target),
+        "preset": args.preset,
+        "voxels": list(dims),
+        "voxel_size": voxel,
+        "target_volume": target_volume,
+        "frames": len(times),
+        "simulated_time": times[-1],
+        "vertices": track["vertices"][-1],
+        "goals": {"iou_min": GOALS_3D["iou"], "hausdorff_vox_max": GOALS_3D["hausdorff_vox"],
+                  "volume_error_max": GOALS_3D["volume_error"]},
+        "goals_met": met,
+        "all_goals_met": all(met.values()),
+        "jitter_vox_per_time": jitter_3d(centroids, times) / voxel,
+        "track": track,
+        "wall_time_s": time.time() - start,
+        "animation": movie,
+    }
+    metrics.update(result)
+    bf.write_json(os.path.join(out, "metrics.json"), metrics)
+    bf.log("done in %.1f s: IoU %.4f, Hausdorff %.2f vox, mean distance %.2f vox, volume error "
+           "%.1e, %d vertices: %s -> %s"
+           % (metrics["wall_time_s"], result["iou"], result["hausdorff_vox"],
+              result["mean_distance_vox"], result["volume_error"], metrics["vertices"],
+              demo.goal_words(metrics), out))
+    return 0
