@@ -418,7 +418,7 @@
       </DoubleVectorProperty>
       <IdTypeVectorProperty name="MaximumVoxels" command="SetMaximumVoxels" number_of_elements="1" default_values="67108864" panel_visibility="advanced">
         <IntRangeDomain name="range" min="1"/>
-        <Documentation>Largest 3D volume accepted, in voxels (width x height x depth), at least 1; default 67108864 (2^26, as Target Image Reader's MaximumPixels). Larger volumes are refused before anything is allocated (the 3D field takes about 55 bytes per voxel); resample the volume (Resample To Image) or raise this if the machine has the memory. 2D images are not affected.</Documentation>
+        <Documentation>Largest 3D volume accepted, in voxels (width x height x depth), at least 1; default 67108864 (2^26, as Target Image Reader's MaximumPixels). Larger volumes are refused before anything is allocated (the 3D field takes about 35 bytes per voxel at its peak); resample the volume (Resample To Image) or raise this if the machine has the memory. 2D images are not affected.</Documentation>
       </IdTypeVectorProperty>
       <PropertyGroup label="Field">
         <Property name="MaskArray"/>

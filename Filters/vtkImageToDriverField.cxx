@@ -28,9 +28,6 @@
 #include <exception>
 #include <string>
 #include <vector>
-#include <chrono>
-#include <cstdio>
-static double Now(){return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();}
 
 vtkStandardNewMacro(vtkImageToDriverField);
 
@@ -134,14 +131,10 @@ int vtkImageToDriverField::RequestUpdateExtent(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
 {
   // The blur couples every pixel to its neighbourhood and the signed distance
-  // to the whole image: always ask for the whole input.
-  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
-  if (inInfo && inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
-  {
-    int whole[6];
-    inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
-    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), whole, 6);
-  }
+  // to the whole image: always ask for the whole input, as piece 0 of 1 (a
+  // piece-aware reader such as XMLImageDataReader under mpiexec would
+  // otherwise give each rank its own slab).
+  bubbleflow::RequestWholeImage(inputVector[0]->GetInformationObject(0));
   return 1;
 }
 
@@ -345,7 +338,7 @@ int vtkImageToDriverField::Execute3D(
                   << grid.ny << " x " << grid.nz << "), over MaximumVoxels = "
                   << this->MaximumVoxels
                   << "; resample it to fewer voxels (vtkImageResample, ParaView's Resample To "
-                     "Image) or raise MaximumVoxels if the machine has the memory (about 55 "
+                     "Image) or raise MaximumVoxels if the machine has the memory (about 35 "
                      "bytes per voxel)");
     return 0;
   }
@@ -363,7 +356,6 @@ int vtkImageToDriverField::Execute3D(
                        "to silence this warning");
   }
 
-  double T0 = Now();
   // One row of the cv::Mat per (j, k) line of voxels: vtkImageData point order.
   cv::Mat mask;
   std::string error;
@@ -387,7 +379,6 @@ int vtkImageToDriverField::Execute3D(
     return 0;
   }
   result.Scratch.reset(); // the working arrays are not needed any more
-  double T1 = Now(); fprintf(stderr, "field %.3f (mask %.3f dist %.3f blur %.3f)\n", T1 - T0, result.Seconds.Mask, result.Seconds.Distance, result.Seconds.Blur);
   this->UpdateProgress(0.7);
 
   bubbleflow::MaskTopology topology;
@@ -407,7 +398,7 @@ int vtkImageToDriverField::Execute3D(
                        "Fill the holes, or cut each ring open, for a target a bubble can take");
   }
   this->UpdateProgress(0.8);
-  double T2 = Now(); fprintf(stderr, "topology %.3f\n", T2 - T1);
+
   vtkSmartPointer<vtkFloatArray> field = FloatArray(kFieldName, result.Field);
   vtkSmartPointer<vtkFloatArray> distance = FloatArray(kSignedDistanceName, result.SignedDistance);
   result.Field = std::vector<float>();
@@ -424,7 +415,6 @@ int vtkImageToDriverField::Execute3D(
     g[3 * v + 2] = result.GradientZ[v];
   }
 
-  fprintf(stderr, "arrays %.3f\n", Now() - T2);
   output->CopyStructure(input);
   vtkPointData* pd = output->GetPointData();
   if (!MaskNameClashes(maskArray->GetName(), false))

@@ -118,8 +118,9 @@ public:
   /**
    * Largest 3D input accepted, in voxels (nx x ny x nz, at least 1),
    * checked before anything is allocated. Default 67108864 (2^26, the Target
-   * Image Reader's pixel cap); the 3D field needs about 35 bytes per voxel,
-   * so the default allows about 2.3 GB. 2D images are not affected.
+   * Image Reader's pixel cap); the 3D field peaks at about 35 bytes per
+   * voxel (33 measured at 256^3), so the default allows about 2.3 GB. 2D
+   * images are not affected.
    */
   vtkSetClampMacro(MaximumVoxels, vtkIdType, 1, VTK_ID_MAX);
   vtkGetMacro(MaximumVoxels, vtkIdType);

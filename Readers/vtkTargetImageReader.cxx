@@ -470,7 +470,7 @@ int vtkTargetImageReader::RequestStackInformation(
           SizeText(first.Width, first.Height) + " pixels has " + std::to_string(voxels) +
           " voxels, over MaximumPixels = " + std::to_string(this->MaximumPixels) +
           "; read fewer or smaller slices, or raise MaximumPixels if the machine has the "
-          "memory (5 bytes per voxel here, about 55 more for the 3D driver field).");
+          "memory (5 bytes per voxel here, about 35 more for the 3D driver field).");
       return 0;
     }
     const int extent[6] = { 0, first.Width - 1, 0, first.Height - 1, 0,

@@ -436,13 +436,16 @@ def surface_centroid(poly):
 
 def surface_displacement(poly, previous):
     """RMS distance of `poly`'s vertices to the `previous` frame's surface."""
-    from vtkmodules.vtkFiltersCore import vtkImplicitPolyDataDistance
     import numpy
     from vtkmodules.util.numpy_support import vtk_to_numpy
-    dist = vtkImplicitPolyDataDistance()
-    dist.SetInput(previous)
-    pts = vtk_to_numpy(poly.GetPoints().GetData()).astype(float)
-    d = numpy.array([dist.EvaluateFunction(*p) for p in pts])
+    from vtkmodules.vtkFiltersGeneral import vtkDistancePolyDataFilter
+    dist = vtkDistancePolyDataFilter()
+    dist.SetInputData(0, poly)
+    dist.SetInputData(1, previous)
+    dist.SignedDistanceOff()
+    dist.ComputeSecondDistanceOff()
+    dist.Update()
+    d = vtk_to_numpy(dist.GetOutput().GetPointData().GetArray("Distance")).astype(float)
     return float(numpy.sqrt(numpy.mean(d * d)))
 
 
@@ -480,32 +483,46 @@ def run_target_3d(path, preset, end_time, overrides=None, field_overrides=None,
             simple.Delete(proxy)
 
 
-def play_3d(p, metrics, start, fraction=0.2):
+def play_3d(p, metrics, start, fraction=0.2, stride=5):
+    """Plays a 3D pipeline. Bubble Shape Metrics runs at every frame until
+    IoU 0.95 and then every `stride` frames and at the last (it costs more
+    than a frame of the flow); the centroids and the surface displacement
+    are taken at every frame. wall_to_iou95_s counts the flow's updates only."""
     times = p.times
     spacing = servermanager.Fetch(p.field).GetSpacing()[0]
     first_jitter = max(1, int(math.floor(len(times) * (1.0 - fraction))))
     centroids, series, shifts = [], [], []
     t95 = wall95 = None
     last = previous = poly = None
+    flow_wall = 0.0
     for k, t in enumerate(times):
-        metrics.UpdatePipeline(t)
-        table = servermanager.Fetch(metrics)
-        row = {table.GetColumnName(i): table.GetColumn(i).GetValue(0)
-               for i in range(table.GetNumberOfColumns()) if table.GetColumn(i).GetNumberOfTuples()}
+        tick = time.time()
+        p.flow.UpdatePipeline(t)
+        flow_wall += time.time() - tick
         poly = bf.fetch(p.flow, t)
-        if poly.GetNumberOfPolys() == 0 or not row:
+        if poly.GetNumberOfPolys() == 0:
             e = RuntimeError("the simulation stopped at t = %g" % t)
             e.iou_series = series
             raise e
+        if t95 is None or k % stride == 0 or k == len(times) - 1:
+            metrics.UpdatePipeline(t)
+            table = servermanager.Fetch(metrics)
+            row = {table.GetColumnName(i): table.GetColumn(i).GetValue(0)
+                   for i in range(table.GetNumberOfColumns()) if table.GetColumn(i).GetNumberOfTuples()}
+            if not row:
+                e = RuntimeError("no metrics at t = %g: Bubble Shape Metrics refused the surface "
+                                 "(its error above, e.g. self-intersecting)" % t)
+                e.iou_series = series
+                raise e
+            series.append([t, row.get("IoU", float("nan"))])
+            if t95 is None and row.get("IoU", 0.0) >= 0.95:
+                t95, wall95 = t, flow_wall
+            last = row
         centroids.append(surface_centroid(poly)[0])
         if k >= first_jitter and previous is not None and t > times[k - 1]:
             shifts.append(surface_displacement(poly, previous) / (t - times[k - 1]))
         if k >= first_jitter - 1:
             previous = copy_poly(poly)
-        series.append([t, row.get("IoU", float("nan"))])
-        if t95 is None and row.get("IoU", 0.0) >= 0.95:
-            t95, wall95 = t, time.time() - start
-        last = row
     return {
         "iou": last.get("IoU"),
         "hausdorff_vox": last.get("HausdorffDistance"),
@@ -519,6 +536,7 @@ def play_3d(p, metrics, start, fraction=0.2):
         "time_to_iou95": t95,
         "wall_to_iou95_s": wall95,
         "simulated_time": times[-1],
+        "flow_wall_time_s": flow_wall,
         "wall_time_s": time.time() - start,
         "vertices": poly.GetNumberOfPoints(),
         "bubbles": 1,
@@ -544,14 +562,14 @@ def failed_row_3d(info, error):
     return dict(info, failed=str(error), iou=nan, hausdorff_vox=nan, mean_distance_vox=nan,
                 volume_error=nan, max_corner_gap_vox=nan, corners=0, jitter_vox_per_time=nan,
                 surface_jitter_vox_per_time=None, time_to_iou95=None, wall_to_iou95_s=None,
-                simulated_time=None, wall_time_s=nan, vertices=None, bubbles=1,
+                simulated_time=None, wall_time_s=nan, flow_wall_time_s=None, vertices=None, bubbles=1,
                 iou_series=getattr(error, "iou_series", []))
 
 
 def markdown_3d(rows):
     lines = ["| target | preset | IoU | Hausdorff vox | mean vox | volume err | corner gap vox | "
-             "jitter vox/t | surface jitter vox/t | t(IoU 0.95) | wall(IoU 0.95) s | vertices | "
-             "wall s | goals |", "|" + "---|" * 14]
+             "jitter vox/t | surface jitter vox/t | t(IoU 0.95) | flow wall(IoU 0.95) s | vertices | "
+             "flow wall s | goals |", "|" + "---|" * 14]
     for r in rows:
         fails = meets_3d(r)
         if r.get("failed"):
@@ -567,7 +585,7 @@ def markdown_3d(rows):
             fmt(r["jitter_vox_per_time"], "%.1e"),
             fmt(r.get("surface_jitter_vox_per_time"), "%.1e"),
             fmt(r["time_to_iou95"], "%.0f"), fmt(r["wall_to_iou95_s"], "%.1f"),
-            "%d" % r["vertices"] if r.get("vertices") else "-", fmt(r["wall_time_s"], "%.1f"),
+            "%d" % r["vertices"] if r.get("vertices") else "-", fmt(r.get("flow_wall_time_s"), "%.1f"),
             verdict))
     return "\n".join(lines) + "\n"
 

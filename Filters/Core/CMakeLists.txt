@@ -5,6 +5,7 @@ add_library(BubbleFlowCore STATIC
   BubbleSolver.cxx
   DriverField.cxx
   DriverField3D.cxx
+  DriverField3DBlur.cxx
   DriverFieldView.cxx
   FlowSimulation.cxx
   FoamContact.cxx

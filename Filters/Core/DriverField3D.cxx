@@ -16,9 +16,11 @@
 #include "DriverField3D.h"
 
 #include "DriverField.h" // kMinimumBlurSigmaPixels, kSquarePixelTolerance
+#include "DriverField3DPasses.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/hal/hal.hpp>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -34,73 +36,16 @@
 namespace bubbleflow
 {
 
+namespace driverfield3d
+{
 namespace
 {
 
-constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-
-// Working arrays of one job, leased from the scratch's pool so that repeated
-// calls allocate (and first-touch) nothing.
-struct JobWork
-{
-  std::vector<std::uint32_t> Plane, Rows; ///< a plane with its lines contiguous, and back in rows
-  std::vector<std::uint8_t> PlaneClass, RowBand;
-  std::vector<std::int64_t> Sites, Offsets; ///< the lower envelope's hull
-  std::vector<float> Padded;                ///< a band row with its replicated border
-  std::vector<const float*> Sources;        ///< the blur's source rows, one per tap
-  std::vector<float> Weights;               ///< their weights
-  std::vector<float> Ring;                  ///< three normalised slices
-};
-
-} // namespace
-
-struct DriverField3DScratch
-{
-  std::vector<std::uint8_t> Inside;
-  std::vector<std::uint32_t> D2; ///< squared voxel-centre distance to the other class (x, y done)
-  std::vector<float> Blurred;    ///< the blur's x pass, then its z pass (before normalising)
-  /// Per row (k ny + j): the first and one past the last x that can be
-  /// nonzero in the current blur pass (First >= Last: the row is zero).
-  std::vector<int> First, Last, NextFirst, NextLast;
-  std::vector<float> RowMaximum; ///< per row, the largest value of the z pass
-  std::mutex PoolMutex;
-  std::vector<std::unique_ptr<JobWork>> Pool;
-};
-
-namespace
-{
-
-// One job's working arrays for the duration of a parallel_for_ body.
-class Lease
-{
-public:
-  explicit Lease(DriverField3DScratch& s)
-    : Scratch(s)
-  {
-    std::lock_guard<std::mutex> lock(s.PoolMutex);
-    if (s.Pool.empty())
-    {
-      this->Work = std::make_unique<JobWork>();
-    }
-    else
-    {
-      this->Work = std::move(s.Pool.back());
-      s.Pool.pop_back();
-    }
-  }
-  ~Lease()
-  {
-    std::lock_guard<std::mutex> lock(this->Scratch.PoolMutex);
-    this->Scratch.Pool.push_back(std::move(this->Work));
-  }
-  Lease(const Lease&) = delete;
-  Lease& operator=(const Lease&) = delete;
-  JobWork& operator*() { return *this->Work; }
-
-private:
-  DriverField3DScratch& Scratch;
-  std::unique_ptr<JobWork> Work;
-};
+/// Between the passes a voxel's class rides in the top bit of its squared
+/// distance (after two axes below 2 (2^15)^2 < 2^31), so the lines carry
+/// their classes through the transposes; kCodedNone is "no site yet".
+constexpr std::uint32_t kClassBit = 0x80000000u;
+constexpr std::uint32_t kCodedNone = 0x7fffffffu;
 
 // dst[c dstStride + r] = src[r srcStride + c] for r < rows, c < cols, in
 // tiles that stay in the L1 cache.
@@ -126,10 +71,54 @@ void Transpose(const T* src, std::size_t srcStride, int rows, int cols, T* dst, 
   }
 }
 
+#if CV_SIMD128
+// The 32-bit transpose, 4 x 4 blocks in SIMD registers (bits moved, not
+// changed), the edges by the tiles above.
+template <>
+void Transpose<std::uint32_t>(const std::uint32_t* src, std::size_t srcStride, int rows, int cols,
+  std::uint32_t* dst, std::size_t dstStride)
+{
+  constexpr int kTile = 16;
+  const int rows4 = rows & ~3, cols4 = cols & ~3;
+  for (int r0 = 0; r0 < rows4; r0 += kTile)
+  {
+    const int r1 = std::min(rows4, r0 + kTile);
+    for (int c0 = 0; c0 < cols4; c0 += kTile)
+    {
+      const int c1 = std::min(cols4, c0 + kTile);
+      for (int r = r0; r < r1; r += 4)
+      {
+        const std::uint32_t* in = src + r * srcStride;
+        for (int c = c0; c < c1; c += 4)
+        {
+          cv::v_uint32x4 a0 = cv::v_load(in + c), a1 = cv::v_load(in + srcStride + c);
+          cv::v_uint32x4 a2 = cv::v_load(in + 2 * srcStride + c), a3 = cv::v_load(in + 3 * srcStride + c);
+          cv::v_uint32x4 b0, b1, b2, b3;
+          cv::v_transpose4x4(a0, a1, a2, a3, b0, b1, b2, b3);
+          std::uint32_t* out = dst + c * dstStride + r;
+          cv::v_store(out, b0);
+          cv::v_store(out + dstStride, b1);
+          cv::v_store(out + 2 * dstStride, b2);
+          cv::v_store(out + 3 * dstStride, b3);
+        }
+      }
+    }
+  }
+  for (int r = 0; r < rows; ++r)
+  {
+    const std::uint32_t* in = src + r * srcStride;
+    for (int c = r < rows4 ? cols4 : 0; c < cols; ++c)
+    {
+      dst[c * dstStride + r] = in[c];
+    }
+  }
+}
+#endif
+
 // The first axis: the squared 1D distance of each voxel of a row to the
 // other class, the nearer bound of its run (the first axis's envelope has
-// only the run's bounds as sites). With `border` the voxels at -1 and n are of the
-// other class.
+// only the run's bounds as sites), with the class bit. With `border` the
+// voxels at -1 and n are of the other class.
 void RowDistance(const std::uint8_t* m, int n, bool border, std::uint32_t* out)
 {
   int a = 0;
@@ -142,9 +131,10 @@ void RowDistance(const std::uint8_t* m, int n, bool border, std::uint32_t* out)
     }
     // Distances to the bounds a - 1 and b + 1 where they exist (kNone: no bound).
     const bool left = a > 0 || border, right = b + 1 < n || border;
+    const std::uint32_t coded = m[a] ? kClassBit : 0u;
     if (!left && !right)
     {
-      std::fill(out + a, out + b + 1, kNone);
+      std::fill(out + a, out + b + 1, kCodedNone | coded);
     }
     else
     {
@@ -153,37 +143,76 @@ void RowDistance(const std::uint8_t* m, int n, bool border, std::uint32_t* out)
       {
         const std::uint32_t d = static_cast<std::uint32_t>(
           std::min(left ? t - a + 1 : far, right ? b + 1 - t : far));
-        out[t] = d * d;
+        out[t] = (d * d) | coded;
       }
     }
     a = b + 1;
   }
 }
 
-// One separable pass on a contiguous line of n voxels of classes m (0/1), in
-// place: d2[t] becomes the min over sites s of (t - s)^2 + h2[s], where the
-// sites for a voxel of class c are the voxels of class c with a finite height
-// (h2: squared distance to the other class within the axes already done,
-// kNone if none) and the voxels of the other class (height 0). As in
+// Writes, for t in [a, b], the lower envelope of the hull's count (>= 1)
+// parabolas (sites, offsets c = s^2 + height; both need one spare entry) into
+// d2, with the bits `keep`. Its breakpoints increase, so the nearest site only
+// moves forward (on a tie either site gives the same value): one step per
+// voxel without a branch, a second step in the same voxel is rare.
+void WalkHull(std::int64_t* sites, std::int64_t* c, int count, int a, int b, std::uint32_t keep,
+  std::uint32_t* d2)
+{
+  for (int k = 0; k < count; ++k)
+  {
+    c[k] -= sites[k] * sites[k]; // the site's height
+  }
+  sites[count] = sites[count - 1];
+  c[count] = c[count - 1];
+  int k = 0;
+  for (int t = a; t <= b; ++t)
+  {
+    std::int64_t best = (t - sites[k]) * (t - sites[k]) + c[k];
+    std::int64_t next = (t - sites[k + 1]) * (t - sites[k + 1]) + c[k + 1];
+    const bool step = next <= best && k + 1 < count;
+    k += step;
+    best = step ? next : best;
+    while (k + 1 < count)
+    {
+      next = (t - sites[k + 1]) * (t - sites[k + 1]) + c[k + 1];
+      if (next > best)
+      {
+        break;
+      }
+      best = next;
+      ++k;
+    }
+    d2[t] = static_cast<std::uint32_t>(best) | keep;
+  }
+}
+
+// One separable pass on a contiguous line of n coded voxels (class bit,
+// kCodedNone), in place: d2[t] becomes the min over sites s of
+// (t - s)^2 + h2[s], where the sites for a voxel of class c are the voxels of
+// class c with a finite height (h2: squared distance to the other class within
+// the axes already done) and the voxels of the other class (height 0); coded
+// again with KeepClass (another pass follows), else plain (kNone: no site). As in
 // DriverField.cxx, each run of one class only needs its own voxels and its
 // one or two bounding voxels: a site beyond the bound is never nearer than
 // the bound itself (height 0, strictly between). A run's heights are all read
 // before its outputs are written, hence in place. With `border` the voxels at
-// -1 and n are of the other class (the all-inside volume). kNone where a run
-// has no site. Integer hull tests (exact: coordinates < 2^15, offsets < 2^32,
+// -1 and n are of the other class (the all-inside volume). Integer hull tests (exact: coordinates < 2^15, offsets < 2^32,
 // products < 2^49).
-void LineEnvelope(const std::uint8_t* m, std::uint32_t* d2, int n, bool border, JobWork& w)
+template <bool KeepClass>
+void LineEnvelope(std::uint32_t* d2, int n, bool border, JobWork& w)
 {
   std::int64_t* sites = w.Sites.data();
   std::int64_t* c = w.Offsets.data();
   int a = 0;
   while (a < n)
   {
+    const std::uint32_t coded = d2[a] & kClassBit;
     int b = a;
-    while (b + 1 < n && m[b + 1] == m[a])
+    while (b + 1 < n && (d2[b + 1] & kClassBit) == coded)
     {
       ++b;
     }
+    const std::uint32_t keep = KeepClass ? coded : 0u;
     // The hull's top two sites stay in registers (s1, c1 on top of s0, c0).
     int count = 0;
     std::int64_t s0 = 0, c0 = 0, s1 = 0, c1 = 0;
@@ -215,9 +244,10 @@ void LineEnvelope(const std::uint8_t* m, std::uint32_t* d2, int n, bool border, 
     }
     for (int t = a; t <= b; ++t)
     {
-      if (d2[t] != kNone)
+      const std::uint32_t height = d2[t] & kCodedNone;
+      if (height != kCodedNone)
       {
-        add(t, d2[t]);
+        add(t, height);
       }
     }
     if (b + 1 < n || border)
@@ -226,88 +256,14 @@ void LineEnvelope(const std::uint8_t* m, std::uint32_t* d2, int n, bool border, 
     }
     if (count == 0)
     {
-      std::fill(d2 + a, d2 + b + 1, kNone);
+      std::fill(d2 + a, d2 + b + 1, KeepClass ? kCodedNone | keep : kNone);
       a = b + 1;
       continue;
     }
-    // Walk the hull: its breakpoints increase, so the nearest site only moves
-    // forward (on a tie either site gives the same value). One step per voxel
-    // without a branch; a second step in the same voxel is rare.
-    for (int k = 0; k < count; ++k)
-    {
-      c[k] -= sites[k] * sites[k]; // the site's height
-    }
-    sites[count] = sites[count - 1];
-    c[count] = c[count - 1];
-    int k = 0;
-    for (int t = a; t <= b; ++t)
-    {
-      std::int64_t best = (t - sites[k]) * (t - sites[k]) + c[k];
-      std::int64_t next = (t - sites[k + 1]) * (t - sites[k + 1]) + c[k + 1];
-      const bool step = next <= best && k + 1 < count;
-      k += step;
-      best = step ? next : best;
-      while (k + 1 < count)
-      {
-        next = (t - sites[k + 1]) * (t - sites[k + 1]) + c[k + 1];
-        if (next > best)
-        {
-          break;
-        }
-        best = next;
-        ++k;
-      }
-      d2[t] = static_cast<std::uint32_t>(best);
-    }
+    WalkHull(sites, c, count, a, b, keep, d2);
     a = b + 1;
   }
 }
-
-// out[i] = sum over taps t, in order, of weights[t] sources[t][i], for first
-// <= i < last: the order of the plain loop, so the same floats, with 16
-// outputs kept in registers across the taps.
-void Convolve(const float* const* sources, const float* weights, int taps, int first, int last,
-  float* out)
-{
-  constexpr int kChunk = 16;
-  int i = first;
-  for (; i + kChunk <= last; i += kChunk)
-  {
-    float acc[kChunk] = {};
-    for (int t = 0; t < taps; ++t)
-    {
-      const float* in = sources[t] + i;
-      const float wt = weights[t];
-      for (int c = 0; c < kChunk; ++c)
-      {
-        acc[c] += wt * in[c];
-      }
-    }
-    std::copy(acc, acc + kChunk, out + i);
-  }
-  for (; i < last; ++i)
-  {
-    float v = 0.0f;
-    for (int t = 0; t < taps; ++t)
-    {
-      v += weights[t] * sources[t][i];
-    }
-    out[i] = v;
-  }
-}
-
-// The shared constants of the passes.
-struct Setup
-{
-  int nx, ny, nz;
-  std::size_t slice;
-  bool border;               ///< all inside: the layer beyond the faces is outside
-  std::uint32_t bandLimit;   ///< band: squared centre distance <= bandLimit
-  float h;                   ///< the spacing
-  float gradientScale;       ///< 1 / (2 h), for the central differences
-  std::vector<float> kernel; ///< the Gaussian, taps = 2 radius + 1
-  int radius;
-};
 
 // Distance stage 1, one z slice at a time: x rows, then y lines transposed
 // to be contiguous (a slice stays in the L2 cache), into s.D2.
@@ -320,8 +276,7 @@ void SliceDistances(const Setup& c, DriverField3DScratch& s)
     JobWork& w = *lease;
     w.Sites.resize(longest + 3);
     w.Offsets.resize(longest + 3);
-    w.Plane.resize(c.slice);
-    w.PlaneClass.resize(c.slice);
+    w.Plane.resize(std::max(w.Plane.size(), c.slice));
     for (int k = r.start; k < r.end; ++k)
     {
       std::uint32_t* d = s.D2.data() + k * c.slice;
@@ -335,11 +290,9 @@ void SliceDistances(const Setup& c, DriverField3DScratch& s)
         continue; // one site per line: the pass changes nothing
       }
       Transpose(d, nx, ny, nx, w.Plane.data(), ny);
-      Transpose(m, nx, ny, nx, w.PlaneClass.data(), ny);
       for (int i = 0; i < nx; ++i)
       {
-        const std::size_t at = static_cast<std::size_t>(i) * ny;
-        LineEnvelope(w.PlaneClass.data() + at, w.Plane.data() + at, ny, c.border, w);
+        LineEnvelope<true>(w.Plane.data() + static_cast<std::size_t>(i) * ny, ny, c.border, w);
       }
       Transpose(w.Plane.data(), ny, nx, ny, d, nx);
     }
@@ -436,188 +389,39 @@ void PlaneDistances(const Setup& c, DriverField3DScratch& s, float* sd)
     w.Offsets.resize(longest + 3);
     const std::size_t plane = static_cast<std::size_t>(nx) * nz;
     w.Plane.resize(std::max(w.Plane.size(), plane));
-    w.PlaneClass.resize(std::max(w.PlaneClass.size(), plane));
     w.Rows.resize(plane);
     w.RowBand.resize(nx);
     w.Padded.resize(nx + 2 * c.radius);
     w.Sources.resize(c.kernel.size());
     for (int j = r.start; j < r.end; ++j)
     {
-      const std::uint32_t* d = s.D2.data() + static_cast<std::size_t>(j) * nx;
-      std::size_t stride = c.slice;
+      const std::uint32_t* coded = s.D2.data() + static_cast<std::size_t>(j) * nx;
       if (zPass)
       {
-        Transpose(d, c.slice, nz, nx, w.Plane.data(), nz);
-        Transpose(s.Inside.data() + static_cast<std::size_t>(j) * nx, c.slice, nz, nx,
-          w.PlaneClass.data(), nz);
+        Transpose(coded, c.slice, nz, nx, w.Plane.data(), nz);
         for (int i = 0; i < nx; ++i)
         {
-          const std::size_t at = static_cast<std::size_t>(i) * nz;
-          LineEnvelope(w.PlaneClass.data() + at, w.Plane.data() + at, nz, c.border, w);
+          LineEnvelope<false>(w.Plane.data() + static_cast<std::size_t>(i) * nz, nz, c.border, w);
         }
         Transpose(w.Plane.data(), nz, nx, nz, w.Rows.data(), nx);
-        d = w.Rows.data();
-        stride = nx;
       }
+      else
+      {
+        // One site per z line: the slice's values, without the class bits.
+        for (int i = 0; i < nx; ++i)
+        {
+          const std::uint32_t v = coded[i] & kCodedNone;
+          w.Rows[i] = v == kCodedNone ? kNone : v;
+        }
+      }
+      const std::uint32_t* d = w.Rows.data();
+      const std::size_t stride = nx;
       for (int k = 0; k < nz; ++k)
       {
         FinishRow(c, k * ny + j, d + k * stride, s, w, sd);
       }
     }
   });
-}
-
-// One Gaussian pass along y or z on whole rows: each row from the rows
-// `radius` around it (clamped), only the nonempty ones and only over the
-// union of their ranges (elsewhere every term is +0); updates the ranges.
-// Along z, one y row of slices per job (the window of rows stays cached) and
-// each row's maximum is kept.
-void BlurRows(const Setup& c, bool alongZ, const float* in, float* out, DriverField3DScratch& s)
-{
-  const int nx = c.nx, ny = c.ny, nz = c.nz;
-  const int radius = c.radius;
-  const int n = alongZ ? nz : ny;
-  cv::parallel_for_(cv::Range(0, alongZ ? ny : nz), [&](const cv::Range& r) {
-    Lease lease(s);
-    JobWork& w = *lease;
-    w.Sources.resize(c.kernel.size());
-    w.Weights.resize(c.kernel.size());
-    for (int outer = r.start; outer < r.end; ++outer)
-    {
-      for (int t0 = 0; t0 < n; ++t0)
-      {
-        const int row = alongZ ? t0 * ny + outer : outer * ny + t0;
-        int first = nx, last = 0, taps = 0;
-        for (int t = -radius; t <= radius; ++t)
-        {
-          const int u = std::min(std::max(t0 + t, 0), n - 1);
-          const int src = alongZ ? u * ny + outer : outer * ny + u;
-          if (s.First[src] < s.Last[src])
-          {
-            first = std::min(first, s.First[src]);
-            last = std::max(last, s.Last[src]);
-            w.Sources[taps] = in + static_cast<std::size_t>(src) * nx;
-            w.Weights[taps] = c.kernel[t + radius];
-            ++taps;
-          }
-        }
-        float* o = out + static_cast<std::size_t>(row) * nx;
-        s.NextFirst[row] = first;
-        s.NextLast[row] = last;
-        if (first >= last)
-        {
-          std::fill(o, o + nx, 0.0f);
-          if (alongZ)
-          {
-            s.RowMaximum[row] = 0.0f;
-          }
-          continue;
-        }
-        std::fill(o, o + first, 0.0f);
-        Convolve(w.Sources.data(), w.Weights.data(), taps, first, last, o);
-        std::fill(o + last, o + nx, 0.0f);
-        if (alongZ)
-        {
-          s.RowMaximum[row] = *std::max_element(o + first, o + last);
-        }
-      }
-    }
-  });
-  s.First.swap(s.NextFirst);
-  s.Last.swap(s.NextLast);
-}
-
-// Field = the blurred band / its maximum, and the central-difference gradient
-// of Field per world unit, in one sweep: each job normalises the slices it
-// needs once into a ring of three (the same floats as normalising first).
-void NormaliseAndGradient(const Setup& c, const float* blurred, float maximum,
-  DriverField3DScratch& s, DriverField3DResult& result)
-{
-  const int nx = c.nx, ny = c.ny, nz = c.nz;
-  const float scale = c.gradientScale;
-  const int jobs = std::min(nz, 4 * std::max(1, cv::getNumThreads()));
-  cv::parallel_for_(cv::Range(0, nz), [&](const cv::Range& r) {
-    Lease lease(s);
-    JobWork& w = *lease;
-    w.Ring.resize(3 * c.slice);
-    int held[3] = { -1, -1, -1 };
-    auto normalised = [&](int k) {
-      const int slot = k % 3;
-      float* out = w.Ring.data() + slot * c.slice;
-      if (held[slot] != k)
-      {
-        for (int j = 0; j < ny; ++j)
-        {
-          const int row = k * ny + j;
-          const float* in = blurred + static_cast<std::size_t>(row) * nx;
-          float* o = out + static_cast<std::size_t>(j) * nx;
-          if (s.First[row] >= s.Last[row])
-          {
-            std::fill(o, o + nx, 0.0f);
-            continue;
-          }
-          for (int i = 0; i < nx; ++i)
-          {
-            o[i] = in[i] / maximum; // a division: the maximum becomes exactly 1
-          }
-        }
-        held[slot] = k;
-      }
-      return static_cast<const float*>(out);
-    };
-    for (int k = r.start; k < r.end; ++k)
-    {
-      const float* below = normalised(std::max(k - 1, 0));
-      const float* above = normalised(std::min(k + 1, nz - 1));
-      const float* here = normalised(k);
-      for (int j = 0; j < ny; ++j)
-      {
-        const int j0 = std::max(j - 1, 0), j1 = std::min(j + 1, ny - 1);
-        const std::size_t in = static_cast<std::size_t>(j) * nx;
-        const std::size_t at = k * c.slice + in;
-        const float* f = here + in;
-        const float* fy0 = here + static_cast<std::size_t>(j0) * nx;
-        const float* fy1 = here + static_cast<std::size_t>(j1) * nx;
-        const float* fz0 = below + in;
-        const float* fz1 = above + in;
-        std::copy(f, f + nx, result.Field.data() + at);
-        float* gx = result.GradientX.data() + at;
-        float* gy = result.GradientY.data() + at;
-        float* gz = result.GradientZ.data() + at;
-        for (int i = 0; i < nx; ++i)
-        {
-          gy[i] = (fy1[i] - fy0[i]) * scale;
-          gz[i] = (fz1[i] - fz0[i]) * scale;
-        }
-        gx[0] = (f[std::min(1, nx - 1)] - f[0]) * scale;
-        for (int i = 1; i + 1 < nx; ++i)
-        {
-          gx[i] = (f[i + 1] - f[i - 1]) * scale;
-        }
-        if (nx > 1)
-        {
-          gx[nx - 1] = (f[nx - 1] - f[nx - 2]) * scale;
-        }
-      }
-    }
-  }, jobs);
-}
-
-// The band's y and z blur passes (its x pass is done with the distances),
-// the normalisation and the gradient.
-bool BlurAndGradient(const Setup& c, DriverField3DScratch& s, DriverField3DResult& result,
-  std::string& error)
-{
-  BlurRows(c, false, s.Blurred.data(), result.Field.data(), s);
-  BlurRows(c, true, result.Field.data(), s.Blurred.data(), s);
-  const float maximum = *std::max_element(s.RowMaximum.begin(), s.RowMaximum.end());
-  if (!(maximum > 0.0f))
-  {
-    error = "the 3D driver field is zero everywhere (internal error: empty band)";
-    return false;
-  }
-  NormaliseAndGradient(c, s.Blurred.data(), maximum, s, result);
-  return true;
 }
 
 bool Fail(std::string& error, const std::ostringstream& os)
@@ -812,13 +616,14 @@ bool Compute(const Grid3D& g, const std::uint8_t* mask, const DriverField3DParam
 }
 
 } // namespace
+} // namespace driverfield3d
 
 bool ComputeDriverField3D(const Grid3D& grid, const std::uint8_t* mask,
   const DriverField3DParameters& params, DriverField3DResult& result, std::string& error)
 {
   try
   {
-    return Compute(grid, mask, params, result, error);
+    return driverfield3d::Compute(grid, mask, params, result, error);
   }
   catch (const cv::Exception& e)
   {

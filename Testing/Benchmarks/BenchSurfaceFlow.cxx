@@ -1,11 +1,16 @@
 // Throughput of the 3D bubble solver (vertex-steps per second, remeshing
 // every step) at 10^4, 10^5 and 10^6 vertices on 1 and 2 threads, the
 // conjugate gradient against Eigen's SimplicialLDLT for the tension solve,
-// and the wall time to simulate a fixed time as the vertex count grows.
+// and the wall time to simulate a fixed time as the vertex count grows; and
+// the controlled flow (issue 13): a seed sphere growing into a cube target
+// under the Region drive of its 3D driver field, the defaults, to t = 20.
 // Not a test: run
 //   build/bin/BenchSurfaceFlow --benchmark_counters_tabular=true
 // Rates are per wall-clock second (UseRealTime), so 1 and 2 threads compare;
 // on a machine shared with other work the CPU column is the one-thread cost.
+#include "DriverField3D.h"
+#include "SeedPlacement3D.h"
+#include "SurfaceRegionDrive.h"
 #include "SurfaceSolver.h"
 
 #include <benchmark/benchmark.h>
@@ -145,6 +150,68 @@ void BM_SurfaceStepDeforming(benchmark::State& state)
 // A fixed number of steps: the forcing grows the deformation without bound
 // (past step ~50 the bubble wrinkles into millions of vertices), so the
 // benchmark times the first 30 steps, 4 000-5 000 remesh operations each.
+/// Args: cube side in voxels, threads. One iteration is a whole controlled
+/// run from Bubble Seed's sphere (deepest voxel, half its depth, one-voxel
+/// edges) to t = 20 with the defaults, the field computed beforehand (its
+/// own benchmark is BenchDriverField3D).
+void BM_SurfaceControlledCube(benchmark::State& state)
+{
+  const int side = static_cast<int>(state.range(0));
+  const int n = side + 16;
+  Grid3D grid;
+  grid.nx = grid.ny = grid.nz = n;
+  std::vector<std::uint8_t> mask(grid.Size(), 0);
+  for (int k = 8; k < 8 + side; ++k)
+    for (int j = 8; j < 8 + side; ++j)
+      for (int i = 8; i < 8 + side; ++i)
+        mask[(static_cast<std::size_t>(k) * n + j) * n + i] = 1;
+  DriverField3DResult field;
+  SphereSeeds seeds;
+  std::string error;
+  if (!ComputeDriverField3D(grid, mask.data(), {}, field, error) ||
+    !PlaceSpheres(grid, mask.data(), field.SignedDistance.data(), {}, seeds, error))
+  {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  const SphereSeed& seed = seeds.Seeds.front();
+  const SolverParameters p; // the defaults
+  SurfaceRegionDrive drive;
+  SurfaceFieldArrays arrays;
+  arrays.SignedDistance = field.SignedDistance.data();
+  if (!drive.SetFields(grid, arrays, p, error))
+  {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  double vertices = 0.0, last = 0.0;
+  for (auto _ : state)
+  {
+    SurfaceSolver s;
+    s.SetParameters(p);
+    s.SetThreadCount(static_cast<int>(state.range(1)));
+    s.SetDrive(&drive);
+    if (!s.SetSurface(MakeIcosphere(seed.Center, seed.Radius, IcosphereFrequencyForEdgeLength(seed.Radius, 1.0)),
+          { seed.TargetVolume }, error))
+    {
+      state.SkipWithError(error.c_str());
+      return;
+    }
+    while (s.Time() < 20.0 - 1e-9)
+    {
+      if (s.Step() != SurfaceSolver::Status::Ok)
+      {
+        state.SkipWithError(s.LastError().c_str());
+        return;
+      }
+      vertices += static_cast<double>(s.Surface().X.size());
+    }
+    last = static_cast<double>(s.Surface().X.size());
+  }
+  state.counters["final_vertices"] = last;
+  state.counters["vertex_steps_per_s"] = benchmark::Counter(vertices, benchmark::Counter::kIsRate);
+}
+
 BENCHMARK(BM_SurfaceStepDeforming)
   ->Args({ 100, 1 })
   ->Args({ 100, 2 })
@@ -222,5 +289,15 @@ BENCHMARK(BM_SurfaceFixedTime)
   ->UseRealTime()
   ->Complexity(benchmark::oN);
 } // namespace
+
+BENCHMARK(BM_SurfaceControlledCube)
+  ->ArgNames({ "side", "threads" })
+  ->Args({ 32, 2 })
+  ->Args({ 64, 1 })
+  ->Args({ 64, 2 })
+  ->Args({ 112, 2 })
+  ->Iterations(1)
+  ->Unit(benchmark::kSecond)
+  ->UseRealTime();
 
 BENCHMARK_MAIN();
