@@ -110,76 +110,90 @@ void BlurRows(const Setup& c, bool alongZ, const float* in, float* out, DriverFi
   s.Last.swap(s.NextLast);
 }
 
+// One row of Field (a copy of f) and of its central differences (replicated
+// border along x; the y and z neighbour rows already clamped).
+void GradientRow(const float* f, const float* fy0, const float* fy1, const float* fz0,
+  const float* fz1, int nx, float scale, float* field, float* gx, float* gy, float* gz)
+{
+  std::copy(f, f + nx, field);
+  for (int i = 0; i < nx; ++i)
+  {
+    gy[i] = (fy1[i] - fy0[i]) * scale;
+    gz[i] = (fz1[i] - fz0[i]) * scale;
+  }
+  gx[0] = (f[std::min(1, nx - 1)] - f[0]) * scale;
+  for (int i = 1; i + 1 < nx; ++i)
+  {
+    gx[i] = (f[i + 1] - f[i - 1]) * scale;
+  }
+  if (nx > 1)
+  {
+    gx[nx - 1] = (f[nx - 1] - f[nx - 2]) * scale;
+  }
+}
+
 // Field = the blurred band / its maximum, and the central-difference gradient
 // of Field per world unit, in one sweep: each job normalises the slices it
-// needs once into a ring of three (the same floats as normalising first).
+// needs once into a ring of three (the same floats as normalising first). The
+// ring holds a band of rows (with one halo row each side) at a time, so it
+// stays near kRingVoxels whatever the slice size.
 void NormaliseAndGradient(const Setup& c, const float* blurred, float maximum,
   DriverField3DScratch& s, DriverField3DResult& result)
 {
+  constexpr int kRingVoxels = 1 << 20;
   const int nx = c.nx, ny = c.ny, nz = c.nz;
   const float scale = c.gradientScale;
+  const int bandRows = std::max(1, std::min(ny, kRingVoxels / nx));
   const int jobs = std::min(nz, 4 * std::max(1, cv::getNumThreads()));
   cv::parallel_for_(cv::Range(0, nz), [&](const cv::Range& r) {
     Lease lease(s);
     JobWork& w = *lease;
-    w.Ring.resize(3 * c.slice);
-    int held[3] = { -1, -1, -1 };
-    auto normalised = [&](int k) {
-      const int slot = k % 3;
-      float* out = w.Ring.data() + slot * c.slice;
-      if (held[slot] != k)
-      {
-        for (int j = 0; j < ny; ++j)
-        {
-          const int row = k * ny + j;
-          const float* in = blurred + static_cast<std::size_t>(row) * nx;
-          float* o = out + static_cast<std::size_t>(j) * nx;
-          if (s.First[row] >= s.Last[row])
-          {
-            std::fill(o, o + nx, 0.0f);
-            continue;
-          }
-          for (int i = 0; i < nx; ++i)
-          {
-            o[i] = in[i] / maximum; // a division: the maximum becomes exactly 1
-          }
-        }
-        held[slot] = k;
-      }
-      return static_cast<const float*>(out);
-    };
-    for (int k = r.start; k < r.end; ++k)
+    const std::size_t slot = static_cast<std::size_t>(bandRows + 2) * nx;
+    w.Ring.resize(3 * slot);
+    for (int j0 = 0; j0 < ny; j0 += bandRows)
     {
-      const float* below = normalised(std::max(k - 1, 0));
-      const float* above = normalised(std::min(k + 1, nz - 1));
-      const float* here = normalised(k);
-      for (int j = 0; j < ny; ++j)
+      const int j1 = std::min(ny, j0 + bandRows);
+      const int lo = std::max(j0 - 1, 0), hi = std::min(j1 + 1, ny);
+      int held[3] = { -1, -1, -1 };
+      // Rows lo..hi-1 of slice k, normalised; row j at (j - lo) nx.
+      auto normalised = [&](int k) {
+        float* out = w.Ring.data() + (k % 3) * slot;
+        if (held[k % 3] != k)
+        {
+          for (int j = lo; j < hi; ++j)
+          {
+            const int row = k * ny + j;
+            const float* in = blurred + static_cast<std::size_t>(row) * nx;
+            float* o = out + static_cast<std::size_t>(j - lo) * nx;
+            if (s.First[row] >= s.Last[row])
+            {
+              std::fill(o, o + nx, 0.0f);
+              continue;
+            }
+            for (int i = 0; i < nx; ++i)
+            {
+              o[i] = in[i] / maximum; // a division: the maximum becomes exactly 1
+            }
+          }
+          held[k % 3] = k;
+        }
+        return static_cast<const float*>(out);
+      };
+      for (int k = r.start; k < r.end; ++k)
       {
-        const int j0 = std::max(j - 1, 0), j1 = std::min(j + 1, ny - 1);
-        const std::size_t in = static_cast<std::size_t>(j) * nx;
-        const std::size_t at = k * c.slice + in;
-        const float* f = here + in;
-        const float* fy0 = here + static_cast<std::size_t>(j0) * nx;
-        const float* fy1 = here + static_cast<std::size_t>(j1) * nx;
-        const float* fz0 = below + in;
-        const float* fz1 = above + in;
-        std::copy(f, f + nx, result.Field.data() + at);
-        float* gx = result.GradientX.data() + at;
-        float* gy = result.GradientY.data() + at;
-        float* gz = result.GradientZ.data() + at;
-        for (int i = 0; i < nx; ++i)
+        const float* below = normalised(std::max(k - 1, 0));
+        const float* above = normalised(std::min(k + 1, nz - 1));
+        const float* here = normalised(k);
+        for (int j = j0; j < j1; ++j)
         {
-          gy[i] = (fy1[i] - fy0[i]) * scale;
-          gz[i] = (fz1[i] - fz0[i]) * scale;
-        }
-        gx[0] = (f[std::min(1, nx - 1)] - f[0]) * scale;
-        for (int i = 1; i + 1 < nx; ++i)
-        {
-          gx[i] = (f[i + 1] - f[i - 1]) * scale;
-        }
-        if (nx > 1)
-        {
-          gx[nx - 1] = (f[nx - 1] - f[nx - 2]) * scale;
+          const std::size_t at = k * c.slice + static_cast<std::size_t>(j) * nx;
+          const float* f = here + static_cast<std::size_t>(j - lo) * nx;
+          const float* fy0 = here + static_cast<std::size_t>(std::max(j - 1, 0) - lo) * nx;
+          const float* fy1 = here + static_cast<std::size_t>(std::min(j + 1, ny - 1) - lo) * nx;
+          const float* fz0 = below + static_cast<std::size_t>(j - lo) * nx;
+          const float* fz1 = above + static_cast<std::size_t>(j - lo) * nx;
+          GradientRow(f, fy0, fy1, fz0, fz1, nx, scale, result.Field.data() + at,
+            result.GradientX.data() + at, result.GradientY.data() + at, result.GradientZ.data() + at);
         }
       }
     }
