@@ -353,9 +353,17 @@ int vtkBubbleFlowFilter::Execute(
   const bool temporal = haveField && I.FieldTemporal;
   const vtkMTimeType fieldStamp =
     !haveField ? 0 : (temporal ? ProducerPipelineMTime(fieldInfo) : field->GetMTime());
-  const bool stale = !I.Valid || I.FilterMTime != this->GetMTime() ||
-    I.InputMTime != input->GetMTime() || I.HadField != haveField || I.WasTemporal != temporal ||
-    (haveField && I.FieldMTime != fieldStamp);
+  const bool sameSetup = I.Valid && I.FilterMTime == this->GetMTime() &&
+    I.InputMTime == input->GetMTime() && I.HadField == haveField && I.WasTemporal == temporal;
+  bool stale = !sameSetup || (haveField && I.FieldMTime != fieldStamp);
+  if (stale && sameSetup && haveField && !temporal && this->StaticFieldUnchanged(field))
+  {
+    // A new data object with the old content (ParaView's post filter hands
+    // out a fresh copy when another consumer asks the field for another
+    // time): keep the run instead of simulating from t = 0 again.
+    I.FieldMTime = fieldStamp;
+    stale = false;
+  }
   if (stale)
   {
     I.Valid = false;
@@ -394,6 +402,7 @@ int vtkBubbleFlowFilter::Advance(vtkInformation* request, int frame, vtkPolyData
     callbacks.Progress = [this](double f) { this->UpdateProgress(f); };
     callbacks.Abort = [this]() { return this->GetAbortExecute() != 0; };
     result = I.Simulation.AdvanceTo(frame, callbacks);
+    this->StepsComputed += result.StepsTaken;
   }
   switch (result.Status)
   {
@@ -453,6 +462,32 @@ bool vtkBubbleFlowFilter::ResetSimulation(vtkPolyData* input, vtkImageData* fiel
   }
   I.Simulation.Start(I.Frames);
   return true;
+}
+
+bool vtkBubbleFlowFilter::StaticFieldUnchanged(vtkImageData* field)
+{
+  Internals& I = *this->Internal;
+  std::string error;
+  if (bubbleflow::IsVolumeImage(field))
+  {
+    const bubbleflow::FieldArrays3D* current = I.Simulation.StaticField3D();
+    bubbleflow::FieldArrays3D now;
+    return current &&
+      bubbleflow::FieldArrays3DFromImage(field, this->ForceModel, this->AreaMode == AREA_TARGET, now, error) &&
+      now.SameAs(*current);
+  }
+  const bubbleflow::FieldArrays* current = I.Simulation.GetStaticField();
+  if (!current)
+  {
+    return false;
+  }
+  bubbleflow::DriverFieldNeeds needs;
+  needs.Model = static_cast<bubbleflow::ForceModel>(this->ForceModel);
+  needs.TargetArea = this->AreaMode == AREA_TARGET;
+  needs.AllArrays = true;
+  bubbleflow::FieldArrays now;
+  std::string warning;
+  return bubbleflow::FieldArraysFromImage(field, needs, now, error, warning) && now.SameAs(*current);
 }
 
 bool vtkBubbleFlowFilter::ResetSurfaceSimulation(vtkPolyData* input, vtkImageData* field, bool temporal)

@@ -313,6 +313,11 @@ public:
   vtkBooleanMacro(UseTargetMotionPose, vtkTypeBool);
   ///@}
 
+  /// Solver steps computed since this filter was made (a diagnostic of the
+  /// frame cache: asking for the next frame costs StepsPerFrame steps, an
+  /// input change restarts from frame 0 or the nearest snapshot).
+  vtkGetMacro(StepsComputed, vtkIdType);
+
 protected:
   vtkBubbleFlowFilter();
   ~vtkBubbleFlowFilter() override;
@@ -325,6 +330,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   double SurfaceTension = 0.5;
+  vtkIdType StepsComputed = 0;
   double DrivingStrength = 4.0;
   double Attenuation = 4.0;
   double TimeStep = 0.1;
@@ -355,6 +361,9 @@ private:
   int Advance(vtkInformation* request, int frame, vtkPolyData* output);
   /// Rebuilds the simulation from the inputs (frame 0); false after an error.
   bool ResetSimulation(vtkPolyData* input, vtkImageData* field, bool temporal);
+  /// True when a static field with a new MTime holds the arrays the run
+  /// already uses (read as ResetSimulation would read them).
+  bool StaticFieldUnchanged(vtkImageData* field);
   /// ResetSimulation for a 3D DriverField: closed surfaces driven by it.
   bool ResetSurfaceSimulation(vtkPolyData* input, vtkImageData* field, bool temporal);
   /// The input's bubbles into the (reset) simulation, as loops, a film

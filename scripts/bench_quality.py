@@ -13,6 +13,7 @@ Usage (through ./scripts/bench-quality, which builds first):
   bench_quality.py [--out DIR] [--presets default,paper] [--set P=V] [--field-set P=V] [--seed-set P=V]
                    [--foam N[,N...]] [--foam-targets NAME,...] [--foam-scale S] [--text WORD[,WORD...]]
                    [--plot PATH] [targets...]
+  bench_quality.py --3d [--unseen] [--end-time T] [--presets ...] [--out DIR] [targets...]
 
 --foam 6,12 adds foam rows: each of the --foam-targets (default: FOAM_TARGETS)
 filled with N bubbles by Foam Seed, started at the demo's SeedScale
@@ -39,6 +40,23 @@ centroid's lag behind the target's (mean, px) against the theory gamma u /
 V_f of a bubble damped on its absolute velocity (and its discrete-time value,
 with the damping rate (1 - exp(-gamma dt)) / dt of a step), and the wall
 time. Writes tracking.json and tracking.md.
+
+--3d instead runs 3D targets (issue 13): every Data/Targets3D/*.vti, or the
+.vti / .stl / .obj / .ply targets given (bubbleflow_pipeline.build_pipeline_3d:
+a sphere seeded at the target's deepest voxel, grown to its volume), for the
+presets default, paper and paper+ramp (the paper preset with the defaults'
+volume ramp, see PRESET_VARIANTS_3D), to --end-time (default END_TIME_3D).
+Per row, from Bubble Shape Metrics in voxels: IoU of the voxel centres inside
+the surface with the mask, symmetric Hausdorff and mean surface distance,
+relative volume error, the largest convex-corner gap; jitter as in 2D (RMS
+speed of the volume centroid over the last 20 % of the frames, voxels per
+time unit) and the surface jitter (RMS distance of each frame's vertices to
+the previous frame's surface per time unit, the same frames); simulated
+time and the flow's wall time to IoU 0.95; the final vertex count. A
+target whose TargetGenus is above 0 (a torus) is reported "not takeable"
+and not judged. --unseen runs shapes not in the repository instead, made in
+OUT/unseen3d (write_unseen_targets). Writes quality3d[_unseen].{json,md} and
+quality3d[_unseen]_iou.png.
 """
 import argparse
 import glob
@@ -399,11 +417,18 @@ def main_tracking(args):
 
 GOALS_3D = {"iou": (">=", 0.95), "hausdorff_vox": ("<=", 2.0), "volume_error": ("<=", 1e-3),
             "jitter_vox_per_time": ("<=", 0.01)}
-# Simulated end time of a 3D run. The volume ramp ends at t = 20 (AreaRampTime)
-# and every shipped target is within its goals' reach there; the 10 more let
-# the flow settle so the jitter over the last 20 % of the frames (t = 24..30)
-# measures the settled bubble, not the end of the growth.
-END_TIME_3D = 30.0
+# Simulated end time of a 3D run. The volume ramp ends at t = 20
+# (AreaRampTime); measured with the defaults, the shipped targets reach IoU
+# 0.95 at t = 16..26 (the S last) and their IoU changes by less than 2e-4
+# from t = 30 to 40, so the jitter over the last 20 % of the frames (t =
+# 32..40) measures a settled bubble, with margin for slower shapes.
+END_TIME_3D = 40.0
+# Bench-only variants of --3d's presets: (preset, Bubble Flow overrides).
+# The paper preset imposes the target volume at once; in 3D the seed is a
+# sphere of a few per cent of the target's volume (2D seeds are the target's
+# outline pulled in), so "paper+ramp" gives the paper's Gradient force the
+# defaults' volume ramp, to tell the force from the missing ramp.
+PRESET_VARIANTS_3D = {"paper+ramp": ("paper", {"AreaRampTime": 20.0})}
 
 
 def meets_3d(row):
@@ -478,6 +503,9 @@ def run_target_3d(path, preset, end_time, overrides=None, field_overrides=None,
         if p.seed.GetDataInformation().GetNumberOfPoints() == 0:
             raise RuntimeError("the seed is empty (see the error above)")
         return dict(info, **play_3d(p, metrics, start))
+    except RuntimeError as e:
+        e.info = info  # the failed row keeps the target's genus and volume
+        raise
     finally:
         for proxy in (metrics, p.flow, p.seed, p.field, p.reader):
             simple.Delete(proxy)
@@ -510,8 +538,13 @@ def play_3d(p, metrics, start, fraction=0.2, stride=5):
             row = {table.GetColumnName(i): table.GetColumn(i).GetValue(0)
                    for i in range(table.GetNumberOfColumns()) if table.GetColumn(i).GetNumberOfTuples()}
             if not row:
+                b = poly.GetBounds()
+                last_good = series[-1] if series else None
                 e = RuntimeError("no metrics at t = %g: Bubble Shape Metrics refused the surface "
-                                 "(its error above, e.g. self-intersecting)" % t)
+                                 "(its error above: self-intersecting); %d vertices, extent %.0f x %.0f "
+                                 "x %.0f voxels" % (t, poly.GetNumberOfPoints(), (b[1] - b[0]) / spacing,
+                                                    (b[3] - b[2]) / spacing, (b[5] - b[4]) / spacing)
+                                 + ("; IoU %.4f at t = %g" % (last_good[1], last_good[0]) if last_good else ""))
                 e.iou_series = series
                 raise e
             series.append([t, row.get("IoU", float("nan"))])
@@ -572,10 +605,12 @@ def markdown_3d(rows):
              "flow wall s | goals |", "|" + "---|" * 14]
     for r in rows:
         fails = meets_3d(r)
-        if r.get("failed"):
+        if r.get("failed") and not r.get("genus"):
             verdict = "failed: " + r["failed"]
         elif r.get("genus"):
             verdict = fails[0] + " (not judged)"
+            if r.get("failed"):
+                verdict += "; " + r["failed"]
         else:
             verdict = "met" if not fails else "missed: " + ", ".join(fails)
         lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
@@ -702,10 +737,13 @@ def main_3d(args, overrides, field_overrides, seed_overrides, presets):
     for path in targets:
         for preset in presets:
             info = {"target": os.path.splitext(os.path.basename(path))[0], "preset": preset, "kind": "3d"}
+            base, extra = PRESET_VARIANTS_3D.get(preset, (preset, {}))
             try:
-                r = run_target_3d(path, preset, args.end_time, overrides, field_overrides, seed_overrides)
+                r = run_target_3d(path, base, args.end_time, dict(extra, **overrides), field_overrides,
+                                  seed_overrides)
+                r["preset"] = preset
             except RuntimeError as e:
-                r = failed_row_3d(info, e)
+                r = failed_row_3d(dict(getattr(e, "info", info), preset=preset), e)
                 bf.log("%-12s %-8s FAILED: %s" % (info["target"], preset, e))
             else:
                 bf.log("%-12s %-8s IoU %.4f  H %.2f vox  vol %.1e  jitter %.1e (surface %s)  t95 %s  "
@@ -748,8 +786,9 @@ def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("targets", nargs="*")
     ap.add_argument("--out", default=os.path.join(bf.ROOT, "out", "quality"))
-    ap.add_argument("--presets", default="default,paper",
-                    help="presets of the single-bubble rows, comma-separated, or none (default %(default)s)")
+    ap.add_argument("--presets",
+                    help="presets of the single-bubble rows, comma-separated, or none (default "
+                         "default,paper; with --3d default,paper,paper+ramp)")
     ap.add_argument("--set", action="append", default=[], metavar="PROPERTY=VALUE",
                     help="override a Bubble Flow property (for experiments), e.g. --set SurfaceTension=0.2")
     ap.add_argument("--field-set", action="append", default=[], metavar="PROPERTY=VALUE",
@@ -781,10 +820,11 @@ def main(argv):
                     help="with --3d: simulated end time (default %(default)g)")
     args = ap.parse_args(argv)
     if args.three_d:
-        presets = [q for q in args.presets.split(",") if q and q != "none"]
+        presets = [q for q in (args.presets or "default,paper,paper+ramp").split(",") if q and q != "none"]
         for q in presets:
-            if q not in bf.PRESETS:
-                ap.error("unknown preset '%s' (known: %s)" % (q, ", ".join(sorted(bf.PRESETS))))
+            if q not in bf.PRESETS and q not in PRESET_VARIANTS_3D:
+                ap.error("unknown preset '%s' (known: %s)" % (
+                    q, ", ".join(sorted(list(bf.PRESETS) + list(PRESET_VARIANTS_3D)))))
         if args.end_time <= 0:
             ap.error("--end-time must be positive, got %g" % args.end_time)
         os.makedirs(args.out, exist_ok=True)
@@ -809,7 +849,7 @@ def main(argv):
         ap.error("--foam-scale is Foam Seed's SeedScale, in (0, 1], got %g" % args.foam_scale)
     words = [w.strip() for w in args.text.split(",") if w.strip()] if args.text else []
     # "none": no single-bubble rows (pvpython cannot take an empty argument)
-    presets = [q for q in args.presets.split(",") if q and q != "none"]
+    presets = [q for q in (args.presets or "default,paper").split(",") if q and q != "none"]
     for q in presets:
         if q not in bf.PRESETS:
             ap.error("unknown preset '%s' (known: %s)" % (q, ", ".join(sorted(bf.PRESETS))))

@@ -56,7 +56,7 @@ def camera_3d(view, bounds):
     c = [0.5 * (bounds[2 * i] + bounds[2 * i + 1]) for i in range(3)]
     r = 0.5 * math.sqrt(sum((bounds[2 * i + 1] - bounds[2 * i]) ** 2 for i in range(3)))
     n = math.sqrt(sum(d * d for d in VIEW_DIRECTION))
-    dist = 1.04 * r / math.sin(math.radians(0.5 * VIEW_ANGLE))
+    dist = 0.82 * r / math.sin(math.radians(0.5 * VIEW_ANGLE))
     view.CameraFocalPoint = c
     view.CameraPosition = [c[i] + dist * VIEW_DIRECTION[i] / n for i in range(3)]
     view.CameraViewUp = [0.0, 0.0, 1.0]
@@ -129,24 +129,70 @@ def jitter_3d(centroids, times, fraction=0.2):
     return math.sqrt(sum(speeds) / len(speeds)) if speeds else 0.0
 
 
-def voxel_size(field):
-    """The target volume's voxel edge (world units; cubic voxels)."""
+def field_geometry(field):
+    """The driver field's voxel edge (world units; cubic voxels), its
+    dimensions and TargetVolume."""
     img = servermanager.Fetch(field)
-    return img.GetSpacing()[0], img.GetDimensions()
+    volume = img.GetFieldData().GetArray("TargetVolume")
+    return img.GetSpacing()[0], img.GetDimensions(), volume.GetValue(0) if volume else 0.0
 
 
-def shape_result(m, voxel):
-    """Bubble Shape Metrics' 3D row as metrics.json entries (voxels)."""
-    get = lambda *names: next((m[k] for k in names if k in m), float("nan"))
+def shape_result(m):
+    """Bubble Shape Metrics' 3D row (lengths already in voxels) as
+    metrics.json entries, and the goals met."""
+    get = lambda name: m.get(name, float("nan"))
     r = {"iou": get("IoU"),
-         "hausdorff_vox": get("HausdorffDistance") / voxel,
-         "mean_distance_vox": get("MeanDistance") / voxel,
+         "hausdorff_vox": get("HausdorffDistance"),
+         "mean_distance_vox": get("MeanDistance"),
          "volume_error": get("VolumeError"),
-         "max_corner_gap_vox": get("MaxCornerGap", "CornerGap") / voxel}
+         "max_corner_gap_vox": get("MaxCornerGap")}
     met = {"iou": bool(r["iou"] >= GOALS_3D["iou"]),
            "hausdorff_vox": bool(r["hausdorff_vox"] <= GOALS_3D["hausdorff_vox"]),
            "volume_error": bool(r["volume_error"] <= GOALS_3D["volume_error"])}
     return r, met
+
+
+def write_surface(poly, out, k, t, pvd):
+    """Frame k's surface as bubble/bubble_0_K.vtp (the names ParaView's PVD
+    writer gives), written while the frame is at hand: saving the series
+    afterwards would compute every frame a second time."""
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+    folder = os.path.join(out, "bubble")
+    os.makedirs(folder, exist_ok=True)
+    name = "bubble_0_%d.vtp" % k
+    w = vtkXMLPolyDataWriter()
+    w.SetFileName(os.path.join(folder, name))
+    w.SetInputData(poly)
+    w.SetDataModeToBinary()  # inline base64 (bf.XML_WRITE_OPTIONS: appended data breaks reading)
+    w.SetCompressorTypeToZLib()
+    if not w.Write():
+        raise RuntimeError("could not write %s" % w.GetFileName())
+    pvd.append((t, "bubble/" + name))
+
+
+def write_pvd(path, entries):
+    """The PVD collection of the surfaces written by write_surface."""
+    with open(path, "w") as f:
+        f.write('<?xml version="1.0"?>\n<VTKFile type="Collection" version="1.0" '
+                'byte_order="LittleEndian" header_type="UInt64">\n  <Collection>\n')
+        for t, name in entries:
+            f.write('    <DataSet timestep="%.17g" part="0" file="%s"/>\n' % (t, name))
+        f.write("  </Collection>\n</VTKFile>\n")
+
+
+def write_outputs(view, out, size, nframes):
+    """final.png and bubble.avi from the frames already drawn."""
+    t0 = time.time()
+    simple.SaveScreenshot(os.path.join(out, "final.png"), view, ImageResolution=[size, size])
+    movie = os.path.join(out, "bubble.avi")
+    try:
+        demo.write_movie([os.path.join(out, "frames", "frame_%04d.png" % k) for k in range(nframes)],
+                         movie, rate=15)
+    except Exception as e:  # keep the rest of the outputs
+        sys.stderr.write("demo: could not write the animation: %s\n" % e)
+        return None
+    bf.log("wrote final.png and bubble.avi in %.1f s" % (time.time() - t0))
+    return os.path.basename(movie)
 
 
 def fail(message):
@@ -203,15 +249,14 @@ def run_3d(args):
         return fail(problem)
     out = demo.prepare_out(os.path.abspath(args.out))
     times = p.times
-    voxel, dims = voxel_size(p.field)
+    voxel, dims, target_volume = field_geometry(p.field)
     bf.log("3D target %s (%d x %d x %d voxels of %g), %d frames to t = %g"
            % (os.path.basename(args.target), dims[0], dims[1], dims[2], voxel, len(times), times[-1]))
     simple.SaveData(os.path.join(out, "field.vti"), proxy=p.field, **bf.XML_WRITE_OPTIONS)
 
-    p.seed.UpdatePipeline()
-    _, _, target_volume, _ = surface_state(bf.fetch(p.flow, times[0]))
     view = make_view_3d(p, [args.size, args.size], target_volume)
     track = {"time": [], "vertices": [], "volume_error": []}
+    pvd = []
     centroids = []
     every = max(1, len(times) // 10)
     for k, t in enumerate(times):
@@ -219,10 +264,12 @@ def run_3d(args):
         p.flow.UpdatePipeline(t)
         simple.SaveScreenshot(os.path.join(out, "frames", "frame_%04d.png" % k), view,
                               ImageResolution=[args.size, args.size])
-        n, volume, target_volume, centroid = surface_state(bf.fetch(p.flow, t))
+        poly = bf.fetch(p.flow, t)
+        n, volume, target_volume, centroid = surface_state(poly)
         if n == 0:
             sys.stderr.write("demo: the simulation stopped at t = %g (see the error above)\n" % t)
             return 1
+        write_surface(poly, out, k, t, pvd)
         track["time"].append(t)
         track["vertices"].append(n)
         track["volume_error"].append(abs(volume - target_volume) / target_volume)
@@ -230,13 +277,14 @@ def run_3d(args):
         if k % every == 0 or k == len(times) - 1:
             bf.log("frame %d/%d  t = %.2f  %d vertices  volume error %.1e  %.1f s"
                    % (k, len(times) - 1, t, n, track["volume_error"][-1], time.time() - start))
-    movie = demo.write_series_outputs(view, p.flow, out, args.size, len(times))
+    write_pvd(os.path.join(out, "bubble.pvd"), pvd)
+    movie = write_outputs(view, out, args.size, len(times))
 
     probe = simple.BubbleShapeMetrics(Input=p.flow, Target=p.field)
     row = demo.metrics_row(probe, times[-1])
     # the solver's own volume (exact for the facets) when the table has none
     row.setdefault("VolumeError", track["volume_error"][-1])
-    result, met = shape_result(row, voxel)
+    result, met = shape_result(row)
     simple.Delete(probe)
     metrics = {
         "mode": "3d",

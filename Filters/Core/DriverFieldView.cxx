@@ -89,4 +89,15 @@ std::size_t FieldArrays::Bytes() const
       this->FieldCoarse.size() + this->GradientCoarseX.size() + this->GradientCoarseY.size());
 }
 
+bool FieldArrays::SameAs(const FieldArrays& o) const
+{
+  const Grid2D& a = this->Grid;
+  const Grid2D& b = o.Grid;
+  return a.nx == b.nx && a.ny == b.ny && a.origin[0] == b.origin[0] && a.origin[1] == b.origin[1] &&
+    a.spacing[0] == b.spacing[0] && a.spacing[1] == b.spacing[1] && this->TargetArea == o.TargetArea &&
+    this->Field == o.Field && this->GradientX == o.GradientX && this->GradientY == o.GradientY &&
+    this->SignedDistance == o.SignedDistance && this->FieldCoarse == o.FieldCoarse &&
+    this->GradientCoarseX == o.GradientCoarseX && this->GradientCoarseY == o.GradientCoarseY;
+}
+
 } // namespace bubbleflow

@@ -75,6 +75,9 @@ struct FieldArrays
   DriverFieldView View() const;
   /// Memory held by the arrays, bytes.
   std::size_t Bytes() const;
+  /// The same lattice, target area and array values (a re-delivered copy of
+  /// an unchanged field: its data object is new, its content is not).
+  bool SameAs(const FieldArrays& other) const;
 };
 
 } // namespace bubbleflow

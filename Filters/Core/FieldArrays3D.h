@@ -31,6 +31,22 @@ struct FieldArrays3D
       (this->Field.size() + this->GradientX.size() + this->GradientY.size() + this->GradientZ.size() +
         this->SignedDistance.size());
   }
+
+  /// The same lattice, target volume and array values (a re-delivered copy
+  /// of an unchanged field: its data object is new, its content is not).
+  bool SameAs(const FieldArrays3D& o) const
+  {
+    const Grid3D& a = this->Grid;
+    const Grid3D& b = o.Grid;
+    bool same = a.nx == b.nx && a.ny == b.ny && a.nz == b.nz && this->TargetVolume == o.TargetVolume;
+    for (int c = 0; c < 3; ++c)
+    {
+      same = same && a.origin[c] == b.origin[c] && a.spacing[c] == b.spacing[c];
+    }
+    return same && this->Field == o.Field && this->GradientX == o.GradientX &&
+      this->GradientY == o.GradientY && this->GradientZ == o.GradientZ &&
+      this->SignedDistance == o.SignedDistance;
+  }
 };
 
 } // namespace bubbleflow

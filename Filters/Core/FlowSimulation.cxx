@@ -197,6 +197,7 @@ FlowSimulation::Result FlowSimulation::AdvanceTo(int frame, const Callbacks& cal
     for (int s = 0; s < this->Steps; ++s)
     {
       const BubbleSolver::Status st = std::visit([](auto& solver) { return solver.Step(); }, this->Solver_);
+      ++result.StepsTaken;
       if (st != BubbleSolver::Status::Ok)
       {
         result.Status = Result::State::Failed;

@@ -50,6 +50,7 @@ public:
   void Reset(const SolverParameters& p, int stepsPerFrame);
   /// A static driver field (nullptr: none).
   void SetStaticField(std::shared_ptr<const FieldArrays> field);
+  const FieldArrays* GetStaticField() const { return this->StaticField.get(); }
   /// A static 3D driver field for surfaces (nullptr: none); its drive
   /// follows the parameters' ForceModel. False with `error` (no field kept)
   /// when the drive cannot use it (an array the model needs is missing).
@@ -93,6 +94,8 @@ public:
     /// The times the next frame covers: fields for them must stay loaded.
     double WindowStart{ 0.0 }, WindowEnd{ 0.0 };
     std::string Error;
+    /// Solver steps this call computed (a replayed snapshot counts again).
+    long long StepsTaken{ 0 };
     long long Step{ 0 };
     double Time{ 0.0 };
   };

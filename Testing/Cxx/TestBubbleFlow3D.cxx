@@ -268,3 +268,39 @@ TEST(BubbleFlow3D, TwoPartsGetOneBubbleEachWithTheirOwnVolume)
   const double total = FieldValue(run.Field->GetOutput(), "TargetVolume");
   EXPECT_NEAR((range[0] + range[1]) / total, 1.0, 1e-12);
 }
+
+// The next frame costs one frame of steps, also when the field arrives as a
+// new data object with the old content (ParaView's post filter hands one out
+// whenever another consumer asks the field for another time); a field whose
+// content changed restarts the run.
+TEST(BubbleFlow3D, ARedeliveredFieldKeepsTheRun)
+{
+  auto ball = Volume(32, 1.0, [](double x, double y, double z) {
+    return std::hypot(x - 16.0, y - 16.0, z - 16.0) < 10.0;
+  });
+  vtkNew<vtkImageToDriverField> fieldFilter;
+  fieldFilter->SetInputData(ball);
+  fieldFilter->Update();
+  vtkNew<vtkBubbleSeedSource> seed;
+  seed->SetInputData(ball);
+  vtkNew<vtkBubbleFlowFilter> flow;
+  flow->SetInputConnection(0, seed->GetOutputPort());
+  vtkNew<vtkImageData> copy;
+  copy->DeepCopy(fieldFilter->GetOutput());
+  flow->SetInputData(1, copy);
+  const double frame = flow->GetStepsPerFrame() * flow->GetTimeStep();
+  flow->UpdateTimeStep(10 * frame);
+  const vtkIdType steps = flow->GetStepsComputed();
+  EXPECT_EQ(steps, 10 * flow->GetStepsPerFrame());
+
+  copy->DeepCopy(fieldFilter->GetOutput()); // a new MTime, the same content
+  flow->UpdateTimeStep(11 * frame);
+  EXPECT_EQ(flow->GetStepsComputed() - steps, flow->GetStepsPerFrame()) << "one frame more, not a restart";
+
+  vtkDataArray* phi = copy->GetPointData()->GetArray("SignedDistance");
+  phi->SetComponent(0, 0, phi->GetComponent(0, 0) + 1.0);
+  phi->Modified();
+  const vtkIdType before = flow->GetStepsComputed();
+  flow->UpdateTimeStep(12 * frame);
+  EXPECT_EQ(flow->GetStepsComputed() - before, 12 * flow->GetStepsPerFrame()) << "a changed field restarts";
+}

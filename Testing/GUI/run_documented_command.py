@@ -22,18 +22,23 @@ What is judged in the render view depends on what the state shows, which
 it declares in a line "# GUI check: KIND" (default outline):
   outline  one bubble curve in the bubble colour taking a 2D target;
   foam     films coloured by bubble (any saturated colour) taking a target;
-  surface  a 3D bubble seen against a plain background, relaxing to a sphere.
+  surface  a 3D bubble seen against a plain background, relaxing to a sphere;
+  surface-target  a coloured 3D bubble growing inside a translucent gray 3D
+           target until it fills the target's projection.
 
 It passes only if
   - the first frame shows the bubble (outline: a curve inside the target,
     the seed, not yet on the outline; foam: films not yet covering the
-    outline; surface: a silhouette that is not round);
+    outline; surface: a silhouette that is not round; surface-target: a
+    bubble filling less than half of the target's projection);
   - Play changes the picture several times and ends on the same picture as
     Last Frame (the animation ran to the last time step);
   - on the last frame the bubble has taken the shape (outline: the curve
     lies on the target's outline, xgui.curve_on_outline; foam: the films
     cover the outline and stay inside the target, xgui.foam_on_outline;
-    surface: the silhouette is round, xgui.silhouette) and the render view
+    surface: the silhouette is round, xgui.silhouette; surface-target: the
+    bubble fills the target's projection and stays inside the projection
+    seen at the first frame, xgui.bubble_in_target) and the render view
     matches the baseline (vtkTesting, explicit threshold, PASSED);
   - ParaView quits with status 0 (no crash, no hang).
 Pictures of every stage are left in DIR.
@@ -127,11 +132,43 @@ def last_surface(view):
           % (m["aspect"], m["fill"]))
 
 
+# The target's projection at the first frame (the seed is well inside it):
+# the last frame's bubble must fill it without spilling over.
+_first_projection = {}
+
+
+def seen_surface_target(view):
+    return view is not None and xgui.bubble_in_target(view)["bubble_px"] > 500
+
+
+def first_surface_target(view):
+    m = xgui.bubble_in_target(view)
+    _first_projection["shape"] = m.pop("shape")
+    print("first frame:", m)
+    check(m["shape_px"] > 20000, "first frame: the target is drawn (%d px)" % m["shape_px"])
+    check(m["bubble_px"] > 500 and m["fill"] < 0.5, "first frame: the bubble is drawn (%d px) and "
+          "fills less than half of the target's projection (%.1f %%)"
+          % (m["bubble_px"], 100 * m["fill"]))
+
+
+def last_surface_target(view):
+    m = xgui.bubble_in_target(view)
+    shape, first = m.pop("shape"), _first_projection.get("shape")
+    same = first is not None and first.shape == shape.shape
+    overlap = float((first & shape).sum()) / max(1, int((first | shape).sum())) if same else 0.0
+    print("last frame:", m, "projection IoU with the first frame %.4f" % overlap)
+    check(m["fill"] > 0.93, "last frame: the bubble fills the target's projection (%.1f %%)"
+          % (100 * m["fill"]))
+    check(overlap > 0.97, "last frame: the picture's shape is still the target's projection "
+          "(IoU %.4f with the first frame's: the bubble does not spill over)" % overlap)
+
+
 # kind -> (the bubble is in view, first-frame checks, last-frame checks)
 JUDGES = {
     "outline": (seen_outline, first_outline, last_outline),
     "foam": (seen_foam, first_foam, last_foam),
     "surface": (seen_surface, first_surface, last_surface),
+    "surface-target": (seen_surface_target, first_surface_target, last_surface_target),
 }
 
 

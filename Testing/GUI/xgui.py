@@ -292,6 +292,27 @@ def silhouette(view, tol=12):
     return {"px": n, "aspect": float(w) / h, "fill": n / (np.pi / 4.0 * w * h)}
 
 
+def bubble_in_target(view, tol=12, saturation=16):
+    """A coloured 3D bubble inside a translucent gray target (both on a plain
+    background): the target's projection is every pixel that is not
+    background (the bubble inside it included), the bubble's the saturated
+    ones (the gray target and a dark background have R = G = B nearly).
+    Returns a dict with
+      shape_px   pixels of the projection (target and bubble)
+      bubble_px  saturated pixels
+      fill       bubble_px / shape_px: 1 when the bubble fills the projection
+      shape      the projection's boolean mask (to compare frames)"""
+    view = view[4:-4, 4:-4]  # without the active view's frame
+    colours, counts = np.unique(view.reshape(-1, 3), axis=0, return_counts=True)
+    bg = colours[np.argmax(counts)].astype(np.int16)
+    rgb = view.astype(np.int16)
+    shape = np.any(np.abs(rgb - bg) > tol, axis=2)
+    bubble = shape & ((rgb.max(axis=2) - rgb.min(axis=2)) > saturation)
+    n = int(shape.sum())
+    return {"shape_px": n, "bubble_px": int(bubble.sum()),
+            "fill": float(bubble.sum()) / n if n else 0.0, "shape": shape}
+
+
 def compare_with_baseline(rgb, baseline, tempdir, threshold, name):
     """vtkTesting on the picture (written to tempdir/name.png) against a
     baseline PNG; True only on PASSED. A missing baseline leaves the

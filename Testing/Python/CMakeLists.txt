@@ -91,4 +91,5 @@ endif ()
 
 # scripts/demo starts its own xvfb-run -a; concurrent xvfb-run calls can
 # pick the same display, so the demo test never runs beside another X test.
-set_tests_properties(Python.DemoModes PROPERTIES RESOURCE_LOCK bubbleflow_xvfb)
+# (its two --3d runs take about 3 minutes of it)
+set_tests_properties(Python.DemoModes PROPERTIES RESOURCE_LOCK bubbleflow_xvfb TIMEOUT 900)

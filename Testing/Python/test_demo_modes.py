@@ -7,6 +7,8 @@ build):
     <source>/scripts/demo --motion --out DIR
     <source>/scripts/demo --foam 6 --out DIR
     <source>/scripts/demo --text Hi --out DIR
+    <source>/scripts/demo --3d --out DIR          (Data/Targets3D/jack.vti)
+    <source>/scripts/demo --3d egg.stl --out DIR  (an STL written here by ParaView)
 
 then looks at what they wrote: every output of the default demo (bubble.pvd
 and one .vtp per frame, field.vti, frames/frame_NNNN.png one per frame,
@@ -20,7 +22,10 @@ motion the gray area follows the offsets). The foam and the word: the union
 of the bubbles meets the same goals, every bubble keeps its target area,
 the frames show each bubble in a saturated colour of its own, and argument
 errors (--foam 0, an empty --text, --foam with --morph) end with status 2
-and a message saying what is wrong.
+and a message saying what is wrong. The 3D runs: the outputs, the goals of
+issue 13 (IoU >= 0.95, Hausdorff <= 2 voxels, volume error <= 0.1 %), the
+bubble's colours growing over the gray target, and the refusals of a
+missing 3D target and of an image given to --3d.
 
 A build tree other than <source>/build is passed to the demo as BF_BUILD
 (as Testing/Pictures does), so it runs this tree's plugin.
@@ -348,6 +353,95 @@ if m:
     check(m.get("mode") == "text" and m.get("word") == "Hi", "--text Hi: metrics say mode text, word Hi")
     check_many("--text Hi", m, 3)  # H, the stem of the i and its dot
     check_outputs("--text Hi", out, m, bubbles=3)
+
+# --- ./scripts/demo --3d: the default 3D target, and an STL of the user's ------------
+def check_3d(label, out, m, target):
+    check(m.get("mode") == "3d" and m.get("target") == target,
+          "%s: metrics say mode 3d, target %s" % (label, target))
+    check(m.get("iou", 0) >= 0.95 and m.get("hausdorff_vox", 1e9) <= 2.0
+          and m.get("volume_error", 1) <= 1e-3 and m.get("all_goals_met") is True,
+          "%s: the bubble meets the 3D goals (IoU %.4f >= 0.95, Hausdorff %.2f <= 2 voxels, "
+          "volume error %.1e <= 1e-3)" % (label, m.get("iou", float("nan")),
+                                          m.get("hausdorff_vox", float("nan")),
+                                          m.get("volume_error", float("nan"))))
+    check(m.get("mean_distance_vox", 1e9) <= 1.0 and m.get("vertices", 0) > 100,
+          "%s: mean distance %.2f voxels, %s vertices" % (label, m.get("mean_distance_vox",
+                                                                        float("nan")),
+                                                         m.get("vertices")))
+    n = m.get("frames", 0)
+    for name in ("bubble.pvd", "field.vti", "final.png", "bubble.avi", "metrics.json"):
+        path = os.path.join(out, name)
+        check(os.path.isfile(path) and os.path.getsize(path) > 0, "%s: %s written" % (label, name))
+    frames = sorted(f for f in os.listdir(os.path.join(out, "frames")) if f.endswith(".png")) \
+        if os.path.isdir(os.path.join(out, "frames")) else []
+    check(len(frames) == n and n > 0, "%s: one picture per frame (%d, metrics say %d)"
+          % (label, len(frames), n))
+    if os.path.isfile(os.path.join(out, "bubble.pvd")):
+        with open(os.path.join(out, "bubble.pvd")) as f:
+            check(f.read().count("<DataSet ") == n, "%s: bubble.pvd lists %d surfaces" % (label, n))
+    check(len(m.get("track", {}).get("volume_error", [])) == n and
+          max(m["track"]["volume_error"] or [1]) <= 1e-3,
+          "%s: the volume error of every frame is tracked and <= 1e-3" % label)
+    if len(frames) == n and n > 1:
+        # the coloured bubble grows inside the gray target (R = G = B nearly)
+        def bubble_px(frame):
+            px = read_png(os.path.join(out, "frames", frame))
+            drawn = np.any(np.abs(px - px[0, 0]) > 12, axis=2)
+            return int((drawn & (px.max(axis=2) - px.min(axis=2) > 16)).sum()), int(drawn.sum())
+        (first, _), (last, drawn) = bubble_px(frames[0]), bubble_px(frames[-1])
+        check(last > 4 * first and last > 0.9 * drawn and drawn > 10000,
+              "%s: the bubble grows to fill the target's picture (%d bubble px first, %d of %d "
+              "drawn px last)" % (label, first, last, drawn))
+
+
+jack = os.path.join(SOURCE, "Data", "Targets3D", "jack.vti")
+out = os.path.join(WORK, "3d")
+rc, text, walls["3d"] = run_demo(["--3d"], out)
+check(rc == 0, "--3d: exit status 0 (got %d)" % rc)
+m = load_metrics("--3d", out)
+if m:
+    check_3d("--3d", out, m, jack)
+
+# A user's mesh: an ellipsoid written as STL (VTK's sphere, scaled), given
+# by a name relative to the working directory.
+def write_egg_stl(path):
+    from vtkmodules.vtkCommonTransforms import vtkTransform
+    from vtkmodules.vtkFiltersGeneral import vtkTransformPolyDataFilter
+    from vtkmodules.vtkFiltersSources import vtkSphereSource
+    from vtkmodules.vtkIOGeometry import vtkSTLWriter
+    sphere = vtkSphereSource()
+    sphere.SetRadius(20.0)
+    sphere.SetThetaResolution(40)
+    sphere.SetPhiResolution(30)
+    scale = vtkTransform()
+    scale.Scale(1.4, 1.0, 0.7)
+    egg = vtkTransformPolyDataFilter()
+    egg.SetInputConnection(sphere.GetOutputPort())
+    egg.SetTransform(scale)
+    writer = vtkSTLWriter()
+    writer.SetInputConnection(egg.GetOutputPort())
+    writer.SetFileName(path)
+    writer.SetFileTypeToBinary()
+    return writer.Write() == 1
+
+
+cwd = os.path.join(WORK, "cwd")
+os.makedirs(cwd, exist_ok=True)
+stl = os.path.join(cwd, "egg.stl")
+check(write_egg_stl(stl), "wrote the ellipsoid %s" % stl)
+out = os.path.join(WORK, "3d-stl")
+rc, text, walls["3d-stl"] = run_demo(["--3d", "egg.stl"], out)
+check(rc == 0, "--3d egg.stl: exit status 0 (got %d)" % rc)
+m = load_metrics("--3d egg.stl", out)
+if m:
+    check_3d("--3d egg.stl", out, m, stl)
+
+for args, words in ((["--3d", "missing.vti"], "does not exist"),
+                    (["--3d", os.path.join(TARGETS, "star.png")], "extension '.png'"),
+                    (["--3d", jack, "--text", "Hi"], "different demos")):
+    rc, text, _ = run_demo(args, os.path.join(WORK, "bad"))
+    check(rc == 2 and words in text, "%s: exit status 2 (got %d) and a message with '%s'"
+          % (" ".join(args), rc, words))
 
 for args, words in ((["--foam", "0"], "at least 1"), (["--text", " "], "empty"),
                     (["--foam", "3", "--morph", "a.png,b.png"], "different demos"),
