@@ -356,15 +356,19 @@
       <Documentation short_help="Turns a target mask into the blurred outline band that drives a bubble."
                      long_help="Computes the driver field of a target shape.">
         Input: a vtkImageData with square pixels (cubic voxels) and a
-        one-component mask point array (a value above 0.5 is inside; NaN is
-        outside): a single slice is a 2D target, more slices a 3D volume.
+        one-component mask point array (a value above Threshold, default 0.5,
+        is inside, or at most Threshold with InvertMask; NaN is outside), so
+        any scalar image or volume can be a target: a single slice is a 2D
+        target, more slices a 3D volume.
         Output: the same geometry with point arrays DriverField (the band of
         full width BandWidth along the outline, blurred with a Gaussian of
         standard deviation BlurSigma, maximum 1; active scalars),
         DriverGradient (its gradient per world unit, z = 0; active vectors),
         SignedDistance (distance to the outline in world units, negative
         inside, zero half-way between inside and outside pixel centres), the
-        mask passed through, and field data TargetArea (inside pixels times
+        mask passed through (and, when it is not a 0/1 TargetMask read at the
+        default Threshold, the 0/1 TargetMask the field was made from, so
+        Bubble Seed on this output sees the same inside), and field data TargetArea (inside pixels times
         pixel area, world units squared). With CoarseBlurSigma above 0 it
         also has DriverFieldCoarse and DriverGradientCoarse (the band under
         the wider blur, for Bubble Flow's BlurAnnealTime). An image with no
@@ -402,8 +406,16 @@
             <Property name="Input" function="Input"/>
           </RequiredProperties>
         </ArrayListDomain>
-        <Documentation>One-component point array holding the target mask, any numeric type; a value above 0.5 is inside the shape, anything else (NaN included) outside. Default TargetMask.</Documentation>
+        <Documentation>One-component point array holding the target mask, any numeric type; a value above Threshold is inside the shape (at most Threshold with InvertMask), anything else (NaN included) outside. Default TargetMask.</Documentation>
       </StringVectorProperty>
+      <DoubleVectorProperty name="Threshold" command="SetThreshold" number_of_elements="1" default_values="0.5">
+        <DoubleRangeDomain name="range"/>
+        <Documentation>Mask values above this are inside the target (at most this with InvertMask). Default 0.5, for a 0/1 TargetMask; set it for any other scalar, e.g. a CT volume's Hounsfield units or a level set.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="InvertMask" command="SetInvertMask" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Off (default): values above Threshold are inside. On: values at most Threshold are inside (a dark shape in a bright volume). NaN is outside either way.</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="BandWidth" command="SetBandWidth" number_of_elements="1" default_values="4.0">
         <DoubleRangeDomain name="range" min="1e-6" max="1000"/>
         <Documentation>Full width of the band along the target outline, world units (pixels at PixelSize 1), greater than 0. Default 4. A width under one pixel still keeps the pixels touching the outline; a band wider than the image makes the field flat (1 everywhere, no pull).</Documentation>
@@ -422,6 +434,8 @@
       </IdTypeVectorProperty>
       <PropertyGroup label="Field">
         <Property name="MaskArray"/>
+        <Property name="Threshold"/>
+        <Property name="InvertMask"/>
         <Property name="BandWidth"/>
         <Property name="BlurSigma"/>
         <Property name="CoarseBlurSigma"/>

@@ -17,6 +17,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkUnsignedCharArray.h"
 
 #include "DriverField.h"
 #include "DriverField3D.h"
@@ -34,7 +35,7 @@ vtkStandardNewMacro(vtkImageToDriverField);
 namespace
 {
 /// A mask value above this is inside the target.
-constexpr double kMaskInsideThreshold = 0.5;
+constexpr const char* kTargetMaskName = "TargetMask";
 constexpr const char* kDefaultMaskArray = "TargetMask";
 constexpr const char* kFieldName = "DriverField";
 constexpr const char* kGradientName = "DriverGradient";
@@ -112,6 +113,8 @@ void vtkImageToDriverField::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "BlurSigma: " << this->BlurSigma << "\n";
   os << indent << "CoarseBlurSigma: " << this->CoarseBlurSigma << "\n";
   os << indent << "MaximumVoxels: " << this->MaximumVoxels << "\n";
+  os << indent << "Threshold: " << this->Threshold << "\n";
+  os << indent << "InvertMask: " << this->InvertMask << "\n";
 }
 
 //------------------------------------------------------------------------------
@@ -221,7 +224,7 @@ int vtkImageToDriverField::Execute(
 
   cv::Mat mask;
   std::string error;
-  if (!vtkOpenCVImageBridge::ArrayToMask(maskArray, nx, ny, kMaskInsideThreshold, mask, error))
+  if (!vtkOpenCVImageBridge::ArrayToMask(maskArray, nx, ny, this->Threshold, mask, error, this->InvertMask != 0))
   {
     vtkErrorMacro(<< error << "; choose the mask array in MaskArray");
     return 0;
@@ -272,10 +275,7 @@ int vtkImageToDriverField::Execute(
 
   output->CopyStructure(input);
   vtkPointData* pd = output->GetPointData();
-  if (!MaskNameClashes(maskArray->GetName(), coarse))
-  {
-    pd->AddArray(maskArray);
-  }
+  this->AddMaskArrays(pd, maskArray, mask.ptr<std::uint8_t>(), coarse);
   pd->SetScalars(field);
   pd->SetVectors(gradient);
   pd->AddArray(distance);
@@ -296,6 +296,30 @@ int vtkImageToDriverField::Execute(
   CropToUpdateExtent(output, extent, outputVector);
   this->UpdateProgress(1.0);
   return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkImageToDriverField::AddMaskArrays(
+  vtkPointData* pd, vtkDataArray* maskArray, const std::uint8_t* mask, bool coarse) const
+{
+  const char* name = maskArray->GetName();
+  const bool isTargetMask = name && std::strcmp(name, kTargetMaskName) == 0;
+  if (!isTargetMask && !MaskNameClashes(name, coarse))
+  {
+    pd->AddArray(maskArray); // the user's array, unchanged
+  }
+  if (isTargetMask && this->Threshold == 0.5 && !this->InvertMask)
+  {
+    pd->AddArray(maskArray); // already what consumers read as the mask
+    return;
+  }
+  // The mask this field was computed from, as 0/1 "TargetMask", so Bubble
+  // Seed, Foam Seed and Bubble Shape Metrics downstream read the same inside.
+  auto out = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  out->SetName(kTargetMaskName);
+  out->SetNumberOfTuples(maskArray->GetNumberOfTuples());
+  std::memcpy(out->GetPointer(0), mask, static_cast<std::size_t>(maskArray->GetNumberOfTuples()));
+  pd->AddArray(out);
 }
 
 //------------------------------------------------------------------------------
@@ -359,8 +383,8 @@ int vtkImageToDriverField::Execute3D(
   // One row of the cv::Mat per (j, k) line of voxels: vtkImageData point order.
   cv::Mat mask;
   std::string error;
-  if (!vtkOpenCVImageBridge::ArrayToMask(
-        maskArray, grid.nx, grid.ny * grid.nz, kMaskInsideThreshold, mask, error))
+  if (!vtkOpenCVImageBridge::ArrayToMask(maskArray, grid.nx, grid.ny * grid.nz, this->Threshold, mask,
+        error, this->InvertMask != 0))
   {
     vtkErrorMacro(<< error << "; choose the mask array in MaskArray");
     return 0;
@@ -417,10 +441,7 @@ int vtkImageToDriverField::Execute3D(
 
   output->CopyStructure(input);
   vtkPointData* pd = output->GetPointData();
-  if (!MaskNameClashes(maskArray->GetName(), false))
-  {
-    pd->AddArray(maskArray);
-  }
+  this->AddMaskArrays(pd, maskArray, maskData, false);
   pd->SetScalars(field);
   pd->SetVectors(gradient);
   pd->AddArray(distance);

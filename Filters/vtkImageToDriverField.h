@@ -5,8 +5,12 @@
  *
  * Input: a vtkImageData with a numeric, one-component mask point array
  * chosen with SetInputArrayToProcess(0, ...) (default: point array
- * "TargetMask"). A value > 0.5 is inside the target; anything else, NaN
- * included, is outside. Square pixels (cubic voxels in 3D) only. A single
+ * "TargetMask"). A value > Threshold (default 0.5; <= Threshold with
+ * InvertMask) is inside the target; anything else, NaN included, is
+ * outside, so any scalar volume (a CT, a distance field) can be a target.
+ * The output carries that 0/1 mask as "TargetMask" (unsigned char) next to
+ * the input's array, so the seeds and metrics downstream read the same
+ * inside. Square pixels (cubic voxels in 3D) only. A single
  * slice (one point along z) is a 2D image, more is a 3D volume.
  *
  * 2D output: the input geometry (extent, origin, spacing, direction) with
@@ -74,6 +78,11 @@
 #include "BubbleFlowFiltersModule.h"
 #include "vtkImageAlgorithm.h"
 
+#include <cstdint>
+
+class vtkDataArray;
+class vtkPointData;
+
 class BUBBLEFLOWFILTERS_EXPORT vtkImageToDriverField : public vtkImageAlgorithm
 {
 public:
@@ -126,6 +135,19 @@ public:
   vtkGetMacro(MaximumVoxels, vtkIdType);
   ///@}
 
+  ///@{
+  /**
+   * Inside is mask value > Threshold (<= Threshold with InvertMask on; NaN
+   * is outside either way). Defaults 0.5 and off: a 0/1 TargetMask as the
+   * reader, Surface To Target Volume and .vti targets give it.
+   */
+  vtkSetMacro(Threshold, double);
+  vtkGetMacro(Threshold, double);
+  vtkSetMacro(InvertMask, vtkTypeBool);
+  vtkGetMacro(InvertMask, vtkTypeBool);
+  vtkBooleanMacro(InvertMask, vtkTypeBool);
+  ///@}
+
 protected:
   vtkImageToDriverField();
   ~vtkImageToDriverField() override = default;
@@ -138,11 +160,16 @@ protected:
   double BlurSigma = 3.0;
   double CoarseBlurSigma = 0.0;
   vtkIdType MaximumVoxels = vtkIdType(1) << 26;
+  double Threshold = 0.5;
+  vtkTypeBool InvertMask = 0;
 
 private:
   int Execute(vtkInformationVector** inputVector, vtkInformationVector* outputVector);
   /// The 3D path of Execute (nz > 1); the output structure is not yet set.
   int Execute3D(vtkImageData* input, vtkDataArray* maskArray, vtkImageData* output);
+  /// The input's mask array (unless its name clashes) and the 0/1
+  /// "TargetMask" the field was computed from (when it is not that array).
+  void AddMaskArrays(vtkPointData* pd, vtkDataArray* maskArray, const std::uint8_t* mask, bool coarse) const;
   /// Crops the output to the UPDATE_EXTENT when it asks for a sub-extent.
   static void CropToUpdateExtent(
     vtkImageData* output, const int extent[6], vtkInformationVector* outputVector);

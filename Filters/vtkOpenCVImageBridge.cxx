@@ -44,14 +44,15 @@ bool CheckShape(vtkDataArray* array, int nx, int ny, std::string& error)
 struct MaskWorker
 {
   template <typename ArrayT>
-  void operator()(ArrayT* array, double threshold, std::uint8_t* out)
+  void operator()(ArrayT* array, double threshold, bool invert, std::uint8_t* out)
   {
     const auto values = vtk::DataArrayValueRange<1>(array);
     std::size_t p = 0;
     for (const auto v : values)
     {
-      // NaN > threshold is false: NaN counts as outside.
-      out[p++] = static_cast<double>(v) > threshold ? 1 : 0;
+      // Both comparisons are false for NaN: NaN counts as outside.
+      const double x = static_cast<double>(v);
+      out[p++] = (invert ? x <= threshold : x > threshold) ? 1 : 0;
     }
   }
 };
@@ -90,7 +91,7 @@ vtkSmartPointer<vtkDataArray> CopyMat(const cv::Mat& mat, const char* name)
 } // namespace
 
 bool vtkOpenCVImageBridge::ArrayToMask(
-  vtkDataArray* array, int nx, int ny, double threshold, cv::Mat& mask, std::string& error)
+  vtkDataArray* array, int nx, int ny, double threshold, cv::Mat& mask, std::string& error, bool invert)
 {
   if (!CheckShape(array, nx, ny, error))
   {
@@ -106,9 +107,9 @@ bool vtkOpenCVImageBridge::ArrayToMask(
   }
   mask.create(ny, nx, CV_8UC1);
   MaskWorker worker;
-  if (!vtkArrayDispatch::Dispatch::Execute(array, worker, threshold, mask.ptr<std::uint8_t>()))
+  if (!vtkArrayDispatch::Dispatch::Execute(array, worker, threshold, invert, mask.ptr<std::uint8_t>()))
   {
-    worker(array, threshold, mask.ptr<std::uint8_t>()); // generic vtkDataArray path
+    worker(array, threshold, invert, mask.ptr<std::uint8_t>()); // generic vtkDataArray path
   }
   return true;
 }

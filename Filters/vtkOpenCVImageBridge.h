@@ -31,12 +31,12 @@ class BUBBLEFLOWFILTERS_EXPORT vtkOpenCVImageBridge
 public:
   /**
    * Binary mask from a one-component numeric point array of nx * ny tuples:
-   * `mask` becomes CV_8UC1 (continuous), 1 where the value is > threshold,
-   * 0 elsewhere (NaN is 0). Returns false with `error` set on a wrong size or
-   * component count.
+   * `mask` becomes CV_8UC1 (continuous), 1 where the value is > threshold
+   * (with `invert`: <= threshold), 0 elsewhere (NaN is 0 either way).
+   * Returns false with `error` set on a wrong size or component count.
    */
   static bool ArrayToMask(vtkDataArray* array, int nx, int ny, double threshold, cv::Mat& mask,
-    std::string& error);
+    std::string& error, bool invert = false);
 
   /**
    * Copy of a numeric point array of nx * ny tuples as a CV_32FC(n) cv::Mat

@@ -238,6 +238,8 @@ def seed_label(r):
 def panel_of(r):
     """The plot panel of a row: the preset, or the many-bubble kind."""
     kind = r.get("kind", "single")
+    if kind == "3d":
+        return "3D, preset: %s" % r["preset"]
     return "one bubble, preset: %s" % r["preset"] if kind == "single" else (
         "%d-bubble foams, SeedScale %g" % (r["requested_bubbles"], r["seed_scale"]) if kind.startswith("foam") else "words (one bubble per letter)")
 
@@ -539,12 +541,13 @@ def play_3d(p, metrics, start, fraction=0.2, stride=5):
                    for i in range(table.GetNumberOfColumns()) if table.GetColumn(i).GetNumberOfTuples()}
             if not row:
                 b = poly.GetBounds()
-                last_good = series[-1] if series else None
-                e = RuntimeError("no metrics at t = %g: Bubble Shape Metrics refused the surface "
-                                 "(its error above: self-intersecting); %d vertices, extent %.0f x %.0f "
-                                 "x %.0f voxels" % (t, poly.GetNumberOfPoints(), (b[1] - b[0]) / spacing,
-                                                    (b[3] - b[2]) / spacing, (b[5] - b[4]) / spacing)
-                                 + ("; IoU %.4f at t = %g" % (last_good[1], last_good[0]) if last_good else ""))
+                size = tuple((b[2 * a + 1] - b[2 * a]) / spacing for a in range(3))
+                message = ("no metrics at t = %g: Bubble Shape Metrics refused the surface (its error "
+                           "above: self-intersecting); %d vertices, extent %.0f x %.0f x %.0f voxels"
+                           % ((t, poly.GetNumberOfPoints()) + size))
+                if series:  # the last frame it measured
+                    message += "; IoU %.4f at t = %g" % (series[-1][1], series[-1][0])
+                e = RuntimeError(message)
                 e.iou_series = series
                 raise e
             series.append([t, row.get("IoU", float("nan"))])

@@ -16,7 +16,12 @@
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkImageAlgorithm.h"
 #include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkObjectFactory.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
@@ -303,4 +308,118 @@ TEST(BubbleFlow3D, ARedeliveredFieldKeepsTheRun)
   const vtkIdType before = flow->GetStepsComputed();
   flow->UpdateTimeStep(12 * frame);
   EXPECT_EQ(flow->GetStepsComputed() - before, 12 * flow->GetStepsPerFrame()) << "a changed field restarts";
+}
+
+// Any scalar volume is a target through Threshold / InvertMask: a float
+// "Density" 10 - r is inside where it is above 0 (a ball of radius 10), and
+// its negative with InvertMask gives the same inside. The field's output
+// carries the 0/1 TargetMask it used, which Bubble Seed reads.
+TEST(BubbleFlow3D, AnyScalarVolumeIsATargetThroughThreshold)
+{
+  const int n = 32;
+  vtkNew<vtkImageData> volume;
+  volume->SetDimensions(n, n, n);
+  vtkNew<vtkFloatArray> density, negated;
+  density->SetName("Density");
+  negated->SetName("Negated");
+  density->SetNumberOfTuples(n * n * n);
+  negated->SetNumberOfTuples(n * n * n);
+  vtkIdType id = 0, inside = 0;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i, ++id)
+      {
+        const float v = static_cast<float>(10.0 - std::hypot(i - 15.0, j - 16.0, k - 15.5));
+        density->SetValue(id, v);
+        negated->SetValue(id, -v);
+        inside += v > 0.0f ? 1 : 0;
+      }
+  volume->GetPointData()->AddArray(density);
+  volume->GetPointData()->AddArray(negated);
+  for (int invert = 0; invert < 2; ++invert)
+  {
+    vtkNew<vtkImageToDriverField> field;
+    field->SetInputData(volume);
+    field->SetInputArrayToProcess(
+      0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, invert ? "Negated" : "Density");
+    field->SetThreshold(invert ? -1e-30 : 0.0); // Negated <= -1e-30 <=> Density > 0 here
+    field->SetInvertMask(invert);
+    MessageCatcher messages(field);
+    field->Update();
+    ASSERT_TRUE(messages.Errors.empty()) << messages.All();
+    vtkImageData* out = field->GetOutput();
+    EXPECT_NEAR(FieldValue(out, "TargetVolume"), static_cast<double>(inside), 1e-9);
+    vtkDataArray* mask = out->GetPointData()->GetArray("TargetMask");
+    ASSERT_NE(mask, nullptr) << "the 0/1 mask the field used";
+    double sum = 0.0;
+    for (vtkIdType v = 0; v < mask->GetNumberOfTuples(); ++v)
+    {
+      sum += mask->GetComponent(v, 0);
+    }
+    EXPECT_EQ(sum, static_cast<double>(inside));
+    EXPECT_NE(out->GetPointData()->GetArray(invert ? "Negated" : "Density"), nullptr) << "passed through";
+
+    vtkNew<vtkBubbleSeedSource> seed;
+    seed->SetInputConnection(field->GetOutputPort());
+    seed->Update();
+    EXPECT_NEAR(seed->GetPlacedCenter()[0], 15.0, 1.01);
+    vtkDataArray* seedVolume = seed->GetOutput()->GetCellData()->GetArray("TargetVolume");
+    ASSERT_NE(seedVolume, nullptr);
+    EXPECT_NEAR(seedVolume->GetComponent(0, 0), static_cast<double>(inside), 1e-9);
+  }
+}
+
+namespace
+{
+/// A ball target volume that publishes two time steps (a 3D target that
+/// changes in time, which Bubble Flow does not support yet).
+class TemporalBallSource : public vtkImageAlgorithm
+{
+public:
+  static TemporalBallSource* New();
+  vtkTypeMacro(TemporalBallSource, vtkImageAlgorithm);
+
+protected:
+  TemporalBallSource() { this->SetNumberOfInputPorts(0); }
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector* out) override
+  {
+    vtkInformation* info = out->GetInformationObject(0);
+    const int whole[6] = { 0, 23, 0, 23, 0, 23 };
+    info->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole, 6);
+    const double times[2] = { 0.0, 10.0 };
+    info->Set(vtkStreamingDemandDrivenPipeline::TIME_STEPS(), times, 2);
+    const double range[2] = { 0.0, 10.0 };
+    info->Set(vtkStreamingDemandDrivenPipeline::TIME_RANGE(), range, 2);
+    vtkDataObject::SetPointDataActiveScalarInfo(info, VTK_UNSIGNED_CHAR, 1);
+    return 1;
+  }
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector* out) override
+  {
+    vtkImageData* image = vtkImageData::GetData(out, 0);
+    auto ball = Volume(24, 1.0, [](double x, double y, double z) {
+      return std::hypot(x - 12.0, y - 12.0, z - 12.0) < 8.0;
+    });
+    image->ShallowCopy(ball);
+    return 1;
+  }
+};
+vtkStandardNewMacro(TemporalBallSource);
+} // namespace
+
+// A 3D target that changes in time is refused with a message (moving 3D
+// targets are not supported yet) rather than read as if it were static.
+TEST(BubbleFlow3D, ATemporalThreeDFieldIsRefused)
+{
+  vtkNew<TemporalBallSource> source;
+  vtkNew<vtkImageToDriverField> field;
+  field->SetInputConnection(source->GetOutputPort());
+  vtkNew<vtkBubbleSeedSource> seed;
+  seed->SetInputConnection(source->GetOutputPort());
+  vtkNew<vtkBubbleFlowFilter> flow;
+  flow->SetInputConnection(0, seed->GetOutputPort());
+  flow->SetInputConnection(1, field->GetOutputPort());
+  MessageCatcher messages(flow);
+  flow->UpdateTimeStep(1.0);
+  EXPECT_TRUE(messages.ErrorContains("3D DriverField input changes in time")) << messages.All();
+  EXPECT_EQ(flow->GetOutput()->GetNumberOfPoints(), 0);
 }
