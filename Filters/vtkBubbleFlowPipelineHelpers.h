@@ -2,6 +2,7 @@
 #ifndef vtkBubbleFlowPipelineHelpers_h
 #define vtkBubbleFlowPipelineHelpers_h
 
+#include "DriverField3D.h"
 #include "Grid2D.h"
 
 #include "vtkImageData.h"
@@ -84,6 +85,26 @@ inline Grid2D ImageGrid(vtkImageData* image)
   grid.nx = extent[1] - extent[0] + 1;
   grid.ny = extent[3] - extent[2] + 1;
   for (int a = 0; a < 2; ++a)
+  {
+    grid.spacing[a] = spacing[a];
+    grid.origin[a] = origin[a] + extent[2 * a] * spacing[a];
+  }
+  return grid;
+}
+
+/// The core's description of a 3D image's lattice: its point (i, j, k) is
+/// at origin + (extent min + (i, j, k)) x spacing, in vtkImageData point order.
+inline Grid3D VolumeGrid(vtkImageData* image)
+{
+  int extent[6];
+  image->GetExtent(extent);
+  const double* origin = image->GetOrigin();
+  const double* spacing = image->GetSpacing();
+  Grid3D grid;
+  grid.nx = extent[1] - extent[0] + 1;
+  grid.ny = extent[3] - extent[2] + 1;
+  grid.nz = extent[5] - extent[4] + 1;
+  for (int a = 0; a < 3; ++a)
   {
     grid.spacing[a] = spacing[a];
     grid.origin[a] = origin[a] + extent[2 * a] * spacing[a];

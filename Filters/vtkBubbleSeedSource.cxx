@@ -350,16 +350,7 @@ bool vtkBubbleSeedSource::PlaceSpheresOnTarget(
                      "a target volume or the output of Image To Driver Field.");
     return false;
   }
-  bubbleflow::Grid3D grid;
-  grid.nx = dims[0];
-  grid.ny = dims[1];
-  grid.nz = dims[2];
-  const int* extent = target->GetExtent();
-  for (int c = 0; c < 3; ++c)
-  {
-    grid.spacing[c] = target->GetSpacing()[c];
-    grid.origin[c] = target->GetOrigin()[c] + extent[2 * c] * grid.spacing[c];
-  }
+  const bubbleflow::Grid3D grid = bubbleflow::VolumeGrid(target);
   const std::size_t n = grid.Size();
   std::vector<std::uint8_t> mask(n);
   for (std::size_t k = 0; k < n; ++k)

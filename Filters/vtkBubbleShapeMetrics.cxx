@@ -107,17 +107,7 @@ bool Metrics3D(vtkPolyData* poly, vtkImageData* image, const std::vector<std::ui
     error = "The bubble is not a closed surface: " + error;
     return false;
   }
-  int extent[6];
-  image->GetExtent(extent);
-  bubbleflow::Grid3D grid;
-  grid.nx = extent[1] - extent[0] + 1;
-  grid.ny = extent[3] - extent[2] + 1;
-  grid.nz = extent[5] - extent[4] + 1;
-  for (int a = 0; a < 3; ++a)
-  {
-    grid.spacing[a] = image->GetSpacing()[a];
-    grid.origin[a] = image->GetOrigin()[a] + extent[2 * a] * grid.spacing[a];
-  }
+  const bubbleflow::Grid3D grid = bubbleflow::VolumeGrid(image);
   bubbleflow::ShapeMetrics3DResult r;
   if (!bubbleflow::ComputeShapeMetrics3D(grid, mask.data(), surface, r, error))
   {

@@ -75,26 +75,6 @@ vtkSmartPointer<vtkFloatArray> FloatArray(const char* name, const std::vector<fl
   std::memcpy(a->GetPointer(0), values.data(), values.size() * sizeof(float));
   return a;
 }
-
-/// The core's description of a volume's lattice: its point (i, j, k) is at
-/// origin + (extent min + (i, j, k)) x spacing, in vtkImageData point order.
-bubbleflow::Grid3D VolumeGrid(vtkImageData* image)
-{
-  int extent[6];
-  image->GetExtent(extent);
-  const double* origin = image->GetOrigin();
-  const double* spacing = image->GetSpacing();
-  bubbleflow::Grid3D grid;
-  grid.nx = extent[1] - extent[0] + 1;
-  grid.ny = extent[3] - extent[2] + 1;
-  grid.nz = extent[5] - extent[4] + 1;
-  for (int a = 0; a < 3; ++a)
-  {
-    grid.spacing[a] = spacing[a];
-    grid.origin[a] = origin[a] + extent[2 * a] * spacing[a];
-  }
-  return grid;
-}
 }
 
 //------------------------------------------------------------------------------
@@ -352,7 +332,7 @@ void vtkImageToDriverField::CropToUpdateExtent(
 int vtkImageToDriverField::Execute3D(
   vtkImageData* input, vtkDataArray* maskArray, vtkImageData* output)
 {
-  const bubbleflow::Grid3D grid = VolumeGrid(input);
+  const bubbleflow::Grid3D grid = bubbleflow::VolumeGrid(input);
   // The cap is checked before the mask, the field or the topology allocate
   // anything (the core checks it again for its own callers).
   const std::size_t voxels = grid.Size();

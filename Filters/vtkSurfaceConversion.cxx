@@ -3,6 +3,7 @@
 
 #include "BubbleSolver.h"
 #include "SurfaceSolver.h"
+#include "vtkBubbleFlowPipelineHelpers.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -332,17 +333,7 @@ bool FieldArrays3DFromImage(
     CopyComponent3D(grad, 1, out.GradientY);
     CopyComponent3D(grad, 2, out.GradientZ);
   }
-  out.Grid.nx = dims[0];
-  out.Grid.ny = dims[1];
-  out.Grid.nz = dims[2];
-  field->GetOrigin(out.Grid.origin);
-  // A cropped extent starts at its own first point.
-  const int* extent = field->GetExtent();
-  for (int c = 0; c < 3; ++c)
-  {
-    out.Grid.origin[c] += extent[2 * c] * h[c];
-    out.Grid.spacing[c] = h[c];
-  }
+  out.Grid = VolumeGrid(field);
   if (needVolume)
   {
     vtkDataArray* tv = field->GetFieldData()->GetArray("TargetVolume");

@@ -146,6 +146,17 @@ bool vtkSurfaceToTargetVolume::MeshFromInput(vtkPolyData* input, bubbleflow::Sur
 }
 
 //------------------------------------------------------------------------------
+bubbleflow::SurfaceGridParameters vtkSurfaceToTargetVolume::GridParameters() const
+{
+  bubbleflow::SurfaceGridParameters params;
+  params.Spacing = this->Spacing;
+  params.Dimensions = this->Dimensions;
+  params.Padding = this->Padding;
+  params.MaximumVoxels = static_cast<std::size_t>(this->MaximumVoxels);
+  return params;
+}
+
+//------------------------------------------------------------------------------
 int vtkSurfaceToTargetVolume::RequestInformation(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -177,11 +188,7 @@ int vtkSurfaceToTargetVolume::RequestInformation(
       vtkErrorMacro(<< error);
       return 0;
     }
-    bubbleflow::SurfaceGridParameters params;
-    params.Spacing = this->Spacing;
-    params.Dimensions = this->Dimensions;
-    params.Padding = this->Padding;
-    params.MaximumVoxels = static_cast<std::size_t>(this->MaximumVoxels);
+    const bubbleflow::SurfaceGridParameters params = this->GridParameters();
     bubbleflow::Grid3D grid;
     if (!bubbleflow::ChooseSurfaceGrid(mesh, params, grid, error))
     {
@@ -240,11 +247,7 @@ int vtkSurfaceToTargetVolume::RequestData(
       vtkErrorMacro("The input cannot be a target volume: " << error << ".");
       return 0;
     }
-    bubbleflow::SurfaceGridParameters params;
-    params.Spacing = this->Spacing;
-    params.Dimensions = this->Dimensions;
-    params.Padding = this->Padding;
-    params.MaximumVoxels = static_cast<std::size_t>(this->MaximumVoxels);
+    const bubbleflow::SurfaceGridParameters params = this->GridParameters();
     bubbleflow::Grid3D grid;
     std::vector<std::uint8_t> mask;
     if (!bubbleflow::SurfaceToVoxelMask(mesh, params, grid, mask, error))

@@ -44,6 +44,7 @@ class vtkPolyData;
 namespace bubbleflow
 {
 struct SurfaceMesh;
+struct SurfaceGridParameters;
 }
 
 class BUBBLEFLOWFILTERS_EXPORT vtkSurfaceToTargetVolume : public vtkImageAlgorithm
@@ -98,6 +99,8 @@ private:
 
   /// The input's triangles with coincident points merged; false with a message.
   bool MeshFromInput(vtkPolyData* input, bubbleflow::SurfaceMesh& mesh, std::string& error);
+  /// Spacing, Dimensions, Padding and MaximumVoxels for the core.
+  bubbleflow::SurfaceGridParameters GridParameters() const;
 };
 
 #endif

@@ -261,6 +261,15 @@ def write_series_outputs(view, flow, out, size, nframes):
     simple.SaveScreenshot(os.path.join(out, "final.png"), view, ImageResolution=[size, size])
     simple.SaveData(os.path.join(out, "bubble.pvd"), proxy=flow, WriteTimeSteps=1,
                     DataMode="Binary")
+    movie = write_animation(out, nframes)
+    if movie:
+        bf.log("wrote final.png, bubble.pvd and bubble.avi in %.1f s" % (time.time() - t0))
+    return movie
+
+
+def write_animation(out, nframes):
+    """bubble.avi from out/frames/frame_NNNN.png (its file name), or None with
+    a message when the movie cannot be written (the other outputs stay)."""
     movie = os.path.join(out, "bubble.avi")
     try:
         write_movie([os.path.join(out, "frames", "frame_%04d.png" % k) for k in range(nframes)],
@@ -268,7 +277,6 @@ def write_series_outputs(view, flow, out, size, nframes):
     except Exception as e:  # keep the rest of the outputs
         sys.stderr.write("demo: could not write the animation: %s\n" % e)
         return None
-    bf.log("wrote final.png, bubble.pvd and bubble.avi in %.1f s" % (time.time() - t0))
     return os.path.basename(movie)
 
 

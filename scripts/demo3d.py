@@ -184,15 +184,10 @@ def write_outputs(view, out, size, nframes):
     """final.png and bubble.avi from the frames already drawn."""
     t0 = time.time()
     simple.SaveScreenshot(os.path.join(out, "final.png"), view, ImageResolution=[size, size])
-    movie = os.path.join(out, "bubble.avi")
-    try:
-        demo.write_movie([os.path.join(out, "frames", "frame_%04d.png" % k) for k in range(nframes)],
-                         movie, rate=15)
-    except Exception as e:  # keep the rest of the outputs
-        sys.stderr.write("demo: could not write the animation: %s\n" % e)
-        return None
-    bf.log("wrote final.png and bubble.avi in %.1f s" % (time.time() - t0))
-    return os.path.basename(movie)
+    movie = demo.write_animation(out, nframes)
+    if movie:
+        bf.log("wrote final.png and bubble.avi in %.1f s" % (time.time() - t0))
+    return movie
 
 
 def fail(message):
