@@ -34,10 +34,26 @@ struct MessageCatcher
     this->ErrorCb->SetCallback(&MessageCatcher::Store);
     this->WarningCb->SetClientData(&this->Warnings);
     this->WarningCb->SetCallback(&MessageCatcher::Store);
-    alg->AddObserver(vtkCommand::ErrorEvent, this->ErrorCb);
-    alg->AddObserver(vtkCommand::WarningEvent, this->WarningCb);
-    alg->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, this->Quiet);
+    this->Algorithm = alg;
+    this->Executive = alg->GetExecutive();
+    this->Tags[0] = alg->AddObserver(vtkCommand::ErrorEvent, this->ErrorCb);
+    this->Tags[1] = alg->AddObserver(vtkCommand::WarningEvent, this->WarningCb);
+    this->Tags[2] = this->Executive->AddObserver(vtkCommand::ErrorEvent, this->Quiet);
   }
+  /// Stops listening: an algorithm that outlives the catcher (one catcher
+  /// per block on one filter) must not write into a destroyed vector.
+  ~MessageCatcher()
+  {
+    this->Algorithm->RemoveObserver(this->Tags[0]);
+    this->Algorithm->RemoveObserver(this->Tags[1]);
+    this->Executive->RemoveObserver(this->Tags[2]);
+  }
+  MessageCatcher(const MessageCatcher&) = delete;
+  MessageCatcher& operator=(const MessageCatcher&) = delete;
+  // Held, so a catcher declared before its algorithm still detaches safely.
+  vtkSmartPointer<vtkAlgorithm> Algorithm;
+  vtkSmartPointer<vtkExecutive> Executive;
+  unsigned long Tags[3]{ 0, 0, 0 };
   static void Store(vtkObject*, unsigned long, void* client, void* call)
   {
     static_cast<std::vector<std::string>*>(client)->push_back(call ? static_cast<const char*>(call) : "");
