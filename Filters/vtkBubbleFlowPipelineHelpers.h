@@ -73,25 +73,6 @@ inline void RequestTargetAtStart(vtkInformation* inInfo, bool temporal, double s
   RequestWholeImage(inInfo);
 }
 
-/// The core's description of a 2D image's lattice: its point (i, j) is at
-/// origin + (extent min + (i, j)) x spacing, in vtkImageData point order.
-inline Grid2D ImageGrid(vtkImageData* image)
-{
-  int extent[6];
-  image->GetExtent(extent);
-  const double* origin = image->GetOrigin();
-  const double* spacing = image->GetSpacing();
-  Grid2D grid;
-  grid.nx = extent[1] - extent[0] + 1;
-  grid.ny = extent[3] - extent[2] + 1;
-  for (int a = 0; a < 2; ++a)
-  {
-    grid.spacing[a] = spacing[a];
-    grid.origin[a] = origin[a] + extent[2 * a] * spacing[a];
-  }
-  return grid;
-}
-
 /// The core's description of a 3D image's lattice: its point (i, j, k) is
 /// at origin + (extent min + (i, j, k)) x spacing, in vtkImageData point order.
 inline Grid3D VolumeGrid(vtkImageData* image)
@@ -108,6 +89,23 @@ inline Grid3D VolumeGrid(vtkImageData* image)
   {
     grid.spacing[a] = spacing[a];
     grid.origin[a] = origin[a] + extent[2 * a] * spacing[a];
+  }
+  return grid;
+}
+
+/// The core's description of a 2D image's lattice: its point (i, j) is at
+/// origin + (extent min + (i, j)) x spacing, in vtkImageData point order
+/// (VolumeGrid's x and y).
+inline Grid2D ImageGrid(vtkImageData* image)
+{
+  const Grid3D volume = VolumeGrid(image);
+  Grid2D grid;
+  grid.nx = volume.nx;
+  grid.ny = volume.ny;
+  for (int a = 0; a < 2; ++a)
+  {
+    grid.spacing[a] = volume.spacing[a];
+    grid.origin[a] = volume.origin[a];
   }
   return grid;
 }

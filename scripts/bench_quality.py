@@ -446,21 +446,6 @@ def meets_3d(row):
     return fails
 
 
-def surface_centroid(poly):
-    """(centroid, volume) of a closed triangle surface, from the signed
-    tetrahedra of its triangles with the origin."""
-    from vtkmodules.util.numpy_support import vtk_to_numpy
-    import numpy
-    pts = vtk_to_numpy(poly.GetPoints().GetData()).astype(float)
-    conn = vtk_to_numpy(poly.GetPolys().GetConnectivityArray()).reshape(-1, 3)
-    a, b, c = pts[conn[:, 0]], pts[conn[:, 1]], pts[conn[:, 2]]
-    v = numpy.einsum("ij,ij->i", a, numpy.cross(b, c)) / 6.0
-    total = v.sum()
-    if total == 0:
-        return (0.0, 0.0, 0.0), 0.0
-    return tuple((v[:, None] * (a + b + c)).sum(axis=0) / (4.0 * total)), total
-
-
 def surface_displacement(poly, previous):
     """RMS distance of `poly`'s vertices to the `previous` frame's surface."""
     import numpy
@@ -554,7 +539,7 @@ def play_3d(p, metrics, start, fraction=0.2, stride=5):
             if t95 is None and row.get("IoU", 0.0) >= 0.95:
                 t95, wall95 = t, flow_wall
             last = row
-        centroids.append(surface_centroid(poly)[0])
+        centroids.append(bf.surface_centroid(poly)[0])
         if k >= first_jitter and previous is not None and t > times[k - 1]:
             shifts.append(surface_displacement(poly, previous) / (t - times[k - 1]))
         if k >= first_jitter - 1:
@@ -566,7 +551,7 @@ def play_3d(p, metrics, start, fraction=0.2, stride=5):
         "volume_error": last.get("VolumeError"),
         "max_corner_gap_vox": last.get("MaxCornerGap") if last.get("CornerCount", 0) > 0 else 0.0,
         "corners": int(last.get("CornerCount", 0)),
-        "jitter_vox_per_time": jitter_3d(centroids, times, fraction) / spacing,
+        "jitter_vox_per_time": bf.jitter(centroids, times, fraction) / spacing,
         "surface_jitter_vox_per_time": (math.sqrt(sum(s * s for s in shifts) / len(shifts)) / spacing
                                         if shifts else None),
         "time_to_iou95": t95,
@@ -578,19 +563,6 @@ def play_3d(p, metrics, start, fraction=0.2, stride=5):
         "bubbles": 1,
         "iou_series": series,
     }
-
-
-def jitter_3d(centroids, times, fraction=0.2):
-    """bf.jitter in 3D: RMS speed of the volume centroid over the last
-    `fraction` of the frames, world units per time unit."""
-    n = len(centroids)
-    first = max(1, int(math.floor(n * (1.0 - fraction))))
-    speeds = []
-    for k in range(first, n):
-        dt = times[k] - times[k - 1]
-        if dt > 0:
-            speeds.append(sum((a - b) ** 2 for a, b in zip(centroids[k], centroids[k - 1])) / (dt * dt))
-    return math.sqrt(sum(speeds) / len(speeds)) if speeds else 0.0
 
 
 def failed_row_3d(info, error):

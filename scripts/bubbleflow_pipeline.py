@@ -324,8 +324,9 @@ def shape_metrics(pipeline, t):
 
 
 def jitter(centroids, times, fraction=0.2):
-    """RMS speed of the area centroid over the last `fraction` of the frames,
-    world units per time unit."""
+    """RMS speed of the centroid (a 2D area centroid or a 3D volume
+    centroid) over the last `fraction` of the frames, world units per time
+    unit."""
     n = len(centroids)
     first = builtins.max(1, int(math.floor(n * (1.0 - fraction))))
     speeds = []
@@ -333,10 +334,25 @@ def jitter(centroids, times, fraction=0.2):
         dt = times[k] - times[k - 1]
         if dt <= 0:
             continue
-        dx = centroids[k][0] - centroids[k - 1][0]
-        dy = centroids[k][1] - centroids[k - 1][1]
-        speeds.append((dx * dx + dy * dy) / (dt * dt))
+        d2 = sum((a - b) * (a - b) for a, b in zip(centroids[k], centroids[k - 1]))
+        speeds.append(d2 / (dt * dt))
     return math.sqrt(sum(speeds) / len(speeds)) if speeds else 0.0
+
+
+def surface_centroid(poly):
+    """(centroid, volume) of a closed triangle surface, from the signed
+    tetrahedra of its triangles with the origin ((0, 0, 0), 0 when it
+    encloses no volume)."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    import numpy
+    pts = vtk_to_numpy(poly.GetPoints().GetData()).astype(float)
+    conn = vtk_to_numpy(poly.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+    a, b, c = pts[conn[:, 0]], pts[conn[:, 1]], pts[conn[:, 2]]
+    v = numpy.einsum("ij,ij->i", a, numpy.cross(b, c)) / 6.0
+    total = v.sum()
+    if total == 0:
+        return (0.0, 0.0, 0.0), 0.0
+    return tuple((v[:, None] * (a + b + c)).sum(axis=0) / (4.0 * total)), total
 
 
 # Debian 12's expat security update (reparse deferral) breaks VTK 9.2's

@@ -32,13 +32,8 @@ import bubbleflow_pipeline as bf  # noqa: E402
 from paraview import servermanager, simple  # noqa: E402
 
 
-def make_view(p, size, target_proxy=None, array="TargetMask", rgb_points=None, bubbles=0):
-    """The picture: `target_proxy` (default p.reader) in gray on white, coloured
-    by point array `array` through `rgb_points`, behind the blue bubble; with
-    `bubbles` > 0 (a foam, a word) each bubble in a colour of its own."""
-    target_proxy = p.reader if target_proxy is None else target_proxy
-    if rgb_points is None:
-        rgb_points = [0.0, 1.0, 1.0, 1.0, 1.0, 0.78, 0.78, 0.78]
+def bare_view(size, background):
+    """A render view of `size` pixels on a plain `background`, no axes."""
     view = simple.CreateView("RenderView")
     view.ViewSize = size
     view.OrientationAxesVisibility = 0
@@ -46,7 +41,18 @@ def make_view(p, size, target_proxy=None, array="TargetMask", rgb_points=None, b
         view.UseColorPaletteForBackground = 0
     except AttributeError:
         pass
-    view.Background = [1.0, 1.0, 1.0]
+    view.Background = background
+    return view
+
+
+def make_view(p, size, target_proxy=None, array="TargetMask", rgb_points=None, bubbles=0):
+    """The picture: `target_proxy` (default p.reader) in gray on white, coloured
+    by point array `array` through `rgb_points`, behind the blue bubble; with
+    `bubbles` > 0 (a foam, a word) each bubble in a colour of its own."""
+    target_proxy = p.reader if target_proxy is None else target_proxy
+    if rgb_points is None:
+        rgb_points = [0.0, 1.0, 1.0, 1.0, 1.0, 0.78, 0.78, 0.78]
+    view = bare_view(size, [1.0, 1.0, 1.0])
     view.InteractionMode = "2D"
 
     # The target in light gray on white, behind the bubble.

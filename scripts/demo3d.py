@@ -68,14 +68,7 @@ def camera_3d(view, bounds):
 def make_view_3d(p, size, target_volume):
     """The bubble (the preset's look) inside the target's surface (its
     TargetMask contour at 0.5, light gray, translucent) on a dark background."""
-    view = simple.CreateView("RenderView")
-    view.ViewSize = size
-    view.OrientationAxesVisibility = 0
-    try:
-        view.UseColorPaletteForBackground = 0
-    except AttributeError:
-        pass
-    view.Background = BACKGROUND
+    view = demo.bare_view(size, BACKGROUND)
 
     surface = simple.Contour(Input=p.reader, ContourBy=["POINTS", "TargetMask"], Isosurfaces=[0.5],
                              ComputeScalars=0)
@@ -104,29 +97,14 @@ def make_view_3d(p, size, target_volume):
 def surface_state(poly):
     """(vertices, Volume, TargetVolume, volume centroid) of a Bubble Flow
     surface output."""
-    from vtkmodules.util.numpy_support import vtk_to_numpy
     fd = poly.GetFieldData()
     value = lambda name: fd.GetArray(name).GetValue(0) if fd.GetArray(name) else float("nan")
     n = poly.GetNumberOfPoints()
     centroid = (float("nan"),) * 3
     if n and poly.GetPolys().GetNumberOfCells():
-        pts = vtk_to_numpy(poly.GetPoints().GetData()).astype(float)
-        cells = vtk_to_numpy(poly.GetPolys().GetConnectivityArray()).reshape(-1, 3)
-        a, b, c = pts[cells[:, 0]], pts[cells[:, 1]], pts[cells[:, 2]]
-        v6 = (a * (b[:, [1, 2, 0]] * c[:, [2, 0, 1]] - b[:, [2, 0, 1]] * c[:, [1, 2, 0]])).sum(axis=1)
-        total = v6.sum()
-        if total != 0:
-            centroid = tuple(((a + b + c) * v6[:, None]).sum(axis=0) / (4.0 * total))
+        c, volume = bf.surface_centroid(poly)
+        centroid = c if volume != 0 else centroid
     return n, value("Volume"), value("TargetVolume"), centroid
-
-
-def jitter_3d(centroids, times, fraction=0.2):
-    """RMS centroid speed over the last `fraction` of the frames."""
-    first = max(1, int(math.floor(len(times) * (1.0 - fraction))))
-    speeds = [sum((centroids[k][i] - centroids[k - 1][i]) ** 2 for i in range(3))
-              / (times[k] - times[k - 1]) ** 2
-              for k in range(first, len(times)) if times[k] > times[k - 1]]
-    return math.sqrt(sum(speeds) / len(speeds)) if speeds else 0.0
 
 
 def field_geometry(field):
@@ -295,7 +273,7 @@ def run_3d(args):
                   "volume_error_max": GOALS_3D["volume_error"]},
         "goals_met": met,
         "all_goals_met": all(met.values()),
-        "jitter_vox_per_time": jitter_3d(centroids, times) / voxel,
+        "jitter_vox_per_time": bf.jitter(centroids, times) / voxel,
         "track": track,
         "wall_time_s": time.time() - start,
         "animation": movie,
