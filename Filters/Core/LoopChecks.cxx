@@ -185,17 +185,14 @@ bool LoopSelfIntersects(const std::vector<Vec2>& input, LoopIntersection* where)
       // clamped to the segment's own y range, which keeps the entries within
       // about |dx| + |dy| cells per edge whatever the slope.
       const double ylo = std::min(ay, by), yhi = std::max(ay, by);
-      double ya = ay, yb = by;
-      if (bx != ax && xb > xa)
+      double ya = ylo, yb = yhi;
+      const double slope = bx != ax && xb > xa ? (by - ay) / (bx - ax) : 0.0;
+      // An x difference of a few ulps gives an infinite slope, and inf x 0
+      // a NaN row: such a segment is vertical within its column.
+      if (bx != ax && xb > xa && std::isfinite(slope))
       {
-        const double slope = (by - ay) / (bx - ax);
         ya = std::clamp(ay + slope * (xa - ax), ylo, yhi);
         yb = std::clamp(ay + slope * (xb - ax), ylo, yhi);
-      }
-      else
-      {
-        ya = ylo;
-        yb = yhi;
       }
       const auto r0 = static_cast<std::int64_t>(std::floor(std::min(ya, yb) - pad));
       const auto r1 = static_cast<std::int64_t>(std::floor(std::max(ya, yb) + pad));
