@@ -113,76 +113,36 @@
 
     <!-- ============================================================ -->
     <SourceProxy name="BubbleSeed" class="vtkBubbleSeedSource" label="Bubble Seed">
-      <Documentation short_help="The starting bubbles: closed counter-clockwise loops, placed on a target or a circle by hand."
-                     long_help="Creates the starting bubbles for Bubble Flow, placed on a target or by hand.">
-        Closed loops (polygons), counter-clockwise, z = 0, with the cell array
-        TargetArea (the area each bubble is meant to reach). Without a Target,
-        or with PlaceOnTarget off: one circle of Radius about Center. With a
-        Target (the Target Image Reader or Image To Driver Field output) and
-        PlaceOnTarget on, Center and Radius are ignored and SeedShape decides:
-        Target Inset (default) is the target's outline pulled InsetDepth
-        pixels inward, so the bubble starts with the target's branches (a
-        comb, a spiral band, a hand) and only grows a little; Circle is a
-        circle at the target's centroid (or, when that is outside the shape,
-        the inside point farthest from the outline) of the target's area
-        where that fits. With OneBubblePerComponent on (default), a target of
-        several connected parts (a word) gets one bubble per part, left to
-        right, each with its part's area. A target that changes in time
-        (Target Motion, a series) is read at its first time, where the
-        animation starts. Resolution 0 picks one point per 0.75 pixel along
-        each loop.
+      <Documentation short_help="A starting bubble placed by hand: a circle (2D) or a sphere (3D) of Radius about Center."
+                     long_help="Creates one starting bubble for Bubble Flow where you put it: a circle or a sphere of Radius about Center.">
+        One closed counter-clockwise loop (2D, in z = 0) or one closed
+        triangle surface (3D, a geodesic icosphere), of Radius about Center,
+        with the cell array TargetArea (2D) or TargetVolume (3D): the bubble
+        keeps its own size. This source takes no input, so it never reads a
+        target: to place and size the seed from a target image or volume
+        (one bubble per part, the outline inset), select the target and use
+        Filters &gt; BubbleFlow &gt; Bubble Seed On Target instead. In
+        pvpython, BubbleSeed(Center=..., Radius=...) gives the circle asked
+        for whatever the active source is.
       </Documentation>
-      <InputProperty name="Target" port_index="0" command="SetInputConnection" panel_widget="input_selector">
-        <ProxyGroupDomain name="groups">
-          <Group name="sources"/>
-          <Group name="filters"/>
-        </ProxyGroupDomain>
-        <DataTypeDomain name="input_type">
-          <DataType value="vtkImageData"/>
-        </DataTypeDomain>
-        <Hints>
-          <Optional/>
-        </Hints>
-        <Documentation>Optional target image with a TargetMask point array; the seed is placed and sized from it.</Documentation>
-      </InputProperty>
-      <IntVectorProperty name="PlaceOnTarget" command="SetPlaceOnTarget" number_of_elements="1" default_values="1">
-        <BooleanDomain name="bool"/>
-        <Documentation>With a Target: place and size the circle from the target (Center and Radius ignored). Default on.</Documentation>
-      </IntVectorProperty>
-      <IntVectorProperty name="SeedShape" command="SetSeedShape" number_of_elements="1" default_values="1">
+      <IntVectorProperty name="Dimension" command="SetDimension" number_of_elements="1" default_values="2">
         <EnumerationDomain name="enum">
-          <Entry value="0" text="Circle"/>
-          <Entry value="1" text="Target Inset"/>
-        </EnumerationDomain>
-        <Documentation>How the seed is shaped on a Target. Target Inset (default): the target's outline pulled InsetDepth pixels inward (shallower where the shape is thinner than twice that), strictly inside the shape; elongated and branching shapes are reached without the circle's long growth. Circle: a circle at the target's centroid, or at the deepest inside point when the centroid is outside, of the target's area limited to the room there.</Documentation>
-      </IntVectorProperty>
-      <DoubleVectorProperty name="InsetDepth" command="SetInsetDepth" number_of_elements="1" default_values="2">
-        <DoubleRangeDomain name="range" min="0" max="50"/>
-        <Documentation>Target Inset: depth of the seed loop below the target's outline, in pixels of the target (&gt;= 0). Default 2. It is halved (down to a quarter pixel) where the shape is thinner than twice the depth, so the seed stays one loop.</Documentation>
-      </DoubleVectorProperty>
-      <IntVectorProperty name="OneBubblePerComponent" command="SetOneBubblePerComponent" number_of_elements="1" default_values="1">
-        <BooleanDomain name="bool"/>
-        <Documentation>With a Target of several connected parts (8-connected, e.g. the letters of a Text Target word): one bubble per part, left to right, each placed on its part with TargetArea its part's area; parts under 1 % of the largest are skipped with a warning. Off: one bubble on the largest part with the whole target's area. Default on.</Documentation>
-      </IntVectorProperty>
-      <IntVectorProperty name="Dimension" command="SetDimension" number_of_elements="1" default_values="0">
-        <EnumerationDomain name="enum">
-          <Entry value="0" text="Automatic"/>
           <Entry value="2" text="2D"/>
           <Entry value="3" text="3D"/>
         </EnumerationDomain>
-        <Documentation>Automatic (default): 3D with a 3D Target (a volume: a .vti mask, an image stack, Surface To Target Volume or Image To Driver Field of one) and PlaceOnTarget on, else 2D. 2D: loops in z = 0 (a circle, or placed on the Target). 3D: a 3D bubble, a geodesic icosphere with about Resolution triangle edges along each great circle (0: 96, about 3200 points); on a 3D Target it sits at the inside voxel farthest from the target's surface with half that distance as radius and, with Resolution 0, edges of about one voxel (Center and Radius ignored) and carries the target's volume in the cell array TargetVolume; without one, Radius about Center (z used). Bubble Flow then runs the 3D flow and grows it to the target's volume. A 2D Target with 3D, or a 3D Target with 2D, is an error that says what to change.</Documentation>
+        <Documentation>2D (default): a circle in z = 0 (z of Center ignored), Resolution points. 3D: a sphere, a geodesic icosphere with about Resolution triangle edges along each great circle (0: 96, about 3200 points), about Center (z used); Bubble Flow then runs the 3D flow.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="Center" command="SetCenter" number_of_elements="3" default_values="128 128 0">
         <DoubleRangeDomain name="range"/>
-        <Documentation>Centre of the circle, world units (in 2D z is ignored: the bubble lies in z = 0; in 3D the sphere's centre). Used without a Target or with PlaceOnTarget off.</Documentation>
+        <Documentation>Centre of the circle or sphere, world units (in 2D z is ignored: the bubble lies in z = 0). Default (128, 128, 0).</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="Radius" command="SetRadius" number_of_elements="1" default_values="40">
         <DoubleRangeDomain name="range" min="1e-6"/>
-        <Documentation>Radius of the circle, world units (&gt; 0). Used without a Target or with PlaceOnTarget off.</Documentation>
+        <Documentation>Radius of the circle or sphere, world units (&gt; 0; zero, negative or NaN is an error). Default 40.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="Resolution" command="SetResolution" number_of_elements="1" default_values="0">
         <IntRangeDomain name="range" min="0" max="10000000"/>
-        <Documentation>Number of points on each loop (at least 3), or 0 (default) for one point per 0.75 pixel of the target (0.75 world units without a target). The flow remeshes to the resulting edge length unless its EdgeLength is set.</Documentation>
+        <Documentation>2D: number of points on the circle (at least 3), or 0 (default) for one point per 0.75 world units (at least 32). 3D: triangle edges along a great circle, 0 for 96. The flow remeshes to the resulting edge length unless its EdgeLength is set.</Documentation>
       </IntVectorProperty>
       <Hints>
         <ShowInMenu category="BubbleFlow"/>
@@ -191,66 +151,35 @@
 
     <!-- ============================================================ -->
     <SourceProxy name="FoamSeed" class="vtkFoamSeedSource" label="Foam Seed">
-      <Documentation short_help="A starting foam: bubbles sharing walls, from overlapping disks or filling a target."
-                     long_help="Creates several bubbles with shared walls and junctions for Bubble Flow: the power diagram of a union of disks, or a centroidal Voronoi foam filling a target.">
-        Without a Target: the union of the disks (Centers, Radii) split into
-        bubbles by their power diagram (a point belongs to the disk k of
-        smallest |x - c_k|^2 - r_k^2). Two overlapping disks make a double
-        bubble (two outer arcs and one straight wall between two junctions),
-        three a triple bubble, a lattice a cluster; separate disks are separate
+      <Documentation short_help="A starting foam placed by hand: overlapping disks split into bubbles that share walls."
+                     long_help="Creates several bubbles with shared walls and junctions for Bubble Flow: the power diagram of a union of disks.">
+        The union of the disks (Centers, Radii) split into bubbles by their
+        power diagram (a point belongs to the disk k of smallest
+        |x - c_k|^2 - r_k^2). Two overlapping disks make a double bubble (two
+        outer arcs and one straight wall between two junctions), three a
+        triple bubble, a lattice a cluster; separate disks are separate
         bubbles. Bubble k is disk k. The defaults make an equal double bubble.
-        With a Target (Target Image Reader, Text Target or Image To Driver
-        Field output, with its TargetMask array): NumberOfBubbles bubbles
-        filling the target's mask, placed by a centroidal Voronoi tessellation
-        (LloydIterations of Lloyd's method), each with its pixels' area, so
-        the bubbles' TargetArea values add up to the target's area; SeedScale
-        below 1 starts that foam shrunk about the target's centroid, to be
-        grown back by Bubble Flow; Centers, Radii and TargetAreas are then
-        ignored. Output Films (default, what
-        Bubble Flow reads as a network): one polyline per film with shared
-        junction points, cell array Regions (bubble on the left and on the
-        right of the polyline, -1 outside), point array JunctionDegree, field
-        data TargetArea. Output Bubbles: one closed polyline per bubble (shared
-        walls repeated) with cell arrays BubbleId, Area and TargetArea.
-        Colour by Regions or BubbleId.
+        This source takes no input: to fill a target with bubbles, select the
+        target and use Filters &gt; BubbleFlow &gt; Foam Seed On Target. Output
+        Films (default, what Bubble Flow reads as a network): one polyline
+        per film with shared junction points, cell array Regions (bubble on
+        the left and on the right of the polyline, -1 outside), point array
+        JunctionDegree, field data TargetArea. Output Bubbles: one closed
+        polyline per bubble (shared walls repeated) with cell arrays
+        BubbleId, Area and TargetArea. Colour by Regions or BubbleId.
       </Documentation>
-      <InputProperty name="Target" port_index="0" command="SetInputConnection" panel_widget="input_selector">
-        <ProxyGroupDomain name="groups">
-          <Group name="sources"/>
-          <Group name="filters"/>
-        </ProxyGroupDomain>
-        <DataTypeDomain name="input_type">
-          <DataType value="vtkImageData"/>
-        </DataTypeDomain>
-        <Hints>
-          <Optional/>
-        </Hints>
-        <Documentation>Optional target image with a TargetMask point array (&gt; 0.5 inside). With it the foam fills the target with NumberOfBubbles bubbles and the disks are ignored; a target that changes in time is read at its first time.</Documentation>
-      </InputProperty>
       <DoubleVectorProperty name="Centers" command="AddCenter" clean_command="RemoveAllCenters" repeat_command="1" number_of_elements_per_command="2" number_of_elements="4" default_values="100 128 156 128">
-        <Documentation>Disk centres (x, y), world units, one pair per bubble. Default (100, 128) and (156, 128). Two identical centres are an error. Used without a Target.</Documentation>
+        <Documentation>Disk centres (x, y), world units, one pair per bubble. Default (100, 128) and (156, 128). Two identical centres are an error.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="Radii" command="AddRadius" clean_command="RemoveAllRadii" repeat_command="1" number_of_elements_per_command="1" number_of_elements="2" default_values="40 40">
-        <Documentation>Disk radii, world units, one per centre, each greater than 0 (a different count, or a zero, negative or NaN radius, is an error). Disks that overlap share a straight wall on their radical axis. A disk lying inside another's power cell (a small disk inside a bigger one) would give no bubble and is an error: move it out, enlarge it or remove it. Default 40 and 40. Used without a Target.</Documentation>
+        <Documentation>Disk radii, world units, one per centre, each greater than 0 (a different count, or a zero, negative or NaN radius, is an error). Disks that overlap share a straight wall on their radical axis. A disk lying inside another's power cell (a small disk inside a bigger one) would give no bubble and is an error: move it out, enlarge it or remove it. Default 40 and 40.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="TargetAreas" command="AddTargetArea" clean_command="RemoveAllTargetAreas" repeat_command="1" number_of_elements_per_command="1" number_of_elements="0">
-        <Documentation>Optional target area for each disk's bubble, world units squared: none (default: every bubble keeps its initial area), or one value per disk, where 0 keeps that bubble's initial area; negative values are an error. Bubble Flow holds each bubble at its target area. Used without a Target.</Documentation>
-      </DoubleVectorProperty>
-      <IntVectorProperty name="NumberOfBubbles" command="SetNumberOfBubbles" number_of_elements="1" default_values="12">
-        <IntRangeDomain name="range" min="1" max="100000"/>
-        <Documentation>Number of bubbles filling the Target, at least 1, at least one per separate part of the target (a word needs one per letter) and at most one per inside pixel; other values are an error. More bubbles take thin and branching shapes better. Default 12. Used with a Target.</Documentation>
-      </IntVectorProperty>
-      <IntVectorProperty name="LloydIterations" command="SetLloydIterations" number_of_elements="1" default_values="50">
-        <IntRangeDomain name="range" min="0" max="10000"/>
-        <Documentation>Lloyd iterations placing the bubbles in the Target (each site moves to the centroid of its Voronoi cell; it stops early once no site moves more than 0.001 pixel): more gives rounder bubbles of more equal size, 0 keeps the deterministic starting sites. Default 50. Used with a Target.</Documentation>
-      </IntVectorProperty>
-      <DoubleVectorProperty name="SeedScale" command="SetSeedScale" number_of_elements="1" default_values="1">
-        <DoubleRangeDomain name="range" min="0.01" max="1"/>
-        <Documentation>Start the filled foam smaller: it is shrunk about the Target's area centroid by this factor, in (0, 1] (other values are an error), while each bubble's TargetArea stays its full cell's area, so Bubble Flow's area ramp grows the foam back into the target and the driver field steers its outer films onto the outline. 1 (default): the foam fills the target from the start. 0.6 starts it at 60 % of the size (36 % of the area). The shrink is about the centroid, so a thin curved shape (a spiral band, an S) moves off itself: keep 0.9 or more for those; compact shapes (a star, a heart, a hand) grow back from 0.6. EdgeLength is the spacing of the shrunk foam. Used with a Target.</Documentation>
+        <Documentation>Optional target area for each disk's bubble, world units squared: none (default: every bubble keeps its initial area), or one value per disk, where 0 keeps that bubble's initial area; negative values are an error. Bubble Flow holds each bubble at its target area.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="EdgeLength" command="SetEdgeLength" number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>Distance between neighbouring vertices along the films, world units, or 0 (default) for automatic: 0.75 pixel of the Target (0.75 world units without one, finer on disks too small for 32 points), as Bubble Seed. Negative values are an error.</Documentation>
+        <Documentation>Distance between neighbouring vertices along the films, world units, or 0 (default) for automatic: 0.75 world units, finer on disks too small for 32 points. Negative values are an error.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="OutputMode" command="SetOutputMode" number_of_elements="1" default_values="0">
         <EnumerationDomain name="enum">
@@ -259,16 +188,6 @@
         </EnumerationDomain>
         <Documentation>Films (default): the network, one polyline per film with shared junctions and the Regions cell array; the input Bubble Flow needs to keep the walls shared. Bubbles: one closed polyline per bubble with BubbleId, Area and TargetArea, shared walls repeated (for viewing or for tools that take separate loops).</Documentation>
       </IntVectorProperty>
-      <PropertyGroup label="Disks">
-        <Property name="Centers"/>
-        <Property name="Radii"/>
-        <Property name="TargetAreas"/>
-      </PropertyGroup>
-      <PropertyGroup label="Filling a Target">
-        <Property name="NumberOfBubbles"/>
-        <Property name="LloydIterations"/>
-        <Property name="SeedScale"/>
-      </PropertyGroup>
       <Hints>
         <ShowInMenu category="BubbleFlow"/>
       </Hints>
@@ -351,6 +270,125 @@
   </ProxyGroup>
 
   <ProxyGroup name="filters">
+    <!-- ============================================================ -->
+    <SourceProxy name="BubbleSeedOnTarget" class="vtkBubbleSeedSource" label="Bubble Seed On Target">
+      <Documentation short_help="The starting bubbles placed and sized on a target: its outline inset, one bubble per part."
+                     long_help="Creates the starting bubbles for Bubble Flow from a target image or volume (its TargetMask).">
+        Closed loops (polygons), counter-clockwise, z = 0, with the cell array
+        TargetArea (the area each bubble is meant to reach), placed and sized
+        on the Input: the Target Image Reader, Text Target, Target Motion or
+        Image To Driver Field output (any image with a TargetMask point
+        array). SeedShape decides the shape: Target Inset (default) is the
+        target's outline pulled InsetDepth pixels inward, so the bubble
+        starts with the target's branches (a comb, a spiral band, a hand)
+        and only grows a little; Circle is a circle at the target's centroid
+        (or, when that is outside the shape, the inside point farthest from
+        the outline) of the target's area where that fits. With
+        OneBubblePerComponent on (default), a target of several connected
+        parts (a word) gets one bubble per part, left to right, each with its
+        part's area. On a 3D target (a volume) Dimension Automatic makes one
+        3D bubble per part, a sphere at its deepest inside voxel carrying the
+        part's TargetVolume. A target that changes in time (Target Motion, a
+        series) is read at its first time, where the animation starts.
+        Resolution 0 picks one point per 0.75 pixel along each loop. For a
+        circle placed by hand, use Sources &gt; BubbleFlow &gt; Bubble Seed.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData"/>
+        </DataTypeDomain>
+        <Documentation>The target: an image or volume with a TargetMask point array (&gt; 0.5 inside), e.g. Image To Driver Field's output. In pvpython the active source becomes the Input unless Input= says otherwise.</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="SeedShape" command="SetSeedShape" number_of_elements="1" default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Circle"/>
+          <Entry value="1" text="Target Inset"/>
+        </EnumerationDomain>
+        <Documentation>How the seed is shaped on a Target. Target Inset (default): the target's outline pulled InsetDepth pixels inward (shallower where the shape is thinner than twice that), strictly inside the shape; elongated and branching shapes are reached without the circle's long growth. Circle: a circle at the target's centroid, or at the deepest inside point when the centroid is outside, of the target's area limited to the room there.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="InsetDepth" command="SetInsetDepth" number_of_elements="1" default_values="2">
+        <DoubleRangeDomain name="range" min="0" max="50"/>
+        <Documentation>Target Inset: depth of the seed loop below the target's outline, in pixels of the target (&gt;= 0). Default 2. It is halved (down to a quarter pixel) where the shape is thinner than twice the depth, so the seed stays one loop.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="OneBubblePerComponent" command="SetOneBubblePerComponent" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>With a Target of several connected parts (8-connected, e.g. the letters of a Text Target word): one bubble per part, left to right, each placed on its part with TargetArea its part's area; parts under 1 % of the largest are skipped with a warning. Off: one bubble on the largest part with the whole target's area. Default on.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Dimension" command="SetDimension" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Automatic"/>
+          <Entry value="2" text="2D"/>
+          <Entry value="3" text="3D"/>
+        </EnumerationDomain>
+        <Documentation>Automatic (default): 3D with a 3D Target (a volume: a .vti mask, an image stack, Surface To Target Volume or Image To Driver Field of one), else 2D. 2D: loops in z = 0 (a circle, or placed on the Target). 3D: a 3D bubble, a geodesic icosphere with about Resolution triangle edges along each great circle (0: 96, about 3200 points); on a 3D Target it sits at the inside voxel farthest from the target's surface with half that distance as radius and, with Resolution 0, edges of about one voxel and carries the target's volume in the cell array TargetVolume; Bubble Flow then runs the 3D flow and grows it to the target's volume. A 2D Target with 3D, or a 3D Target with 2D, is an error that says what to change.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Resolution" command="SetResolution" number_of_elements="1" default_values="0">
+        <IntRangeDomain name="range" min="0" max="10000000"/>
+        <Documentation>Number of points on each loop (at least 3), or 0 (default) for one point per 0.75 pixel of the target (0.75 world units without a target). The flow remeshes to the resulting edge length unless its EdgeLength is set.</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <ShowInMenu category="BubbleFlow"/>
+      </Hints>
+    </SourceProxy>
+
+    <!-- ============================================================ -->
+    <SourceProxy name="FoamSeedOnTarget" class="vtkFoamSeedSource" label="Foam Seed On Target">
+      <Documentation short_help="A starting foam filling a target: NumberOfBubbles bubbles sharing walls, optionally shrunk to grow back."
+                     long_help="Fills a target with a centroidal Voronoi foam for Bubble Flow: bubbles with shared walls and junctions.">
+        NumberOfBubbles bubbles filling the Input's TargetMask (Target Image
+        Reader, Text Target or Image To Driver Field output), placed by a
+        centroidal Voronoi tessellation (LloydIterations of Lloyd's method),
+        each with its pixels' area, so the bubbles' TargetArea values add up
+        to the target's area; SeedScale below 1 starts that foam shrunk
+        about the target's centroid, to be grown back by Bubble Flow. Output
+        Films (default, what Bubble Flow reads as a network): one polyline
+        per film with shared junction points, cell array Regions, point
+        array JunctionDegree, field data TargetArea. Output Bubbles: one
+        closed polyline per bubble with BubbleId, Area and TargetArea. For
+        disks placed by hand, use Sources &gt; BubbleFlow &gt; Foam Seed.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData"/>
+        </DataTypeDomain>
+        <Documentation>The target: an image with a TargetMask point array (&gt; 0.5 inside); a target that changes in time is read at its first time. In pvpython the active source becomes the Input unless Input= says otherwise.</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="NumberOfBubbles" command="SetNumberOfBubbles" number_of_elements="1" default_values="12">
+        <IntRangeDomain name="range" min="1" max="100000"/>
+        <Documentation>Number of bubbles filling the Target, at least 1, at least one per separate part of the target (a word needs one per letter) and at most one per inside pixel; other values are an error. More bubbles take thin and branching shapes better. Default 12.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="LloydIterations" command="SetLloydIterations" number_of_elements="1" default_values="50">
+        <IntRangeDomain name="range" min="0" max="10000"/>
+        <Documentation>Lloyd iterations placing the bubbles in the Target (each site moves to the centroid of its Voronoi cell; it stops early once no site moves more than 0.001 pixel): more gives rounder bubbles of more equal size, 0 keeps the deterministic starting sites. Default 50.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="SeedScale" command="SetSeedScale" number_of_elements="1" default_values="1">
+        <DoubleRangeDomain name="range" min="0.01" max="1"/>
+        <Documentation>Start the filled foam smaller: it is shrunk about the Target's area centroid by this factor, in (0, 1] (other values are an error), while each bubble's TargetArea stays its full cell's area, so Bubble Flow's area ramp grows the foam back into the target and the driver field steers its outer films onto the outline. 1 (default): the foam fills the target from the start. 0.6 starts it at 60 % of the size (36 % of the area). The shrink is about the centroid, so a thin curved shape (a spiral band, an S) moves off itself: keep 0.9 or more for those; compact shapes (a star, a heart, a hand) grow back from 0.6. EdgeLength is the spacing of the shrunk foam.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="EdgeLength" command="SetEdgeLength" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Distance between neighbouring vertices along the films, world units, or 0 (default) for automatic: 0.75 pixel of the target, as Bubble Seed On Target. Negative values are an error.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="OutputMode" command="SetOutputMode" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Films"/>
+          <Entry value="1" text="Bubbles"/>
+        </EnumerationDomain>
+        <Documentation>Films (default): the network, one polyline per film with shared junctions and the Regions cell array; the input Bubble Flow needs to keep the walls shared. Bubbles: one closed polyline per bubble with BubbleId, Area and TargetArea, shared walls repeated (for viewing or for tools that take separate loops).</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <ShowInMenu category="BubbleFlow"/>
+      </Hints>
+    </SourceProxy>
+
     <!-- ============================================================ -->
     <SourceProxy name="ImageToDriverField" class="vtkImageToDriverField" label="Image To Driver Field">
       <Documentation short_help="Turns a target mask into the blurred outline band that drives a bubble."

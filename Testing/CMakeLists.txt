@@ -3,6 +3,9 @@
 #   Cxx/         GoogleTest on the VTK filters and readers in real pipelines
 #   Rendering/   regression image tests (vtkTesting, explicit baselines), under Xvfb
 #   Python/      pvpython / pvbatch / mpiexec tests of the built plugin
+#   GUI/         the paraview executable under Xvfb, driven as a user does
+#   Pictures/    README's pictures as ./scripts/gallery writes them
+#   Docs/        README.md and docs/: commands covered, tables dated, examples run
 #   Benchmarks/  Google Benchmark programs (never run as timed tests)
 #   Fuzz/        libFuzzer targets (clang, BUBBLEFLOW_FUZZ)
 find_package(GTest REQUIRED)
@@ -23,6 +26,7 @@ if (BUBBLEFLOW_BUILD_PLUGIN AND PVPYTHON_EXECUTABLE)
   add_subdirectory(Python)
   add_subdirectory(GUI)
   add_subdirectory(Pictures)
+  add_subdirectory(Docs)
 endif ()
 if (BUBBLEFLOW_BUILD_BENCHMARKS)
   add_subdirectory(Benchmarks)

@@ -3,7 +3,7 @@
 
 BubbleFlow on many target images, with the plugin's pipeline exactly as the
 GUI builds it (scripts/bubbleflow_pipeline.py): Target Image Reader -> Image
-To Driver Field -> Bubble Seed (on the target) -> Bubble Flow. A folder
+To Driver Field -> Bubble Seed On Target -> Bubble Flow. A folder
 argument stands for the images in it (png, jpg, jpeg, bmp, tif, tiff, pgm,
 ppm, pbm; not recursive, sorted by name).
 

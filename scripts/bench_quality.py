@@ -98,12 +98,12 @@ def meets(row):
 
 
 def run_target(path, preset, overrides=None, field_overrides=None, seed_overrides=None):
-    """One single-bubble row: the target's Bubble Seed (Target Inset by default)."""
+    """One single-bubble row: Bubble Seed On Target (Target Inset by default)."""
     start = time.time()
     p = bf.build_pipeline(path, preset=preset, flow_overrides=overrides,
                           field_overrides=field_overrides, seed_overrides=seed_overrides)
     info = {"target": os.path.splitext(os.path.basename(path))[0], "preset": preset, "kind": "single",
-            "seed": "Bubble Seed, %s" % str(p.seed.SeedShape).strip("'\"")}
+            "seed": "Bubble Seed On Target, %s" % str(p.seed.SeedShape).strip("'\"")}
     return measure(p, info, start, union=False)
 
 
@@ -229,9 +229,9 @@ def markdown(rows):
 def seed_label(r):
     kind = r.get("kind", "single")
     if kind == "text":
-        return "Bubble Seed, one per letter"
+        return "Bubble Seed On Target, one per letter"
     if kind.startswith("foam"):
-        return "Foam Seed x%g" % r.get("seed_scale", bf.FOAM_SEED_SCALE)
+        return "Foam Seed On Target x%g" % r.get("seed_scale", bf.FOAM_SEED_SCALE)
     return r.get("seed", "Bubble Seed")
 
 
@@ -323,7 +323,7 @@ def run_tracking(path, motion_name, variant):
     field = simple.ImageToDriverField(Input=moving)
     for k, v in cfg["field"].items():
         setattr(field, k, v)
-    seed = simple.BubbleSeed(Target=field)
+    seed = simple.BubbleSeedOnTarget(Input=field)
     flow = simple.BubbleFlow(Input=seed, DriverField=field)
     for k, v in dict(cfg["flow"], **extra).items():
         setattr(flow, k, v)
@@ -769,7 +769,7 @@ def main(argv):
     ap.add_argument("--field-set", action="append", default=[], metavar="PROPERTY=VALUE",
                     help="override an Image To Driver Field property, e.g. --field-set CoarseBlurSigma=12")
     ap.add_argument("--seed-set", action="append", default=[], metavar="PROPERTY=VALUE",
-                    help="override a Bubble Seed property, e.g. --seed-set SeedShape=0 (the circle)")
+                    help="override a Bubble Seed On Target property, e.g. --seed-set SeedShape=0 (the circle)")
     ap.add_argument("--foam", metavar="N[,N...]",
                     help="also foam rows: each --foam-targets target filled with N bubbles by Foam Seed "
                          "(SeedScale %g, as ./scripts/demo --foam), e.g. --foam 6,12" % bf.FOAM_SEED_SCALE)
@@ -876,6 +876,8 @@ def main(argv):
         rows.append(r)
         # written after every row, so a crash of the process keeps the rows so far
         bf.write_json(os.path.join(args.out, "quality.partial.json"), rows)
+    for r in rows:  # the verdict beside the numbers (./scripts/bench-all reads it)
+        r["goals_missed"] = meets(r)
     bf.write_json(os.path.join(args.out, "quality.json"), rows)
     md = markdown(rows)
     with open(os.path.join(args.out, "quality.md"), "w") as f:

@@ -119,7 +119,7 @@ def build_pipeline(image_path, preset="default", flow_overrides=None, field_over
     load_plugin()
     reader = simple.TargetImageReader(FileName=os.path.abspath(image_path))
     field = driver_field(reader, preset, field_overrides)
-    seed = simple.BubbleSeed(Target=field)
+    seed = simple.BubbleSeedOnTarget(Input=field)
     for k, v in (seed_overrides or {}).items():
         setattr(seed, k, v)
     flow = bubble_flow(seed, field, preset, flow_overrides)
@@ -128,7 +128,7 @@ def build_pipeline(image_path, preset="default", flow_overrides=None, field_over
 
 # --- 3D targets: a voxel volume or a closed surface mesh ---------------------
 #
-#   .vti:           XMLImageDataReader (TargetMask) -> ImageToDriverField -> BubbleSeed (Dimension 3) -> BubbleFlow
+#   .vti:           XMLImageDataReader (TargetMask) -> ImageToDriverField -> BubbleSeedOnTarget (Dimension 3) -> BubbleFlow
 #   .stl/.obj/.ply: the mesh reader -> SurfaceToTargetVolume -> (the same)
 #
 # p.reader is the target volume (the reader, or Surface To Target Volume).
@@ -150,6 +150,31 @@ def check_target_3d(path):
     return None
 
 
+def check_mesh(path):
+    """Why the mesh file at `path` cannot be a target (Target Mesh Reader's
+    check: truncated, garbage, huge counts, ...), or None when it reads.
+    The reader's own error report is held back so the caller prints the
+    message once."""
+    load_plugin()
+    from vtkmodules.vtkCommonCore import vtkObject
+    reader = simple.TargetMeshReader(FileName=os.path.abspath(path))
+    shown = vtkObject.GetGlobalWarningDisplay()
+    vtkObject.GlobalWarningDisplayOff()
+    try:
+        reader.UpdatePipeline()
+        reader.UpdatePropertyInformation()
+        message = reader.GetProperty("FileCheckMessage").GetElement(0)
+        empty = reader.GetDataInformation().GetNumberOfCells() == 0
+    finally:
+        vtkObject.SetGlobalWarningDisplay(shown)
+        simple.Delete(reader)
+    if message:
+        return message
+    if empty:
+        return "'%s' holds no triangles; export the closed surface again" % path
+    return None
+
+
 def target_volume(path, volume_overrides=None):
     """The target volume proxy of a .vti mask or a closed mesh (voxelised by
     Surface To Target Volume with `volume_overrides`, e.g. Dimensions)."""
@@ -158,9 +183,9 @@ def target_volume(path, volume_overrides=None):
     ext = os.path.splitext(path)[1].lower()
     if ext in VOLUME_EXTENSIONS:
         return simple.XMLImageDataReader(FileName=[path])
-    mesh = simple.OpenDataFile(path)
-    if mesh is None:
-        raise RuntimeError("ParaView has no reader for '%s'" % path)
+    # The plugin's checked reader, never ParaView's own (VTK 9.2's binary
+    # STL reader aborts the process on a file shorter than its header says).
+    mesh = simple.TargetMeshReader(FileName=path)
     volume = simple.SurfaceToTargetVolume(Input=mesh)
     for k, v in (volume_overrides or {}).items():
         setattr(volume, k, v)
@@ -172,8 +197,7 @@ def build_pipeline_3d(path, preset="default", flow_overrides=None, field_overrid
     """One 3D bubble seeded inside a 3D target and steered onto it."""
     target = target_volume(path, volume_overrides)
     field = driver_field(target, preset, field_overrides)
-    simple.SetActiveSource(None)  # Bubble Seed takes the active source as its Target otherwise
-    seed = simple.BubbleSeed(Target=field, Dimension=3)
+    seed = simple.BubbleSeedOnTarget(Input=field, Dimension=3)
     for k, v in (seed_overrides or {}).items():
         setattr(seed, k, v)
     flow = bubble_flow(seed, field, preset, flow_overrides)
@@ -182,8 +206,8 @@ def build_pipeline_3d(path, preset="default", flow_overrides=None, field_overrid
 
 # --- Many bubbles: a foam filling a target, a word of bubbles ----------------
 #
-#   foam: TargetImageReader -> ImageToDriverField -> FoamSeed (SeedScale) -> BubbleFlow
-#   text: TextTarget -> ImageToDriverField -> BubbleSeed (one per letter) -> BubbleFlow
+#   foam: TargetImageReader -> ImageToDriverField -> FoamSeedOnTarget (SeedScale) -> BubbleFlow
+#   text: TextTarget -> ImageToDriverField -> BubbleSeedOnTarget (one per letter) -> BubbleFlow
 #
 # Bubble Flow's output is in Bubbles mode (BubbleId per loop); Bubble Shape
 # Metrics judges the union of the bubbles.
@@ -215,7 +239,7 @@ def build_foam_pipeline(image_path, bubbles, seed_scale=FOAM_SEED_SCALE, preset=
     load_plugin()
     reader = simple.TargetImageReader(FileName=os.path.abspath(image_path))
     field = driver_field(reader, preset, field_overrides)
-    seed = simple.FoamSeed(Target=field, NumberOfBubbles=int(bubbles), SeedScale=seed_scale)
+    seed = simple.FoamSeedOnTarget(Input=field, NumberOfBubbles=int(bubbles), SeedScale=seed_scale)
     for k, v in (seed_overrides or {}).items():
         setattr(seed, k, v)
     flow = bubble_flow(seed, field, preset, dict({"OutputMode": "Bubbles"}, **(flow_overrides or {})))
@@ -224,7 +248,7 @@ def build_foam_pipeline(image_path, bubbles, seed_scale=FOAM_SEED_SCALE, preset=
 
 def build_text_pipeline(word, preset="default", text_overrides=None, flow_overrides=None,
                         field_overrides=None, seed_overrides=None):
-    """A word rendered by Text Target, one bubble per letter (Bubble Seed's
+    """A word rendered by Text Target, one bubble per letter (Bubble Seed On Target's
     one bubble per connected part, each with its letter's area). p.reader is
     the Text Target (its TargetMask and PixelSize as a reader's)."""
     load_plugin()
@@ -232,7 +256,7 @@ def build_text_pipeline(word, preset="default", text_overrides=None, flow_overri
     for k, v in (text_overrides or {}).items():
         setattr(text, k, v)
     field = driver_field(text, preset, field_overrides)
-    seed = simple.BubbleSeed(Target=field, OneBubblePerComponent=1, InsetDepth=TEXT_INSET_DEPTH)
+    seed = simple.BubbleSeedOnTarget(Input=field, OneBubblePerComponent=1, InsetDepth=TEXT_INSET_DEPTH)
     for k, v in (seed_overrides or {}).items():
         setattr(seed, k, v)
     flow = bubble_flow(seed, field, preset, dict({"OutputMode": "Bubbles"}, **(flow_overrides or {})))
@@ -486,7 +510,7 @@ def build_temporal_pipeline(target, seed_target, preset="default", interpolation
     field.MaskArray = ["POINTS", "TargetMask"]
     for k, v in dict(cfg["field"], **(field_overrides or {})).items():
         setattr(field, k, v)
-    seed = simple.BubbleSeed(Target=seed_target if seed_target is not None else field)
+    seed = simple.BubbleSeedOnTarget(Input=seed_target if seed_target is not None else field)
     flow = simple.BubbleFlow(Input=seed, DriverField=field)
     if interpolation is not None:
         flow.TargetInterpolation = interpolation

@@ -114,7 +114,7 @@ def parse_args(argv):
                     help="N bubbles (a foam, Foam Seed) taking TARGET (default %s), started at "
                          "%g of its size" % (os.path.basename(bf.DEFAULT_TARGET), bf.FOAM_SEED_SCALE))
     ap.add_argument("--text", default=None, metavar="WORD",
-                    help="WORD drawn by Text Target, one bubble per letter (Bubble Seed)")
+                    help="WORD drawn by Text Target, one bubble per letter (Bubble Seed On Target)")
     ap.add_argument("--3d", dest="three_d", nargs="?", const="", default=None, metavar="TARGET",
                     help="a 3D bubble taking a 3D TARGET: a voxel volume (.vti with a TargetMask "
                          "point array) or a closed surface mesh (.stl, .obj, .ply); default %s"
@@ -273,15 +273,43 @@ def write_series_outputs(view, flow, out, size, nframes):
     return movie
 
 
+class _StderrToFile:
+    """Sends this process's standard error (file descriptor 2, where FFmpeg's
+    libraries print "[swscaler @ ...] deprecated pixel format used" once per
+    frame) to a log file while the movie is encoded, so the demo's own
+    output stays its progress and its result."""
+
+    def __init__(self, path):
+        self.path = path
+
+    def __enter__(self):
+        sys.stderr.flush()
+        self.log = open(self.path, "wb")
+        self.saved = os.dup(2)
+        os.dup2(self.log.fileno(), 2)
+        return self
+
+    def __exit__(self, *exc):
+        sys.stderr.flush()
+        os.dup2(self.saved, 2)
+        os.close(self.saved)
+        self.log.close()
+        return False
+
+
 def write_animation(out, nframes):
     """bubble.avi from out/frames/frame_NNNN.png (its file name), or None with
-    a message when the movie cannot be written (the other outputs stay)."""
+    a message when the movie cannot be written (the other outputs stay).
+    FFmpeg's own messages go to out/ffmpeg.log."""
     movie = os.path.join(out, "bubble.avi")
+    log = os.path.join(out, "ffmpeg.log")
     try:
-        write_movie([os.path.join(out, "frames", "frame_%04d.png" % k) for k in range(nframes)],
-                    movie, rate=15)
+        with _StderrToFile(log):
+            write_movie([os.path.join(out, "frames", "frame_%04d.png" % k)
+                         for k in range(nframes)], movie, rate=15)
     except Exception as e:  # keep the rest of the outputs
-        sys.stderr.write("demo: could not write the animation: %s\n" % e)
+        sys.stderr.write("demo: could not write the animation: %s (FFmpeg's messages: %s)\n"
+                         % (e, log))
         return None
     return os.path.basename(movie)
 
@@ -656,15 +684,17 @@ def run_still(args, p, what, unreadable, info, bubbles=0):
                                    for k, (a, ta) in enumerate(areas)]
         metrics["max_bubble_area_error"] = max(e["area_error"] for e in metrics["bubble_areas"]) \
             if areas else float("nan")
-        result = bf.keyframe_result(m)
-        metrics["goals"] = {"iou_min": bf.KEYFRAME_GOALS["iou"],
-                            "hausdorff_px_max": bf.KEYFRAME_GOALS["hausdorff_px"]}
-        metrics["goals_met"] = result["goals_met"]
-        metrics["all_goals_met"] = result["met"]
+    # one bubble or the union of many, judged by the keyframe goals
+    result = bf.keyframe_result(m)
+    metrics["goals"] = {"iou_min": bf.KEYFRAME_GOALS["iou"],
+                        "hausdorff_px_max": bf.KEYFRAME_GOALS["hausdorff_px"]}
+    metrics["goals_met"] = result["goals_met"]
+    metrics["all_goals_met"] = result["met"]
     bf.write_json(os.path.join(out, "metrics.json"), metrics)
-    bf.log("done in %.1f s: IoU %.4f, Hausdorff %.2f px, area error %.2e, jitter %.2e px/time -> %s"
-           % (metrics["wall_time_s"], metrics["iou"], metrics["hausdorff_px"], metrics["area_error"],
-              metrics["jitter_px_per_time"], out))
+    bf.log("done in %.1f s: IoU %.4f, Hausdorff %.2f px, area error %.2e, jitter %.2e px/time, "
+           "%s -> %s" % (metrics["wall_time_s"], metrics["iou"], metrics["hausdorff_px"],
+                         metrics["area_error"], metrics["jitter_px_per_time"],
+                         goal_words(metrics), out))
     return 0
 
 

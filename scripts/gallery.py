@@ -73,7 +73,7 @@ MOTION_FRAMES = 6
 # by the same reader; the same seed (the circle target would take the seed
 # placed on it as it is) and the same TargetInterpolation.
 MORPH_SERIES = os.path.join(EXAMPLES_DIR, "bubbleflow_morph.png.series")
-MORPH_SEED = {"PlaceOnTarget": 0, "Center": [127.5, 127.5, 0.0], "Radius": 40.0}
+MORPH_SEED = {"Center": [127.5, 127.5, 0.0], "Radius": 40.0}
 MORPH_FLOW = {"TargetInterpolation": "Linear", "NumberOfFrames": 140}
 
 # Layout in pixels (the checker's contract, see the docstring).
@@ -403,12 +403,12 @@ def metric_at(flow, target, t, column="IoU"):
 
 def make_motion(out, tmp):
     """motion.png: Target Image Reader -> Target Motion -> Image To Driver
-    Field -> Bubble Seed -> Bubble Flow, as the motion state builds it."""
+    Field -> Bubble Seed On Target -> Bubble Flow, as the motion state builds it."""
     start = time.time()
     reader = simple.TargetImageReader(FileName=MOTION_TARGET)
     motion = simple.TargetMotion(Input=reader, **MOTION_KEYFRAMES)
     field = simple.ImageToDriverField(Input=motion)
-    seed = simple.BubbleSeed(Target=field)
+    seed = simple.BubbleSeedOnTarget(Input=field)
     flow = simple.BubbleFlow(Input=seed, DriverField=field, NumberOfFrames=MOTION_FLOW_FRAMES)
     flow.UpdatePipelineInformation()
     times = list(flow.TimestepValues)
@@ -469,7 +469,7 @@ def make_morph(out, tmp):
     spans = morph_keyframes(MORPH_SERIES)
     reader = simple.TargetImageReader(FileName=MORPH_SERIES)
     field = simple.ImageToDriverField(Input=reader)
-    seed = simple.BubbleSeed(Target=field, **MORPH_SEED)
+    seed = simple.BubbleSeed(**MORPH_SEED)
     flow = simple.BubbleFlow(Input=seed, DriverField=field, **MORPH_FLOW)
     # The target the IoU is measured against: a second reader of the series
     # (the flow asks its reader for the keyframes on either side of a step).

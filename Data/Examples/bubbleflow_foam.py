@@ -67,7 +67,7 @@ def _state_file():
 
 _ROOT = os.path.dirname(os.path.dirname(os.path.dirname(_state_file())))
 TARGET = os.path.join(_ROOT, "Data", "Targets", "star.png")
-_PROXIES = ("TargetImageReader", "ImageToDriverField", "FoamSeed", "BubbleFlow",
+_PROXIES = ("TargetImageReader", "ImageToDriverField", "FoamSeedOnTarget", "BubbleFlow",
             "BubbleShapeMetrics")
 
 
@@ -140,7 +140,7 @@ simple.SetActiveView(renderView1)
 # ----------------------------------------------------------------
 star = simple.TargetImageReader(registrationName="star.png", FileName=TARGET)
 field = simple.ImageToDriverField(registrationName="ImageToDriverField1", Input=star)
-seed = simple.FoamSeed(registrationName="FoamSeed1", Target=field)
+seed = simple.FoamSeedOnTarget(registrationName="FoamSeed1", Input=field)
 seed.NumberOfBubbles = BUBBLES
 # Started smaller than the star, so the flow shows the foam growing into it
 # (SeedScale 1, the default, fills the star from the start). Bubble Flow's

@@ -67,7 +67,7 @@ def _state_file():
 _ROOT = os.path.dirname(os.path.dirname(os.path.dirname(_state_file())))
 # The keyframes: a ParaView file-series JSON file, names relative to it.
 SERIES = os.path.join(os.path.dirname(_state_file()), _NAME + ".png.series")
-_PROXIES = ("TargetImageReader", "ImageToDriverField", "BubbleSeed", "BubbleFlow",
+_PROXIES = ("TargetImageReader", "ImageToDriverField", "BubbleSeedOnTarget", "BubbleFlow",
             "BubbleShapeMetrics")
 
 
@@ -137,10 +137,7 @@ field = simple.ImageToDriverField(registrationName="ImageToDriverField1", Input=
 # target. (Placed on the target it would be the circle target itself: the
 # seed takes the target's area where that fits.) The area ramp grows it to
 # the circle's area, then each keyframe's area in turn.
-seed = simple.BubbleSeed(registrationName="BubbleSeed1", Target=field)
-seed.PlaceOnTarget = 0
-seed.Center = [127.5, 127.5, 0.0]
-seed.Radius = 40.0
+seed = simple.BubbleSeed(registrationName="BubbleSeed1", Center=[127.5, 127.5, 0.0], Radius=40.0)
 flow = simple.BubbleFlow(registrationName="BubbleFlow1", Input=seed, DriverField=field)
 # Linear: blend the two bracketing targets (a morph); Hold would switch at
 # 50 and 100 instead. 140 frames of 1 time unit: the series' last time, so

@@ -63,7 +63,7 @@ def _state_file():
 
 _ROOT = os.path.dirname(os.path.dirname(os.path.dirname(_state_file())))
 TARGET = os.path.join(_ROOT, "Data", "Targets", "star.png")
-_PROXIES = ("TargetImageReader", "TargetMotion", "ImageToDriverField", "BubbleSeed",
+_PROXIES = ("TargetImageReader", "TargetMotion", "ImageToDriverField", "BubbleSeedOnTarget",
             "BubbleFlow", "BubbleShapeMetrics")
 
 
@@ -139,8 +139,7 @@ motion.KeyframeAngles = [0.0, 0.0, 45.0]
 motion.KeyframeScales = [1.0, 1.0, 1.0]
 motion.Interpolation = "Smooth"
 field = simple.ImageToDriverField(registrationName="ImageToDriverField1", Input=motion)
-seed = simple.BubbleSeed(registrationName="BubbleSeed1", Target=field)
-seed.PlaceOnTarget = 1
+seed = simple.BubbleSeedOnTarget(registrationName="BubbleSeed1", Input=field)
 # A circle that grows into the shape shows the flow (Bubble Seed's default,
 # the target's inset, starts on the shape already).
 seed.SeedShape = "Circle"

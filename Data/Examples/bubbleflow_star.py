@@ -54,7 +54,7 @@ def _state_file():
 
 _ROOT = os.path.dirname(os.path.dirname(os.path.dirname(_state_file())))
 TARGET = os.path.join(_ROOT, "Data", "Targets", "star.png")
-_PROXIES = ("TargetImageReader", "ImageToDriverField", "BubbleSeed", "BubbleFlow",
+_PROXIES = ("TargetImageReader", "ImageToDriverField", "BubbleSeedOnTarget", "BubbleFlow",
             "BubbleShapeMetrics")
 
 
@@ -118,8 +118,7 @@ simple.SetActiveView(renderView1)
 # ----------------------------------------------------------------
 star = simple.TargetImageReader(registrationName="star.png", FileName=TARGET)
 field = simple.ImageToDriverField(registrationName="ImageToDriverField1", Input=star)
-seed = simple.BubbleSeed(registrationName="BubbleSeed1", Target=field)
-seed.PlaceOnTarget = 1
+seed = simple.BubbleSeedOnTarget(registrationName="BubbleSeed1", Input=field)
 # A circle that grows into the shape shows the flow (Bubble Seed's default,
 # the target's inset, starts on the shape already).
 seed.SeedShape = "Circle"

@@ -68,7 +68,7 @@ def _state_file():
 
 
 _ROOT = os.path.dirname(os.path.dirname(os.path.dirname(_state_file())))
-_PROXIES = ("ImageToDriverField", "BubbleSeed", "BubbleFlow")
+_PROXIES = ("ImageToDriverField", "BubbleSeedOnTarget", "BubbleFlow")
 
 
 def _ensure_plugin():
@@ -136,7 +136,7 @@ targetSurface.Isosurfaces = [0.5]
 targetSurface.ComputeScalars = 0
 field = simple.ImageToDriverField(registrationName="ImageToDriverField1", Input=jackvti)
 field.MaskArray = ["POINTS", "TargetMask"]
-seed = simple.BubbleSeed(registrationName="BubbleSeed1", Target=field)
+seed = simple.BubbleSeedOnTarget(registrationName="BubbleSeed1", Input=field)
 # The defaults' run (t = 0 ... 60) in 31 frames of 20 steps of 0.1: the
 # bubble has taken the jack by t = 20 (IoU 0.9987, the end of the volume
 # ramp), the rest shows it holding still (IoU 0.9994 at t = 60).

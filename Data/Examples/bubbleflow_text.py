@@ -67,7 +67,7 @@ def _state_file():
 
 _ROOT = os.path.dirname(os.path.dirname(os.path.dirname(_state_file())))
 WORD = "Hi"
-_PROXIES = ("TextTarget", "ImageToDriverField", "BubbleSeed", "BubbleFlow",
+_PROXIES = ("TextTarget", "ImageToDriverField", "BubbleSeedOnTarget", "BubbleFlow",
             "BubbleShapeMetrics")
 
 
@@ -139,8 +139,7 @@ simple.SetActiveView(renderView1)
 # ----------------------------------------------------------------
 word = simple.TextTarget(registrationName="TextTarget1", Text=WORD)
 field = simple.ImageToDriverField(registrationName="ImageToDriverField1", Input=word)
-seed = simple.BubbleSeed(registrationName="BubbleSeed1", Target=field)
-seed.PlaceOnTarget = 1
+seed = simple.BubbleSeedOnTarget(registrationName="BubbleSeed1", Input=field)
 seed.OneBubblePerComponent = 1
 # The letters' outlines pulled 6 px in (the default 2 px starts on the
 # outline already), so the flow shows each bubble growing onto its letter.

@@ -46,7 +46,8 @@ def run(args):
     names = list(reader.FileName)
     check(len(names) == 1 and os.path.basename(names[0]) == "star.png" and os.path.isfile(names[0]),
           "reader reads an existing star.png (%s)" % names)
-    check(seed.Target is not None and seed.PlaceOnTarget == 1, "the seed is placed on the target")
+    check(seed.GetXMLName() == "BubbleSeedOnTarget" and seed.Input is not None,
+          "the seed is placed on the target (Bubble Seed On Target)")
 
     view = simple.GetActiveView()
     check(view.CameraParallelProjection == 1 and view.InteractionMode == "2D",

@@ -56,7 +56,7 @@ def check_saved_files(status):
         last = xgui.curve_on_outline(read_png(pngs[-1]))
         print("animation first frame:", first)
         print("animation last frame: ", last)
-        # Bubble Seed's default seed is the target's outline pulled 2 px in:
+        # Bubble Seed On Target's default seed is the target's outline pulled 2 px in:
         # inside the target, close to its outline, smaller than the target.
         check(first["bubble_px"] > 100 and first["outside_fraction"] < 0.02,
               "the animation's first frame shows the seed inside the target (%.1f %% of it "

@@ -8,7 +8,7 @@ and the render view are the GUI's):
      reader factory must offer the plugin's reader for a .png; the reader
      is created and shown (Apply);
   2. Filters > BubbleFlow > Image To Driver Field, Apply;
-  3. Sources > BubbleFlow > Bubble Seed with Target = the driver field, Apply;
+  3. Filters > BubbleFlow > Bubble Seed On Target on the driver field, Apply;
   4. Filters > BubbleFlow > Bubble Flow (Input = seed, DriverField = field),
      Apply (which also puts the animation on the flow's time steps); the
      bubble in solid blue, the target in gray (so the pictures can be
@@ -66,8 +66,8 @@ try:
     simple.Show(field, view)
     simple.Hide(field, view)  # a user looks at it, then hides it to see the target
 
-    # 3. Bubble Seed on the target.
-    seed = simple.BubbleSeed(Target=field)
+    # 3. Bubble Seed On Target on the field.
+    seed = simple.BubbleSeedOnTarget(Input=field)
     simple.Show(seed, view)
 
     # 4. Bubble Flow, shown; seed hidden.

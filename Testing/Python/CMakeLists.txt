@@ -22,6 +22,7 @@ bubbleflow_add_python_test(MorphGoals test_morph_goals.py)
 bubbleflow_add_python_test(Morph test_morph.py)
 bubbleflow_add_python_test(DemoModes test_demo_modes.py)
 bubbleflow_add_python_test(Bubble3D test_bubble3d.py)
+bubbleflow_add_python_test(SeedScripts test_seed_scripts.py)
 
 if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
   set(mpi_dir "${BUBBLEFLOW_TEST_TEMP_DIR}/mpi")

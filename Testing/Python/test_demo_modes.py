@@ -73,13 +73,14 @@ def user_environment():
     return env
 
 
-def run_demo(args, out):
-    """Runs scripts/demo ARGS --out OUT from a directory of its own; returns
+def run_demo(args, out, out_arg=None):
+    """Runs scripts/demo ARGS --out OUT from a directory of its own (WORK/cwd;
+    out_arg: OUT as written on the command line, relative to it); returns
     (exit status, output, seconds). One retry when Xvfb could not start
     (concurrent xvfb-run -a calls can race for a display)."""
     cwd = os.path.join(WORK, "cwd")
     os.makedirs(cwd, exist_ok=True)
-    cmd = [DEMO] + args + ["--out", out]
+    cmd = [DEMO] + args + ["--out", out_arg or out]
     print("$ cd %s && %s" % (cwd, " ".join(cmd)))
     sys.stdout.flush()
     for attempt in range(2):
@@ -93,8 +94,15 @@ def run_demo(args, out):
             print("Xvfb did not start, once more")
             continue
         break
-    lines = [ln for ln in text.splitlines() if "swscaler" not in ln]
-    print("\n".join(lines[-25:]))
+    print("\n".join(text.splitlines()[-25:]))
+    if proc.returncode == 0:
+        noise = [ln for ln in text.splitlines()
+                 if "swscaler" in ln or "deprecated pixel format" in ln]
+        check(not noise, "%s: no FFmpeg messages among the demo's output (%d lines)"
+              % (" ".join(args), len(noise)))
+        log = os.path.join(out, "ffmpeg.log")
+        check(not os.path.isfile(os.path.join(out, "bubble.avi")) or os.path.isfile(log),
+              "%s: FFmpeg's messages are kept in %s" % (" ".join(args), log))
     return proc.returncode, text, seconds
 
 
@@ -224,6 +232,29 @@ def iou(a, b):
 shutil.rmtree(WORK, ignore_errors=True)
 os.makedirs(WORK)
 walls = {}
+
+# --- ./scripts/demo, and ./scripts/demo my_shape.png --out my_out ---------------
+# The main job on the default target (out/ of the repository is the user's
+# default; here --out keeps the checkout clean), then README's "your own
+# image" command as written, relative paths from the user's folder.
+out = os.path.join(WORK, "default")
+rc, text, walls["default"] = run_demo([], out)
+check(rc == 0, "default demo: exit status 0 (got %d)" % rc)
+m = load_metrics("default demo", out)
+check_outputs("default demo", out, m)
+check(m.get("all_goals_met") is True and os.path.basename(str(m.get("target", ""))) == "star.png",
+      "default demo: the star, every goal met (IoU %s)" % m.get("iou"))
+check("goals met" in text and "IoU" in text,
+      "default demo: prints its result (IoU, goals) among its progress")
+cwd = os.path.join(WORK, "cwd")
+os.makedirs(cwd, exist_ok=True)
+shutil.copy(os.path.join(TARGETS, "heart.png"), os.path.join(cwd, "my_shape.png"))
+out = os.path.join(cwd, "my_out")
+rc, text, walls["my_shape"] = run_demo(["my_shape.png"], out, out_arg="my_out")
+check(rc == 0, "my_shape.png --out my_out: exit status 0 (got %d)" % rc)
+m = load_metrics("my_shape.png", out)
+check_outputs("my_shape.png", out, m)
+check(m.get("all_goals_met") is True, "my_shape.png: every goal met (IoU %s)" % m.get("iou"))
 
 # --- ./scripts/demo --morph ---------------------------------------------------
 names = ("circle", "star", "heart")

@@ -19,7 +19,8 @@ def check(cond, what):
 
 
 bf.load_plugin()
-for name in ("TargetImageReader", "ImageToDriverField", "BubbleSeed", "BubbleFlow", "BubbleShapeMetrics"):
+for name in ("TargetImageReader", "ImageToDriverField", "BubbleSeed", "BubbleSeedOnTarget",
+             "FoamSeed", "FoamSeedOnTarget", "BubbleFlow", "BubbleShapeMetrics"):
     check(hasattr(simple, name), "proxy %s is registered" % name)
 
 target = os.path.join(bf.ROOT, "Data", "Targets", "heart.png")

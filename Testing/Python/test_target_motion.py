@@ -39,7 +39,7 @@ keeper_range = list(simple.GetTimeKeeper().GetProperty("TimeRange"))
 check(keeper_range[1] >= 45.0, "the time keeper sees the motion (range %s)" % keeper_range)
 
 field = simple.ImageToDriverField(Input=motion)
-seed = simple.BubbleSeed(Target=field)
+seed = simple.BubbleSeedOnTarget(Input=field)
 flow = simple.BubbleFlow(Input=seed, DriverField=field)
 flow.UpdatePipelineInformation()
 times = list(flow.TimestepValues)

@@ -56,7 +56,7 @@ check(len(single.TimestepValues) == 0, "a single word has no TimestepValues")
 
 # The plugin's pipeline on the typed letter.
 field = simple.ImageToDriverField(Input=single)
-seed = simple.BubbleSeed(Target=field)
+seed = simple.BubbleSeedOnTarget(Input=field)
 flow = simple.BubbleFlow(Input=seed, DriverField=field)
 p = bf.Pipeline(single, field, seed, flow)
 m = bf.shape_metrics(p, p.times[-1])
