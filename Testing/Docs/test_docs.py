@@ -126,6 +126,11 @@ def check_commands(root, build):
                             failures.append(".ci/run does not run ./scripts/test (for `%s`)" % cmd)
                     elif item == "run":
                         failures += run_command(root, cmd)
+                    elif item == "bench-all:*":
+                        names = [a for a in cmd.split()[1:] if not a.startswith("-")]
+                        for name in names:
+                            if name not in sections:
+                                failures.append("`%s`: bench-all has no section %s" % (cmd, name))
                     elif item.startswith("bench-all:"):
                         if item[len("bench-all:"):] not in sections:
                             failures.append("documented_commands.txt:%d: no bench-all section %s"
@@ -155,7 +160,8 @@ def run_command(root, cmd):
     return []
 
 
-MEASURED_PAGES = ("docs/validation.md", "docs/benchmarks.md", "docs/moving-targets.md")
+MEASURED_PAGES = ("docs/validation.md", "docs/benchmarks.md", "docs/moving-targets.md",
+                  "docs/foams.md")
 
 
 def check_tables(root):
