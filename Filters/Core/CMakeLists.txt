@@ -33,7 +33,8 @@ add_library(BubbleFlowCore STATIC
   ShapeMetrics.cxx
   ShapeMetrics3D.cxx
   TargetField.cxx
-  TextMask.cxx)
+  TextMask.cxx
+  ThinFilmOptics.cxx)
 add_library(BubbleFlow::FiltersCore ALIAS BubbleFlowCore)
 target_include_directories(BubbleFlowCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 # Eigen 3.4 (header-only): the sparse area system of foams (FoamSolver.cxx).
