@@ -24,6 +24,7 @@
 #include "MaskTopology.h"
 
 #include <algorithm>
+#include <array>
 #include <climits>
 #include <cstring>
 #include <exception>
@@ -75,15 +76,90 @@ vtkSmartPointer<vtkFloatArray> FloatArray(const char* name, const std::vector<fl
   std::memcpy(a->GetPointer(0), values.data(), values.size() * sizeof(float));
   return a;
 }
+
+/// The output arrays kept between runs, one pool per kind.
+enum ArrayKind
+{
+  kFieldArray,
+  kGradientArray,
+  kDistanceArray,
+  kFieldCoarseArray,
+  kGradientCoarseArray,
+  kMaskArray,
+  kArrayKinds
+};
 }
+
+//------------------------------------------------------------------------------
+// Reuse between runs: fresh memory is expensive here (each first touch of a
+// page faults; at 2048² the 2D outputs are 80 MB), so a re-run writes into
+// the arrays of an earlier run. Only into arrays nobody else holds: per kind,
+// slot 0 is the array handed out last, slot 1 a spare, typically the one
+// before it, still held by a downstream shallow copy (ParaView's post
+// filter) when this run starts and free again by the next: two arrays per
+// kind then alternate.
+struct vtkImageToDriverField::vtkInternals
+{
+  std::array<std::array<vtkSmartPointer<vtkDataArray>, 2>, kArrayKinds> Arrays;
+  bubbleflow::DriverFieldResult Result; ///< its Scratch: the core's working images
+  cv::Mat Mask;                         ///< the thresholded mask, when not read in place
+
+  /// An array of `kind` with that shape that nobody else holds: a kept one
+  /// when there is one, else a new one (values unset either way).
+  template <typename ArrayT>
+  ArrayT* Acquire(ArrayKind kind, const char* name, int components, vtkIdType tuples)
+  {
+    auto& slots = this->Arrays[kind];
+    auto shaped = [&](vtkDataArray* a) {
+      return a && ArrayT::FastDownCast(a) && a->GetNumberOfComponents() == components &&
+        a->GetNumberOfTuples() == tuples;
+    };
+    auto free = [&](vtkDataArray* a) { return shaped(a) && a->GetReferenceCount() == 1; };
+    if (free(slots[0]))
+    {
+      // Nobody kept the last output: no spare needed (unless it is held).
+      if (slots[1] && slots[1]->GetReferenceCount() == 1)
+      {
+        slots[1] = nullptr;
+      }
+    }
+    else if (free(slots[1]))
+    {
+      std::swap(slots[0], slots[1]);
+    }
+    else
+    {
+      vtkSmartPointer<ArrayT> fresh = vtkSmartPointer<ArrayT>::New();
+      fresh->SetNumberOfComponents(components);
+      fresh->SetNumberOfTuples(tuples);
+      // The last one stays as the spare if it can serve a later run.
+      slots[1] = shaped(slots[0]) ? slots[0] : nullptr;
+      slots[0] = fresh;
+    }
+    slots[0]->SetName(name);
+    return ArrayT::FastDownCast(slots[0]);
+  }
+
+  void Release(ArrayKind kind)
+  {
+    for (auto& a : this->Arrays[kind])
+    {
+      a = nullptr;
+    }
+  }
+};
 
 //------------------------------------------------------------------------------
 vtkImageToDriverField::vtkImageToDriverField()
   : MaximumVoxels(static_cast<vtkIdType>(bubbleflow::kDefaultMaximumVoxels))
+  , Internals(new vtkInternals)
 {
   this->SetInputArrayToProcess(
     0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, kDefaultMaskArray);
 }
+
+//------------------------------------------------------------------------------
+vtkImageToDriverField::~vtkImageToDriverField() = default;
 
 //------------------------------------------------------------------------------
 void vtkImageToDriverField::PrintSelf(ostream& os, vtkIndent indent)
@@ -164,8 +240,6 @@ int vtkImageToDriverField::Execute(
 
   int extent[6];
   input->GetExtent(extent);
-  const int nx = extent[1] - extent[0] + 1;
-  const int ny = extent[3] - extent[2] + 1;
   const int nz = extent[5] - extent[4] + 1;
 
   vtkDataArray* maskArray = this->GetInputArrayToProcess(0, inputVector);
@@ -190,21 +264,32 @@ int vtkImageToDriverField::Execute(
 
   this->SetProgressText("Driver field");
   this->UpdateProgress(0.0);
-  if (nz > 1)
+  if (!(nz > 1 ? this->Execute3D(input, maskArray, output)
+               : this->Execute2D(input, maskArray, output)))
   {
-    if (!this->Execute3D(input, maskArray, output))
-    {
-      output->Initialize();
-      return 0;
-    }
-    CropToUpdateExtent(output, extent, outputVector);
-    this->UpdateProgress(1.0);
-    return 1;
+    output->Initialize();
+    return 0;
   }
+  CropToUpdateExtent(output, extent, outputVector);
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkImageToDriverField::Execute2D(
+  vtkImageData* input, vtkDataArray* maskArray, vtkImageData* output)
+{
+  int extent[6];
+  input->GetExtent(extent);
+  const int nx = extent[1] - extent[0] + 1;
+  const int ny = extent[3] - extent[2] + 1;
+  vtkInternals& internals = *this->Internals;
 
   cv::Mat mask;
+  bool binary = false;
   std::string error;
-  if (!vtkOpenCVImageBridge::ArrayToMask(maskArray, nx, ny, this->Threshold, mask, error, this->InvertMask != 0))
+  if (!vtkOpenCVImageBridge::ArrayToMaskView(maskArray, nx, ny, this->Threshold,
+        this->InvertMask != 0, internals.Mask, mask, binary, error))
   {
     vtkErrorMacro(<< error << "; choose the mask array in MaskArray");
     return 0;
@@ -216,51 +301,67 @@ int vtkImageToDriverField::Execute(
   params.BlurSigma = this->BlurSigma;
   params.CoarseBlurSigma = this->CoarseBlurSigma;
   params.ComputeSignedDistance = true;
+  const bool coarse = params.CoarseBlurSigma > 0.0;
 
-  bubbleflow::DriverFieldResult result;
-  if (!bubbleflow::ComputeDriverField(grid, mask.ptr<std::uint8_t>(), params, result, error))
+  // The core writes every value of these arrays (kept ones need no clearing).
+  const vtkIdType points = static_cast<vtkIdType>(nx) * ny;
+  vtkFloatArray* field = internals.Acquire<vtkFloatArray>(kFieldArray, kFieldName, 1, points);
+  vtkFloatArray* gradient =
+    internals.Acquire<vtkFloatArray>(kGradientArray, kGradientName, 3, points);
+  vtkFloatArray* distance =
+    internals.Acquire<vtkFloatArray>(kDistanceArray, kSignedDistanceName, 1, points);
+  vtkFloatArray* fieldCoarse = nullptr;
+  vtkFloatArray* gradientCoarse = nullptr;
+  if (coarse)
+  {
+    fieldCoarse =
+      internals.Acquire<vtkFloatArray>(kFieldCoarseArray, kFieldCoarseName, 1, points);
+    gradientCoarse =
+      internals.Acquire<vtkFloatArray>(kGradientCoarseArray, kGradientCoarseName, 3, points);
+  }
+  else
+  {
+    internals.Release(kFieldCoarseArray);
+    internals.Release(kGradientCoarseArray);
+  }
+  bubbleflow::DriverFieldBuffers buffers;
+  buffers.Field = field->GetPointer(0);
+  buffers.Gradient = gradient->GetPointer(0);
+  buffers.SignedDistance = distance->GetPointer(0);
+  buffers.FieldCoarse = coarse ? fieldCoarse->GetPointer(0) : nullptr;
+  buffers.GradientCoarse = coarse ? gradientCoarse->GetPointer(0) : nullptr;
+  if (field->GetNumberOfTuples() != points || gradient->GetNumberOfTuples() != points ||
+    distance->GetNumberOfTuples() != points ||
+    (coarse &&
+      (fieldCoarse->GetNumberOfTuples() != points || gradientCoarse->GetNumberOfTuples() != points)))
+  {
+    vtkErrorMacro(<< "out of memory allocating the driver field arrays of a " << nx << " x " << ny
+                  << " image (" << (coarse ? 36 : 20) * points / (1 << 20) << " MB)");
+    return 0;
+  }
+
+  if (!bubbleflow::ComputeDriverField(
+        grid, mask.ptr<std::uint8_t>(), params, buffers, internals.Result, error))
   {
     vtkErrorMacro(<< error);
     return 0;
   }
+  // New values: drop cached ranges (vtkDataArray::Modified) of kept arrays.
+  field->Modified();
+  gradient->Modified();
+  distance->Modified();
   this->UpdateProgress(0.8);
-
-  // Result vectors are in Grid2D order, which is vtkImageData point order.
-  const cv::Mat fieldMat(ny, nx, CV_32F, result.Field.data());
-  const cv::Mat gxMat(ny, nx, CV_32F, result.GradientX.data());
-  const cv::Mat gyMat(ny, nx, CV_32F, result.GradientY.data());
-  const cv::Mat sdMat(ny, nx, CV_32F, result.SignedDistance.data());
-  vtkSmartPointer<vtkDataArray> field = vtkOpenCVImageBridge::MatToArray(fieldMat, kFieldName);
-  vtkSmartPointer<vtkFloatArray> gradient =
-    vtkOpenCVImageBridge::MatsToVectorArray(gxMat, gyMat, kGradientName);
-  vtkSmartPointer<vtkDataArray> distance =
-    vtkOpenCVImageBridge::MatToArray(sdMat, kSignedDistanceName);
-  vtkSmartPointer<vtkDataArray> fieldCoarse;
-  vtkSmartPointer<vtkFloatArray> gradientCoarse;
-  const bool coarse = !result.FieldCoarse.empty();
-  if (coarse)
-  {
-    const cv::Mat fieldCoarseMat(ny, nx, CV_32F, result.FieldCoarse.data());
-    const cv::Mat gxCoarseMat(ny, nx, CV_32F, result.GradientCoarseX.data());
-    const cv::Mat gyCoarseMat(ny, nx, CV_32F, result.GradientCoarseY.data());
-    fieldCoarse = vtkOpenCVImageBridge::MatToArray(fieldCoarseMat, kFieldCoarseName);
-    gradientCoarse =
-      vtkOpenCVImageBridge::MatsToVectorArray(gxCoarseMat, gyCoarseMat, kGradientCoarseName);
-  }
-  if (!field || !gradient || !distance || (coarse && (!fieldCoarse || !gradientCoarse)))
-  {
-    vtkErrorMacro(<< "could not convert the driver field to VTK arrays");
-    return 0;
-  }
 
   output->CopyStructure(input);
   vtkPointData* pd = output->GetPointData();
-  this->AddMaskArrays(pd, maskArray, mask.ptr<std::uint8_t>(), coarse);
+  this->AddMaskArrays(pd, maskArray, mask.ptr<std::uint8_t>(), binary, coarse);
   pd->SetScalars(field);
   pd->SetVectors(gradient);
   pd->AddArray(distance);
   if (coarse)
   {
+    fieldCoarse->Modified();
+    gradientCoarse->Modified();
     pd->AddArray(fieldCoarse);
     pd->AddArray(gradientCoarse);
   }
@@ -271,16 +372,13 @@ int vtkImageToDriverField::Execute(
     fd->ShallowCopy(inFd);
   }
   fd->RemoveArray(kTargetAreaName);
-  fd->AddArray(OneDouble(kTargetAreaName, result.TargetArea));
-
-  CropToUpdateExtent(output, extent, outputVector);
-  this->UpdateProgress(1.0);
+  fd->AddArray(OneDouble(kTargetAreaName, internals.Result.TargetArea));
   return 1;
 }
 
 //------------------------------------------------------------------------------
 void vtkImageToDriverField::AddMaskArrays(
-  vtkPointData* pd, vtkDataArray* maskArray, const std::uint8_t* mask, bool coarse) const
+  vtkPointData* pd, vtkDataArray* maskArray, const std::uint8_t* mask, bool binary, bool coarse)
 {
   const char* name = maskArray->GetName();
   const bool isTargetMask = name && std::strcmp(name, kTargetMaskName) == 0;
@@ -291,14 +389,27 @@ void vtkImageToDriverField::AddMaskArrays(
   if (isTargetMask && this->Threshold == 0.5 && !this->InvertMask)
   {
     pd->AddArray(maskArray); // already what consumers read as the mask
+    this->Internals->Release(kMaskArray);
     return;
   }
   // The mask this field was computed from, as 0/1 "TargetMask", so Bubble
   // Seed, Foam Seed and Bubble Shape Metrics downstream read the same inside.
-  auto out = vtkSmartPointer<vtkUnsignedCharArray>::New();
-  out->SetName(kTargetMaskName);
-  out->SetNumberOfTuples(maskArray->GetNumberOfTuples());
-  std::memcpy(out->GetPointer(0), mask, static_cast<std::size_t>(maskArray->GetNumberOfTuples()));
+  const vtkIdType n = maskArray->GetNumberOfTuples();
+  vtkUnsignedCharArray* out =
+    this->Internals->Acquire<vtkUnsignedCharArray>(kMaskArray, kTargetMaskName, 1, n);
+  std::uint8_t* values = out->GetPointer(0);
+  if (binary)
+  {
+    std::memcpy(values, mask, static_cast<std::size_t>(n));
+  }
+  else
+  {
+    for (vtkIdType p = 0; p < n; ++p)
+    {
+      values[p] = mask[p] != 0 ? 1 : 0;
+    }
+  }
+  out->Modified();
   pd->AddArray(out);
 }
 
@@ -360,11 +471,21 @@ int vtkImageToDriverField::Execute3D(
                        "to silence this warning");
   }
 
+  // The 2D arrays and working images are not needed for a volume.
+  vtkInternals& internals = *this->Internals;
+  for (ArrayKind kind : { kFieldArray, kGradientArray, kDistanceArray, kFieldCoarseArray,
+         kGradientCoarseArray })
+  {
+    internals.Release(kind);
+  }
+  internals.Result = bubbleflow::DriverFieldResult();
+
   // One row of the cv::Mat per (j, k) line of voxels: vtkImageData point order.
   cv::Mat mask;
+  bool binary = false;
   std::string error;
-  if (!vtkOpenCVImageBridge::ArrayToMask(maskArray, grid.nx, grid.ny * grid.nz, this->Threshold, mask,
-        error, this->InvertMask != 0))
+  if (!vtkOpenCVImageBridge::ArrayToMaskView(maskArray, grid.nx, grid.ny * grid.nz,
+        this->Threshold, this->InvertMask != 0, internals.Mask, mask, binary, error))
   {
     vtkErrorMacro(<< error << "; choose the mask array in MaskArray");
     return 0;
@@ -421,7 +542,7 @@ int vtkImageToDriverField::Execute3D(
 
   output->CopyStructure(input);
   vtkPointData* pd = output->GetPointData();
-  this->AddMaskArrays(pd, maskArray, maskData, false);
+  this->AddMaskArrays(pd, maskArray, maskData, binary, false);
   pd->SetScalars(field);
   pd->SetVectors(gradient);
   pd->AddArray(distance);

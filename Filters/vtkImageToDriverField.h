@@ -65,6 +65,19 @@
  * OpenCV's thread pool is left as the application configured it (under
  * mpiexec, cv::setNumThreads is the application's decision).
  *
+ * Memory between runs (2D): the field is computed straight into the output
+ * arrays, and a re-run at the same size (a new BlurSigma, say) writes into
+ * the arrays of an earlier run instead of allocating new ones, but only
+ * into arrays nobody else holds any more (reference count 1, as
+ * vtkImageData::AllocateScalars decides): a downstream filter that keeps a
+ * shallow copy of the previous output (ParaView's post filter behind every
+ * proxy) keeps its values. The filter keeps up to two arrays of each kind
+ * for this (the one handed out last time and a spare), plus the core's
+ * working images; a change of size or of CoarseBlurSigma to 0 releases the
+ * arrays that no longer fit. A one-component unsigned char mask with
+ * Threshold in [0, 1) and InvertMask off (the reader's TargetMask) is read
+ * in place, without a thresholded copy.
+ *
  * Errors (vtkErrorMacro, RequestData returns 0): no input, missing or
  * multi-component mask array, a mask without inside pixels (voxels),
  * non-square pixels or anisotropic voxels (resample first), a volume over
@@ -79,6 +92,7 @@
 #include "vtkImageAlgorithm.h"
 
 #include <cstdint>
+#include <memory>
 
 class vtkDataArray;
 class vtkPointData;
@@ -150,7 +164,7 @@ public:
 
 protected:
   vtkImageToDriverField();
-  ~vtkImageToDriverField() override = default;
+  ~vtkImageToDriverField() override;
 
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
@@ -167,12 +181,20 @@ private:
   int Execute(vtkInformationVector** inputVector, vtkInformationVector* outputVector);
   /// The 3D path of Execute (nz > 1); the output structure is not yet set.
   int Execute3D(vtkImageData* input, vtkDataArray* maskArray, vtkImageData* output);
+  /// The 2D path of Execute (nz == 1); the output structure is not yet set.
+  int Execute2D(vtkImageData* input, vtkDataArray* maskArray, vtkImageData* output);
   /// The input's mask array (unless its name clashes) and the 0/1
-  /// "TargetMask" the field was computed from (when it is not that array).
-  void AddMaskArrays(vtkPointData* pd, vtkDataArray* maskArray, const std::uint8_t* mask, bool coarse) const;
+  /// "TargetMask" the field was computed from (when it is not that array);
+  /// `mask` is nonzero inside, 0/1 when `binary`.
+  void AddMaskArrays(vtkPointData* pd, vtkDataArray* maskArray, const std::uint8_t* mask,
+    bool binary, bool coarse);
   /// Crops the output to the UPDATE_EXTENT when it asks for a sub-extent.
   static void CropToUpdateExtent(
     vtkImageData* output, const int extent[6], vtkInformationVector* outputVector);
+
+  /// Output arrays and working images kept between runs (see above).
+  struct vtkInternals;
+  std::unique_ptr<vtkInternals> Internals;
 
   vtkImageToDriverField(const vtkImageToDriverField&) = delete;
   void operator=(const vtkImageToDriverField&) = delete;

@@ -114,6 +114,27 @@ bool vtkOpenCVImageBridge::ArrayToMask(
   return true;
 }
 
+bool vtkOpenCVImageBridge::ArrayToMaskView(vtkDataArray* array, int nx, int ny, double threshold,
+  bool invert, cv::Mat& storage, cv::Mat& mask, bool& binary, std::string& error)
+{
+  auto* bytes = vtkUnsignedCharArray::FastDownCast(array);
+  if (bytes && !invert && threshold >= 0.0 && threshold < 1.0 &&
+    bytes->GetNumberOfComponents() == 1 && CheckShape(array, nx, ny, error))
+  {
+    // Unsigned char > threshold in [0, 1) is exactly != 0: the core reads it as is.
+    mask = cv::Mat(ny, nx, CV_8UC1, bytes->GetPointer(0));
+    binary = false;
+    return true;
+  }
+  if (!ArrayToMask(array, nx, ny, threshold, storage, error, invert))
+  {
+    return false;
+  }
+  mask = storage;
+  binary = true;
+  return true;
+}
+
 bool vtkOpenCVImageBridge::ArrayToMat(
   vtkDataArray* array, int nx, int ny, cv::Mat& mat, std::string& error)
 {

@@ -39,6 +39,19 @@ public:
     std::string& error, bool invert = false);
 
   /**
+   * The same mask as ArrayToMask, as bytes that are nonzero inside (not
+   * necessarily 0/1), read in place when the array already is such a mask:
+   * a one-component vtkUnsignedCharArray with `invert` off and 0 <= threshold
+   * < 1 (value > threshold is then value != 0). `mask` is then a CV_8UC1
+   * header over the array's own values (valid while the array is unchanged)
+   * and `binary` is false; otherwise ArrayToMask thresholds into `storage`
+   * (reused when it has the size), `mask` shares it and `binary` is true
+   * (0/1). Returns false with `error` set as ArrayToMask does.
+   */
+  static bool ArrayToMaskView(vtkDataArray* array, int nx, int ny, double threshold, bool invert,
+    cv::Mat& storage, cv::Mat& mask, bool& binary, std::string& error);
+
+  /**
    * Copy of a numeric point array of nx * ny tuples as a CV_32FC(n) cv::Mat
    * (n = number of components, 1 to 4). Returns false with `error` set otherwise.
    */

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -523,9 +524,53 @@ void CoverBand(const cv::Mat& band, int reach, BandCover& cover)
   }
 }
 
+// Where one blur's field and gradient go: the field plane and either two
+// gradient planes (X, Y) or one array of interleaved (x, y, 0) triples (XYZ,
+// a VTK vector array's layout). Every value is written.
+struct BlurOutput
+{
+  float* Field{ nullptr };
+  float* X{ nullptr };
+  float* Y{ nullptr };
+  float* XYZ{ nullptr };
+};
+
+// One row of the gradient output: two planes, or triples whose z is 0.
+struct PlaneGradient
+{
+  float* X;
+  float* Y;
+  static PlaneGradient Row(const BlurOutput& out, std::ptrdiff_t offset)
+  {
+    return PlaneGradient{ out.X + offset, out.Y + offset };
+  }
+  void Set(int x, float gx, float gy) const
+  {
+    this->X[x] = gx;
+    this->Y[x] = gy;
+  }
+};
+struct TripleGradient
+{
+  float* XYZ;
+  static TripleGradient Row(const BlurOutput& out, std::ptrdiff_t offset)
+  {
+    return TripleGradient{ out.XYZ + 3 * offset };
+  }
+  void Set(int x, float gx, float gy) const
+  {
+    float* o = this->XYZ + 3 * static_cast<std::ptrdiff_t>(x);
+    o[0] = gx;
+    o[1] = gy;
+    o[2] = 0.0f;
+  }
+};
+
 // Sobel ksize 3 with BORDER_REPLICATE on `rect` of `f`, times `scale`:
 // gx = [-1 0 1] x [1 2 1]^T, gy = [1 2 1] x [-1 0 1]^T (8x the derivative).
-void SobelRect(const cv::Mat& f, const cv::Rect& rect, double scale, cv::Mat& gx, cv::Mat& gy)
+// The same float expressions whatever the output layout (bit-identical).
+template <typename Out>
+void SobelRect(const cv::Mat& f, const cv::Rect& rect, double scale, const BlurOutput& out)
 {
   const int nx = f.cols;
   const int ny = f.rows;
@@ -535,13 +580,12 @@ void SobelRect(const cv::Mat& f, const cv::Rect& rect, double scale, cv::Mat& gx
     const float* r0 = f.ptr<float>(std::max(y - 1, 0));
     const float* r1 = f.ptr<float>(y);
     const float* r2 = f.ptr<float>(std::min(y + 1, ny - 1));
-    float* ox = gx.ptr<float>(y);
-    float* oy = gy.ptr<float>(y);
+    const Out o = Out::Row(out, static_cast<std::ptrdiff_t>(y) * nx);
     auto at = [&](int x) {
       const int l = std::max(x - 1, 0);
       const int r = std::min(x + 1, nx - 1);
-      ox[x] = ((r0[r] - r0[l]) + 2.0f * (r1[r] - r1[l]) + (r2[r] - r2[l])) * k;
-      oy[x] = ((r2[l] + 2.0f * r2[x] + r2[r]) - (r0[l] + 2.0f * r0[x] + r0[r])) * k;
+      o.Set(x, ((r0[r] - r0[l]) + 2.0f * (r1[r] - r1[l]) + (r2[r] - r2[l])) * k,
+        ((r2[l] + 2.0f * r2[x] + r2[r]) - (r0[l] + 2.0f * r0[x] + r0[r])) * k);
     };
     const int x0 = rect.x;
     const int x1 = rect.x + rect.width;
@@ -553,8 +597,8 @@ void SobelRect(const cv::Mat& f, const cv::Rect& rect, double scale, cv::Mat& gx
     }
     for (int x = inner0; x < inner1; ++x) // no clamping: vectorised
     {
-      ox[x] = ((r0[x + 1] - r0[x - 1]) + 2.0f * (r1[x + 1] - r1[x - 1]) + (r2[x + 1] - r2[x - 1])) * k;
-      oy[x] = ((r2[x - 1] + 2.0f * r2[x] + r2[x + 1]) - (r0[x - 1] + 2.0f * r0[x] + r0[x + 1])) * k;
+      o.Set(x, ((r0[x + 1] - r0[x - 1]) + 2.0f * (r1[x + 1] - r1[x - 1]) + (r2[x + 1] - r2[x - 1])) * k,
+        ((r2[x - 1] + 2.0f * r2[x] + r2[x + 1]) - (r0[x - 1] + 2.0f * r0[x] + r0[x + 1])) * k);
     }
     for (int x = std::max(inner1, inner0); x < x1; ++x)
     {
@@ -566,15 +610,13 @@ void SobelRect(const cv::Mat& f, const cv::Rect& rect, double scale, cv::Mat& gx
 // The 0/1 band blurred with sigmaPixels, normalised to a maximum of 1, and its
 // Sobel gradient per world unit (conventions in DriverField.h), computed on
 // the band's cover only.
+// `zeroed`: every output value is 0 already (vectors grown from empty), so
+// the gaps need no writing.
 bool BlurBand(const cv::Mat& band, const Grid2D& grid, double sigmaPixels, BandCover& cover,
-  std::vector<float>& fieldValues, std::vector<float>& gradientX, std::vector<float>& gradientY,
-  std::string& error)
+  const BlurOutput& output, bool zeroed, std::string& error)
 {
-  // Vectors grown from empty are zero already: the gaps need no writing.
-  const bool zeroed = fieldValues.empty() && gradientX.empty() && gradientY.empty();
-  cv::Mat field = WrapFloat(fieldValues, grid);
-  cv::Mat gx = WrapFloat(gradientX, grid);
-  cv::Mat gy = WrapFloat(gradientY, grid);
+  cv::Mat field(grid.ny, grid.nx, CV_32F, output.Field);
+  const std::ptrdiff_t nx = grid.nx;
   const bool blur = sigmaPixels >= kMinimumBlurSigmaPixels;
   // The slack keeps the support unchanged when sigma / spacing rounds just
   // above an integer third (scale invariance: (3 * 0.1) / 0.1 is 3.0000000000000004).
@@ -612,9 +654,17 @@ bool BlurBand(const cv::Mat& band, const Grid2D& grid, double sigmaPixels, BandC
         const cv::Rect& rect = cover.Gaps[k - spans];
         for (int y = rect.y; y < rect.y + rect.height; ++y)
         {
+          const std::ptrdiff_t p = y * nx + rect.x;
           std::fill_n(field.ptr<float>(y) + rect.x, rect.width, 0.0f);
-          std::fill_n(gx.ptr<float>(y) + rect.x, rect.width, 0.0f);
-          std::fill_n(gy.ptr<float>(y) + rect.x, rect.width, 0.0f);
+          if (output.XYZ)
+          {
+            std::fill_n(output.XYZ + 3 * p, 3 * rect.width, 0.0f); // z too
+          }
+          else
+          {
+            std::fill_n(output.X + p, rect.width, 0.0f);
+            std::fill_n(output.Y + p, rect.width, 0.0f);
+          }
         }
       }
     }
@@ -647,14 +697,22 @@ bool BlurBand(const cv::Mat& band, const Grid2D& grid, double sigmaPixels, BandC
   cv::parallel_for_(cv::Range(0, spans), [&](const cv::Range& r) {
     for (int k = r.start; k < r.end; ++k)
     {
-      SobelRect(field, cover.Spans[k], gradientScale, gx, gy);
+      if (output.XYZ)
+      {
+        SobelRect<TripleGradient>(field, cover.Spans[k], gradientScale, output);
+      }
+      else
+      {
+        SobelRect<PlaneGradient>(field, cover.Spans[k], gradientScale, output);
+      }
     }
   }, spans);
   return true;
 }
 
+// `buffers` null: into result's vectors.
 bool Compute(const Grid2D& grid, const std::uint8_t* mask, const DriverFieldParameters& params,
-  DriverFieldResult& result, std::string& error)
+  const DriverFieldBuffers* buffers, DriverFieldResult& result, std::string& error)
 {
   if (grid.nx <= 0 || grid.ny <= 0)
   {
@@ -718,6 +776,16 @@ bool Compute(const Grid2D& grid, const std::uint8_t* mask, const DriverFieldPara
   {
     return false;
   }
+  if (buffers &&
+    (!buffers->Field || !buffers->Gradient ||
+      (params.ComputeSignedDistance && !buffers->SignedDistance) ||
+      (coarse && (!buffers->FieldCoarse || !buffers->GradientCoarse))))
+  {
+    error = "an output buffer of the driver field is missing (Field and Gradient always, "
+            "SignedDistance with ComputeSignedDistance, FieldCoarse and GradientCoarse with "
+            "CoarseBlurSigma > 0)";
+    return false;
+  }
   const double halfWidthPixels = 0.5 * params.BandWidth / h;
   // Band radius measured from pixel centres: outline offset (0.5) plus half width,
   // at least one pixel so the pixels touching the outline always belong to it.
@@ -758,46 +826,78 @@ bool Compute(const Grid2D& grid, const std::uint8_t* mask, const DriverFieldPara
   result.Seconds.Mask = seconds(start);
   start = Clock::now();
 
-  cv::Mat& band = scratch.Band;
-  if (params.ComputeSignedDistance)
+  // Where the outputs go: the caller's buffers, or the result's vectors
+  // (vectors grown from empty are zero already: their gaps need no writing).
+  BlurOutput fine, wide;
+  float* signedDistance = nullptr;
+  bool fineZeroed = false, wideZeroed = false;
+  if (buffers)
   {
-    cv::Mat sd = WrapFloat(result.SignedDistance, grid);
-    BandFromDistances(grid, inside, allInside, bandRadiusPixels, scratch, band, sd.ptr<float>());
+    fine = BlurOutput{ buffers->Field, nullptr, nullptr, buffers->Gradient };
+    wide = BlurOutput{ buffers->FieldCoarse, nullptr, nullptr, buffers->GradientCoarse };
+    signedDistance = buffers->SignedDistance;
+    result.Field.clear();
+    result.GradientX.clear();
+    result.GradientY.clear();
+    result.SignedDistance.clear();
+    result.FieldCoarse.clear();
+    result.GradientCoarseX.clear();
+    result.GradientCoarseY.clear();
   }
   else
   {
-    result.SignedDistance.clear();
-    if (bandRadiusPixels <= kMaximumMorphologyRadiusPixels)
+    fineZeroed = result.Field.empty() && result.GradientX.empty() && result.GradientY.empty();
+    fine = BlurOutput{ WrapFloat(result.Field, grid).ptr<float>(),
+      WrapFloat(result.GradientX, grid).ptr<float>(), WrapFloat(result.GradientY, grid).ptr<float>(),
+      nullptr };
+    if (coarse)
     {
-      BandFromMorphology(inside, allInside, bandRadiusPixels, scratch, band);
+      wideZeroed = result.FieldCoarse.empty() && result.GradientCoarseX.empty() &&
+        result.GradientCoarseY.empty();
+      wide = BlurOutput{ WrapFloat(result.FieldCoarse, grid).ptr<float>(),
+        WrapFloat(result.GradientCoarseX, grid).ptr<float>(),
+        WrapFloat(result.GradientCoarseY, grid).ptr<float>(), nullptr };
     }
     else
     {
-      BandFromDistances(grid, inside, allInside, bandRadiusPixels, scratch, band, nullptr);
+      result.FieldCoarse.clear();
+      result.GradientCoarseX.clear();
+      result.GradientCoarseY.clear();
     }
+    if (params.ComputeSignedDistance)
+    {
+      signedDistance = WrapFloat(result.SignedDistance, grid).ptr<float>();
+    }
+    else
+    {
+      result.SignedDistance.clear();
+    }
+  }
+
+  cv::Mat& band = scratch.Band;
+  if (params.ComputeSignedDistance)
+  {
+    BandFromDistances(grid, inside, allInside, bandRadiusPixels, scratch, band, signedDistance);
+  }
+  else if (bandRadiusPixels <= kMaximumMorphologyRadiusPixels)
+  {
+    BandFromMorphology(inside, allInside, bandRadiusPixels, scratch, band);
+  }
+  else
+  {
+    BandFromDistances(grid, inside, allInside, bandRadiusPixels, scratch, band, nullptr);
   }
 
   result.Seconds.Band = seconds(start);
   start = Clock::now();
 
-  if (!BlurBand(band, grid, sigmaPixels, scratch.Cover, result.Field, result.GradientX,
-        result.GradientY, error))
+  if (!BlurBand(band, grid, sigmaPixels, scratch.Cover, fine, fineZeroed, error))
   {
     return false;
   }
-  if (coarse)
+  if (coarse && !BlurBand(band, grid, coarseSigmaPixels, scratch.Cover, wide, wideZeroed, error))
   {
-    if (!BlurBand(band, grid, coarseSigmaPixels, scratch.Cover, result.FieldCoarse,
-          result.GradientCoarseX, result.GradientCoarseY, error))
-    {
-      return false;
-    }
-  }
-  else
-  {
-    result.FieldCoarse.clear();
-    result.GradientCoarseX.clear();
-    result.GradientCoarseY.clear();
+    return false;
   }
 
   result.Seconds.Blur = seconds(start);
@@ -808,12 +908,15 @@ bool Compute(const Grid2D& grid, const std::uint8_t* mask, const DriverFieldPara
 
 } // namespace
 
-bool ComputeDriverField(const Grid2D& grid, const std::uint8_t* mask,
-  const DriverFieldParameters& params, DriverFieldResult& result, std::string& error)
+namespace
+{
+bool ComputeCatching(const Grid2D& grid, const std::uint8_t* mask,
+  const DriverFieldParameters& params, const DriverFieldBuffers* buffers,
+  DriverFieldResult& result, std::string& error)
 {
   try
   {
-    return Compute(grid, mask, params, result, error);
+    return Compute(grid, mask, params, buffers, result, error);
   }
   catch (const cv::Exception& e)
   {
@@ -831,6 +934,20 @@ bool ComputeDriverField(const Grid2D& grid, const std::uint8_t* mask,
     error = std::string("the driver field failed: ") + e.what();
   }
   return false;
+}
+} // namespace
+
+bool ComputeDriverField(const Grid2D& grid, const std::uint8_t* mask,
+  const DriverFieldParameters& params, DriverFieldResult& result, std::string& error)
+{
+  return ComputeCatching(grid, mask, params, nullptr, result, error);
+}
+
+bool ComputeDriverField(const Grid2D& grid, const std::uint8_t* mask,
+  const DriverFieldParameters& params, const DriverFieldBuffers& buffers,
+  DriverFieldResult& result, std::string& error)
+{
+  return ComputeCatching(grid, mask, params, &buffers, result, error);
 }
 
 } // namespace bubbleflow

@@ -136,7 +136,28 @@ struct DriverFieldResult
 };
 
 /**
- * Computes the driver field of `mask` (Grid2D order, nonzero = inside).
+ * Caller-owned outputs of ComputeDriverField, e.g. the arrays of a VTK
+ * output: the field is written straight into them (no copy afterwards).
+ * Every value of each buffer is written, so a buffer reused from an earlier
+ * call needs no clearing. Grid2D order; Field, SignedDistance and
+ * FieldCoarse hold grid.Size() floats; Gradient and GradientCoarse hold
+ * grid.Size() interleaved (d/dx, d/dy, 0) triples (3 * grid.Size() floats,
+ * the layout of a 3-component VTK vector array), the same values as
+ * DriverFieldResult's GradientX/GradientY planes. None may overlap another
+ * or the mask.
+ */
+struct DriverFieldBuffers
+{
+  float* Field{ nullptr };          ///< required
+  float* Gradient{ nullptr };       ///< required
+  float* SignedDistance{ nullptr }; ///< required with ComputeSignedDistance, else unused
+  float* FieldCoarse{ nullptr };    ///< required with CoarseBlurSigma > 0, else unused
+  float* GradientCoarse{ nullptr }; ///< required with CoarseBlurSigma > 0, else unused
+};
+
+/**
+ * Computes the driver field of `mask` (Grid2D order, nonzero = inside: any
+ * nonzero byte, not only 1).
  * Returns false and sets `error` to a message a user can act on when the
  * input cannot give a field (empty grid, no inside pixel, bad parameters).
  * Never throws (OpenCV and allocation failures are returned as errors).
@@ -144,6 +165,17 @@ struct DriverFieldResult
  */
 bool ComputeDriverField(const Grid2D& grid, const std::uint8_t* mask,
   const DriverFieldParameters& params, DriverFieldResult& result, std::string& error);
+
+/**
+ * The same field, bit for bit, written into `buffers` instead of the
+ * result's vectors (which are left empty). `result` still receives the
+ * inside count, the target area and the stage seconds, and keeps its
+ * Scratch: repeated calls at one size with the same buffers and result
+ * allocate no image-sized memory. A missing required buffer is an error.
+ */
+bool ComputeDriverField(const Grid2D& grid, const std::uint8_t* mask,
+  const DriverFieldParameters& params, const DriverFieldBuffers& buffers,
+  DriverFieldResult& result, std::string& error);
 
 } // namespace bubbleflow
 

@@ -28,3 +28,11 @@ target_link_libraries(BenchDriverField3D PRIVATE
 
 add_executable(BenchMaskTopology BenchMaskTopology.cxx)
 target_link_libraries(BenchMaskTopology PRIVATE BubbleFlow::FiltersCore benchmark::benchmark)
+
+# The driver field through vtkImageToDriverField::Update against the core call.
+add_executable(BenchDriverFieldFilter BenchDriverFieldFilter.cxx)
+target_link_libraries(BenchDriverFieldFilter PRIVATE
+  BubbleFlow::Filters BubbleFlow::FiltersCore
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
+  opencv_core
+  benchmark::benchmark)

@@ -1,6 +1,8 @@
 // Pipeline tests of vtkImageToDriverField.
 #include "vtkImageToDriverField.h"
 
+#include "DriverField.h"
+
 #include "vtkCallbackCommand.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
@@ -20,6 +22,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -441,6 +444,279 @@ TEST(ImageToDriverField, SignedDistanceIsExactFarFromTheOutline)
     }
   EXPECT_GT(farthest, 5.0); // world units: 20+ pixels from the outline
   EXPECT_LT(worst, 1e-5);
+}
+
+// --- Reuse of the output arrays between runs --------------------------------
+
+// An nx x ny "TargetMask" image: a disk of radius r about (cx, cy), or (star)
+// a five-pointed star of outer radius r; mask value `inside` inside.
+vtkSmartPointer<vtkImageData> MakeShape(
+  int nx, int ny, double cx, double cy, double r, bool star, unsigned char inside = 1)
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(nx, ny, 1);
+  vtkNew<vtkUnsignedCharArray> mask;
+  mask->SetName("TargetMask");
+  mask->SetNumberOfTuples(static_cast<vtkIdType>(nx) * ny);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+    {
+      const double a = std::atan2(j - cy, i - cx);
+      const double limit = star ? r * (0.6 + 0.4 * std::cos(5.0 * a)) : r;
+      mask->SetValue(static_cast<vtkIdType>(j) * nx + i,
+        std::hypot(i - cx, j - cy) <= limit ? inside : 0);
+    }
+  image->GetPointData()->AddArray(mask);
+  return image;
+}
+
+// Same shape, type and bits.
+::testing::AssertionResult SameBits(vtkDataArray* a, vtkDataArray* b, const char* name)
+{
+  if (!a || !b)
+    return ::testing::AssertionFailure() << name << ": missing (" << a << ", " << b << ")";
+  if (a->GetDataType() != b->GetDataType() || a->GetNumberOfComponents() != b->GetNumberOfComponents() ||
+    a->GetNumberOfTuples() != b->GetNumberOfTuples())
+    return ::testing::AssertionFailure() << name << ": type or shape differs";
+  const std::size_t bytes = static_cast<std::size_t>(a->GetNumberOfValues()) * a->GetDataTypeSize();
+  if (std::memcmp(a->GetVoidPointer(0), b->GetVoidPointer(0), bytes) != 0)
+    return ::testing::AssertionFailure() << name << ": values differ";
+  return ::testing::AssertionSuccess();
+}
+
+const char* const kOutputArrays[] = { "DriverField", "DriverGradient", "SignedDistance",
+  "TargetMask", "DriverFieldCoarse", "DriverGradientCoarse" };
+
+// Every output array of `a` equals `b`'s bit for bit (and both lack the same ones).
+void ExpectSameOutput(vtkImageData* a, vtkImageData* b, const std::string& what)
+{
+  int ea[6], eb[6];
+  a->GetExtent(ea);
+  b->GetExtent(eb);
+  for (int k = 0; k < 6; ++k)
+    EXPECT_EQ(ea[k], eb[k]) << what;
+  for (const char* name : kOutputArrays)
+  {
+    vtkDataArray* x = a->GetPointData()->GetArray(name);
+    vtkDataArray* y = b->GetPointData()->GetArray(name);
+    if (!x && !y)
+      continue;
+    EXPECT_TRUE(SameBits(x, y, name)) << what;
+  }
+  EXPECT_EQ(a->GetPointData()->GetScalars(), a->GetPointData()->GetArray("DriverField")) << what;
+  EXPECT_EQ(a->GetPointData()->GetVectors(), a->GetPointData()->GetArray("DriverGradient")) << what;
+  auto* areaA = vtkDoubleArray::SafeDownCast(a->GetFieldData()->GetArray("TargetArea"));
+  auto* areaB = vtkDoubleArray::SafeDownCast(b->GetFieldData()->GetArray("TargetArea"));
+  ASSERT_TRUE(areaA && areaB) << what;
+  EXPECT_EQ(areaA->GetValue(0), areaB->GetValue(0)) << what;
+}
+
+// A new filter's output for these settings (the reference of a re-run).
+vtkSmartPointer<vtkImageData> FreshOutput(
+  vtkImageData* input, double sigma, double coarseSigma = 0.0, double threshold = 0.5)
+{
+  vtkNew<vtkImageToDriverField> filter;
+  filter->SetInputData(input);
+  filter->SetBlurSigma(sigma);
+  filter->SetCoarseBlurSigma(coarseSigma);
+  filter->SetThreshold(threshold);
+  ErrorCatcher errors(filter);
+  filter->Update();
+  EXPECT_EQ(errors.Count, 0) << errors.Last;
+  auto copy = vtkSmartPointer<vtkImageData>::New();
+  copy->DeepCopy(filter->GetOutput());
+  return copy;
+}
+
+TEST(ImageToDriverField, ReRunsEqualAFreshFilterBitForBit)
+{
+  // Shapes of one size whose fields cover different pixels, so a value left
+  // over from an earlier run (a wider blur, another shape) would show.
+  auto disk = MakeShape(300, 220, 150.0, 110.0, 60.0, false);
+  auto star = MakeShape(300, 220, 140.0, 100.0, 90.0, true);
+  vtkNew<vtkImageToDriverField> filter;
+  ErrorCatcher errors(filter);
+  struct Step
+  {
+    vtkImageData* Input;
+    double Sigma, Coarse;
+  };
+  const Step steps[] = { { disk, 3.0, 0.0 }, { disk, 9.0, 0.0 }, { disk, 3.0, 0.0 },
+    { disk, 3.0, 12.0 }, { star, 2.0, 6.0 }, { disk, 3.0, 0.0 }, { star, 3.0, 0.0 },
+    { star, 3.0, 0.0 } };
+  int k = 0;
+  for (const Step& step : steps)
+  {
+    filter->SetInputData(step.Input);
+    filter->SetBlurSigma(step.Sigma);
+    filter->SetCoarseBlurSigma(step.Coarse);
+    filter->Modified(); // the last step repeats the one before: re-execute anyway
+    filter->Update();
+    ASSERT_EQ(errors.Count, 0) << errors.Last;
+    const std::string what = "step " + std::to_string(k++);
+    ExpectSameOutput(filter->GetOutput(), FreshOutput(step.Input, step.Sigma, step.Coarse), what);
+    EXPECT_EQ(filter->GetOutput()->GetPointData()->GetArray("DriverFieldCoarse") != nullptr,
+      step.Coarse > 0.0)
+      << what;
+  }
+}
+
+TEST(ImageToDriverField, OutputArraysEqualTheCoreFieldBitForBit)
+{
+  // The filter writes straight into its arrays; the core's own vectors are
+  // the reference (the gradient as (x, y, 0) triples of its two planes).
+  auto star = MakeShape(257, 190, 120.0, 90.0, 80.0, true);
+  vtkNew<vtkImageToDriverField> filter;
+  filter->SetInputData(star);
+  filter->SetBlurSigma(2.5);
+  filter->SetCoarseBlurSigma(7.0);
+  filter->Update();
+  // A range cached now must not outlive the values.
+  const double firstRange = filter->GetOutput()->GetPointData()->GetArray("DriverGradient")->GetRange(0)[1];
+  filter->SetBlurSigma(4.0); // and again into the arrays of the first run
+  filter->Update();
+  vtkPointData* pd = filter->GetOutput()->GetPointData();
+
+  bubbleflow::Grid2D grid;
+  grid.nx = 257;
+  grid.ny = 190;
+  bubbleflow::DriverFieldParameters params;
+  params.BlurSigma = 4.0;
+  params.CoarseBlurSigma = 7.0;
+  bubbleflow::DriverFieldResult core;
+  std::string error;
+  auto* mask = vtkUnsignedCharArray::SafeDownCast(star->GetPointData()->GetArray("TargetMask"));
+  ASSERT_TRUE(bubbleflow::ComputeDriverField(grid, mask->GetPointer(0), params, core, error)) << error;
+
+  auto plane = [](const std::vector<float>& v) {
+    auto a = vtkSmartPointer<vtkFloatArray>::New();
+    a->SetNumberOfTuples(static_cast<vtkIdType>(v.size()));
+    std::memcpy(a->GetPointer(0), v.data(), v.size() * sizeof(float));
+    return a;
+  };
+  auto triples = [](const std::vector<float>& x, const std::vector<float>& y) {
+    auto a = vtkSmartPointer<vtkFloatArray>::New();
+    a->SetNumberOfComponents(3);
+    a->SetNumberOfTuples(static_cast<vtkIdType>(x.size()));
+    for (std::size_t p = 0; p < x.size(); ++p)
+    {
+      a->SetTypedComponent(static_cast<vtkIdType>(p), 0, x[p]);
+      a->SetTypedComponent(static_cast<vtkIdType>(p), 1, y[p]);
+      a->SetTypedComponent(static_cast<vtkIdType>(p), 2, 0.0f);
+    }
+    return a;
+  };
+  EXPECT_TRUE(SameBits(pd->GetArray("DriverField"), plane(core.Field), "DriverField"));
+  EXPECT_TRUE(SameBits(pd->GetArray("SignedDistance"), plane(core.SignedDistance), "SignedDistance"));
+  EXPECT_TRUE(SameBits(
+    pd->GetArray("DriverGradient"), triples(core.GradientX, core.GradientY), "DriverGradient"));
+  EXPECT_TRUE(SameBits(pd->GetArray("DriverFieldCoarse"), plane(core.FieldCoarse), "DriverFieldCoarse"));
+  EXPECT_TRUE(SameBits(pd->GetArray("DriverGradientCoarse"),
+    triples(core.GradientCoarseX, core.GradientCoarseY), "DriverGradientCoarse"));
+  EXPECT_EQ(vtkDoubleArray::SafeDownCast(filter->GetOutput()->GetFieldData()->GetArray("TargetArea"))
+              ->GetValue(0),
+    core.TargetArea);
+  // Cached ranges follow the new values.
+  const float largest = *std::max_element(core.GradientX.begin(), core.GradientX.end());
+  EXPECT_NE(firstRange, largest);
+  EXPECT_EQ(pd->GetArray("DriverGradient")->GetRange(0)[1], largest);
+  EXPECT_DOUBLE_EQ(pd->GetArray("DriverField")->GetRange()[1], 1.0);
+}
+
+TEST(ImageToDriverField, AHeldOutputKeepsItsValuesWhenTheFilterReRuns)
+{
+  // A downstream shallow copy of the last output (ParaView's post filter,
+  // a cache) holds its arrays: a re-run must not write into them.
+  auto disk = MakeShape(200, 200, 100.0, 100.0, 50.0, false);
+  vtkNew<vtkImageToDriverField> filter;
+  filter->SetInputData(disk);
+  filter->SetBlurSigma(3.0);
+  filter->Update();
+  auto held = vtkSmartPointer<vtkImageData>::New();
+  held->ShallowCopy(filter->GetOutput());
+  auto first = FreshOutput(disk, 3.0);
+  vtkDataArray* heldField = held->GetPointData()->GetArray("DriverField");
+  const double heldRange = heldField->GetRange()[1];
+
+  for (double sigma : { 8.0, 5.0, 3.0, 8.0 })
+  {
+    filter->SetBlurSigma(sigma);
+    filter->Update();
+    ExpectSameOutput(held, first, "held copy after sigma " + std::to_string(sigma));
+    ExpectSameOutput(filter->GetOutput(), FreshOutput(disk, sigma), "sigma " + std::to_string(sigma));
+    EXPECT_NE(filter->GetOutput()->GetPointData()->GetArray("DriverField"), heldField);
+  }
+  EXPECT_EQ(heldField->GetRange()[1], heldRange);
+
+  // Hand over as a pipeline consumer does: hold the newest output instead.
+  for (double sigma : { 3.0, 6.0, 3.0 })
+  {
+    held->ShallowCopy(filter->GetOutput());
+    auto expected = vtkSmartPointer<vtkImageData>::New();
+    expected->DeepCopy(held);
+    filter->SetBlurSigma(sigma);
+    filter->Update();
+    ExpectSameOutput(held, expected, "handed over, then sigma " + std::to_string(sigma));
+    ExpectSameOutput(filter->GetOutput(), FreshOutput(disk, sigma), "sigma " + std::to_string(sigma));
+  }
+}
+
+TEST(ImageToDriverField, ANewInputSizeGivesArraysOfThatSize)
+{
+  const struct
+  {
+    int nx, ny;
+  } sizes[] = { { 256, 256 }, { 120, 90 }, { 90, 120 }, { 256, 256 }, { 401, 33 } };
+  vtkNew<vtkImageToDriverField> filter;
+  ErrorCatcher errors(filter);
+  for (const auto& size : sizes)
+  {
+    auto image = MakeShape(size.nx, size.ny, 0.5 * size.nx, 0.5 * size.ny,
+      0.3 * std::min(size.nx, size.ny), true);
+    filter->SetInputData(image);
+    filter->SetCoarseBlurSigma(size.nx == 90 ? 5.0 : 0.0);
+    filter->Update();
+    ASSERT_EQ(errors.Count, 0) << errors.Last;
+    const std::string what = std::to_string(size.nx) + " x " + std::to_string(size.ny);
+    vtkImageData* out = filter->GetOutput();
+    int dims[3];
+    out->GetDimensions(dims);
+    EXPECT_EQ(dims[0], size.nx) << what;
+    EXPECT_EQ(dims[1], size.ny) << what;
+    for (const char* name : kOutputArrays)
+      if (vtkDataArray* a = out->GetPointData()->GetArray(name))
+        EXPECT_EQ(a->GetNumberOfTuples(), static_cast<vtkIdType>(size.nx) * size.ny) << what << " " << name;
+    ExpectSameOutput(out, FreshOutput(image, 3.0, size.nx == 90 ? 5.0 : 0.0), what);
+  }
+}
+
+TEST(ImageToDriverField, AMaskReadInPlaceGivesTheThresholdedMasksField)
+{
+  // Unsigned char values 0/7 with Threshold 0.2 are read in place (nonzero
+  // is inside); the field is the 0/1 mask's, and the output's TargetMask is
+  // 0/1. Threshold 6.5 thresholds a copy (7 is inside), 7 leaves nothing.
+  auto ones = MakeShape(180, 150, 90.0, 75.0, 60.0, true);
+  auto sevens = MakeShape(180, 150, 90.0, 75.0, 60.0, true, 7);
+  const auto reference = FreshOutput(ones, 3.0);
+  for (double threshold : { 0.2, 0.0, 0.999, 6.5 })
+  {
+    vtkNew<vtkImageToDriverField> filter;
+    filter->SetInputData(sevens);
+    filter->SetThreshold(threshold);
+    ErrorCatcher errors(filter);
+    filter->Update();
+    filter->Modified(); // re-run into the kept arrays
+    filter->Update();
+    ASSERT_EQ(errors.Count, 0) << errors.Last;
+    ExpectSameOutput(filter->GetOutput(), reference, "threshold " + std::to_string(threshold));
+    EXPECT_EQ(sevens->GetPointData()->GetArray("TargetMask")->GetRange()[1], 7.0); // input untouched
+  }
+  vtkNew<vtkImageToDriverField> none;
+  none->SetInputData(sevens);
+  none->SetThreshold(7.0);
+  ErrorCatcher errors(none);
+  none->Update();
+  EXPECT_EQ(errors.Count, 1);
 }
 
 } // namespace
