@@ -639,6 +639,10 @@
         <DoubleRangeDomain name="range" min="0" max="100"/>
         <Documentation>Momentum attenuation gamma in 1/time, &gt;= 0: velocities decay as exp(-gamma t). 0 keeps the film oscillating; about 2 x sqrt(DrivingStrength) (critical damping) stops the up-and-down jitter near the target fastest. Default 4.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="Equilibrate" command="SetEquilibrate" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Bring a free foam to rest instead of simulating its motion: for a foam (a film network such as Foam Seed's, or several loops) with no DriverField. Without a field the default Attenuation (4, the drive's critical damping) over-damps a free foam's slow shape modes about a hundredfold: an unequal double bubble is still visibly off 120 degrees after thousands of steps. With Equilibrate on, each step is one iteration of a minimisation of the film length at fixed areas (its own pseudo time step, sized to the bubbles, and momentum; TimeStep and Attenuation do not set the motion), so within a few tens of steps, the first frames, every junction meets at 120 degrees and every film is a circular arc of curvature (pressure difference) / SurfaceTension, each area exact. Once the shape stops changing and the areas have ramped to their targets (AreaRampTime), later frames repeat the rest state; the time still advances by TimeStep per step. Ignored, with a warning, with a DriverField and for a single bubble or 3D surfaces. Default off (the physical flow).</Documentation>
+      </IntVectorProperty>
 
       <IntVectorProperty name="ForceModel" command="SetForceModel" number_of_elements="1" default_values="3">
         <EnumerationDomain name="enum">
@@ -739,6 +743,7 @@
       <PropertyGroup label="Physics">
         <Property name="SurfaceTension"/>
         <Property name="Attenuation"/>
+        <Property name="Equilibrate"/>
       </PropertyGroup>
       <PropertyGroup label="Output">
         <Property name="OutputMode"/>

@@ -460,6 +460,19 @@ bool vtkBubbleFlowFilter::ResetSimulation(vtkPolyData* input, vtkImageData* fiel
   {
     return false;
   }
+  if (this->Equilibrate)
+  {
+    const bool foam = I.Simulation.Kind() == FlowSimulation::Representation::Network;
+    if (field || !foam)
+    {
+      vtkWarningMacro(<< "Equilibrate relaxes a free foam (a film network or several loops without a "
+                         "DriverField); it is ignored here and the bubbles move by the flow.");
+    }
+    if (foam)
+    {
+      I.Simulation.Foam().SetEquilibrate(true); // the solver ignores it while a field is set
+    }
+  }
   I.Simulation.Start(I.Frames);
   return true;
 }
@@ -770,4 +783,5 @@ void vtkBubbleFlowFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "FieldSampleInterval: " << this->FieldSampleInterval << "\n";
   os << indent << "UseTargetMotionPose: " << this->UseTargetMotionPose << "\n";
   os << indent << "OutputMode: " << this->OutputMode << "\n";
+  os << indent << "Equilibrate: " << this->Equilibrate << "\n";
 }

@@ -313,6 +313,23 @@ public:
   vtkBooleanMacro(UseTargetMotionPose, vtkTypeBool);
   ///@}
 
+  ///@{
+  /// Relax a free foam to rest instead of simulating its motion (a film
+  /// network, or several loops, without a DriverField): each step is one
+  /// iteration of a minimisation of the film length at fixed areas
+  /// (bubbleflow::FoamSolver's Equilibrate, its own pseudo time step and
+  /// momentum; SurfaceTension sets only the scale, TimeStep and Attenuation
+  /// are not used for the motion), so Plateau's 120 degrees and the
+  /// curvature law hold within a few tens of steps; once the shape stops
+  /// changing (and the areas have ramped to their targets) the foam is at
+  /// rest and later frames repeat it. The simulation time still advances by
+  /// TimeStep per step. Ignored (with a warning) with a DriverField and for
+  /// a single loop or 3D surfaces. Default off.
+  vtkSetMacro(Equilibrate, vtkTypeBool);
+  vtkGetMacro(Equilibrate, vtkTypeBool);
+  vtkBooleanMacro(Equilibrate, vtkTypeBool);
+  ///@}
+
   /// Solver steps computed since this filter was made (a diagnostic of the
   /// frame cache: asking for the next frame costs StepsPerFrame steps, an
   /// input change restarts from frame 0 or the nearest snapshot).
@@ -350,6 +367,7 @@ protected:
   double FieldSampleInterval = 0.0;
   vtkTypeBool UseTargetMotionPose = 1;
   int OutputMode = BUBBLES;
+  vtkTypeBool Equilibrate = 0;
 
 private:
   vtkBubbleFlowFilter(const vtkBubbleFlowFilter&) = delete;

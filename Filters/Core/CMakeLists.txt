@@ -7,8 +7,11 @@ add_library(BubbleFlowCore STATIC
   DriverField3D.cxx
   DriverField3DBlur.cxx
   DriverFieldView.cxx
+  FilmThickness.cxx
   FlowSimulation.cxx
   FoamContact.cxx
+  FoamEquilibrium.cxx
+  FoamGeometry.cxx
   FoamNetwork.cxx
   FoamPinch.cxx
   FoamRemesh.cxx

@@ -41,6 +41,22 @@
  * with the outside on one side, along their outward normal; walls inside
  * the foam are free. Units: world units, time units, line density 1.
  *
+ * Equilibrate (SetEquilibrate, FoamEquilibrium.cxx): a free foam (no field,
+ * no target) relaxes to rest instead of following its dynamics. The same
+ * step minimises the film length at fixed areas: its time step is a pseudo
+ * time step sized to the foam's slowest mode (about 0.6 R / sqrt(sigma),
+ * R the mean bubble radius; ramped up from an eighth of it and halved with
+ * the momentum dropped whenever the length grows, as in FIRE, Bitzek et al.
+ * 2006), with a per-step momentum factor of 0.4 in place of Attenuation,
+ * the tension solved by a sparse LDL^T (conjugate gradients need
+ * sqrt(sigma dt^2) / h iterations there) and the first pressures fitted to
+ * the tension by least squares. Its fixed point is the flow's rest state:
+ * the same discrete balance of tension and pressure. Once an iteration
+ * changes the shape by less than EquilibriumTolerance x EdgeLength (rigid
+ * moves taken out, no junction moves more, no film vertex more along its
+ * normal) with every area at its final target, the foam is at rest
+ * (velocities zero) and later steps only advance the time.
+ *
  * Value semantics: copies are independent snapshots; the field and target
  * pointers are shared and not owned.
  */
@@ -57,6 +73,15 @@ namespace bubbleflow
 {
 
 class TargetFieldProvider;
+
+/// Equilibrate's default stop: the largest change of the shape in one
+/// iteration (rigid moves and sliding along the films taken out), in
+/// EdgeLength. The shape converges geometrically (by about 0.6 to 0.8 per
+/// iteration), so it is then within a few times that of rest: the junction
+/// angles of the double bubble and the 19-bubble cluster of
+/// TestFoamEquilibrium within 1e-4 deg of their fully converged values.
+/// Lower values may never be reached (FoamEquilibrium.cxx says why).
+constexpr double DefaultEquilibriumTolerance = 1e-4;
 
 namespace detail
 {
@@ -157,12 +182,44 @@ public:
   /// boundary by lambda grad A / m, about lambda along the outward normal;
   /// (sigma / R) dt^2 for a circle at rest (Laplace).
   const std::vector<double>& LastCorrection() const { return this->Lambda; }
+  /// Per region, the pressure of the last step, LastCorrection / dt^2 (dt:
+  /// the step's, Equilibrate's pseudo time step there); at rest sigma kappa
+  /// = p_Left - p_Right on every film. Zeros before the first step.
+  std::vector<double> Pressures() const;
   /// Work of the last step: conjugate-gradient iterations of the tension
   /// solve, and Newton steps of the area correction.
   int LastTensionIterations() const { return this->TensionIterations; }
   int LastAreaIterations() const { return this->AreaIterations; }
   /// Recomputes Curvature and Drive at the current positions.
   void UpdateDiagnostics();
+
+  /// Relax a free foam to rest (see the file comment) instead of
+  /// simulating its motion; applies while no field and no target is set and
+  /// SurfaceTension > 0 (Equilibrating()). Set before the first Step().
+  void SetEquilibrate(bool on) { this->Equilibrate = on; }
+  bool GetEquilibrate() const { return this->Equilibrate; }
+  /// The stop of Equilibrate (DefaultEquilibriumTolerance): the largest
+  /// shape change per iteration, in EdgeLength; > 0.
+  void SetEquilibriumTolerance(double tolerance) { this->RestTolerance = tolerance; }
+  double GetEquilibriumTolerance() const { return this->RestTolerance; }
+  /// True when Step() relaxes the foam rather than simulating it.
+  bool Equilibrating() const;
+  /// Equilibrate: the foam came to rest; later steps leave it unchanged.
+  bool AtRest() const { return this->Resting; }
+  /// Equilibrate: the shape change of the last iteration over EdgeLength
+  /// (the value compared with the tolerance); -1 before one.
+  double EquilibriumMotion() const { return this->Motion; }
+  /// Equilibrate: the largest net force on a vertex after the last
+  /// iteration, |sigma grad L - sum_r p_r grad A_r| / sigma (film vertices:
+  /// its normal part), dimensionless; -1 before one. A diagnostic: at a
+  /// junction it includes the pull of the neighbours' spacing.
+  double EquilibriumResidual() const { return this->Residual; }
+  /// Equilibrate: the iterations that moved the foam (steps until at rest).
+  long long EquilibriumIterations() const { return this->RelaxIterations; }
+  /// Equilibrate: the pseudo time step of the last iteration, and how often
+  /// the length grew (the momentum was dropped and the step halved).
+  double EquilibriumTimeStep() const { return this->StepDt; }
+  long long EquilibriumRestarts() const { return this->RelaxRestarts; }
 
 private:
   // FoamRemesh.cxx
@@ -194,6 +251,23 @@ private:
   int SolveTensionSystem(double s, std::vector<Vec2>& d);
   bool CorrectAreas(double t);
   Status Move();
+  // FoamEquilibrium.cxx
+  /// Equilibrate, before the tension solve: the pseudo time step, the
+  /// momentum factor and (first iteration) the fitted pressures.
+  void BeginRelaxation();
+  /// Equilibrate, after the move: the step's length test and the rest test.
+  void EndRelaxation();
+  /// Least-squares pressures of the current shape into Lambda (scaled by StepDt^2).
+  void FitPressures();
+  /// The tension system of SolveTensionSystem by a sparse LDL^T.
+  void SolveTensionDirect(double s, std::vector<Vec2>& d);
+  /// Total length of the films, and the largest net force over sigma
+  /// (EquilibriumResidual).
+  double TotalFilmLength() const;
+  double NetForceResidual();
+  /// The largest move of this iteration that changed the shape (junctions,
+  /// and film vertices along their normal), world units.
+  double ShapeChange() const;
 
   SolverParameters Params;
   const DriverFieldView* Field{ nullptr };
@@ -216,6 +290,22 @@ private:
   int TensionIterations{ 0 };
   int AreaIterations{ 0 };
   bool Orphans{ false }; ///< a topology change left vertices no film uses
+  /// This step's time step and velocity factor: TimeStep and
+  /// exp(-Attenuation TimeStep), or Equilibrate's pseudo step and momentum.
+  double StepDt{ 0.0 };
+  double StepDamp{ 0.0 };
+  // Equilibrate
+  bool Equilibrate{ false };
+  double RestTolerance{ DefaultEquilibriumTolerance };
+  bool Resting{ false };
+  double Residual{ -1.0 };
+  double RelaxDt{ 0.0 };      ///< the next iteration's pseudo time step
+  double RelaxDtMax{ 0.0 };   ///< its ceiling (0: not sized yet)
+  double RelaxLength{ 0.0 };  ///< film length before this iteration's move
+  std::vector<Vec2> RelaxStart; ///< positions before this iteration's move
+  double Motion{ -1.0 };      ///< ShapeChange / EdgeLength of the last iteration
+  long long RelaxIterations{ 0 };
+  long long RelaxRestarts{ 0 };
   std::string Error;
   // Scratch, reused across steps: the network's edges, masses, CG vectors.
   struct Edge
