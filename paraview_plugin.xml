@@ -112,6 +112,39 @@
     </SourceProxy>
 
     <!-- ============================================================ -->
+    <SourceProxy name="TargetMeshReader" class="vtkTargetMeshReader" label="Target Mesh Reader">
+      <Documentation short_help="Reads a closed surface mesh (STL, OBJ, PLY) as a 3D target, checking the file first."
+                     long_help="Reads the closed surface a 3D bubble should take, after checking that the file is a sound mesh.">
+        Reads an STL (binary or ASCII), OBJ or PLY (ASCII or binary) surface
+        mesh into triangles (polygons split into triangles, exactly coincident
+        points merged, no point or cell arrays), for Surface To Target Volume.
+        The format is recognised by the file's content. Before any VTK reader
+        sees the file it is checked: a binary STL's size must match the
+        triangle count in its header, a PLY's header, list types and counts
+        must match the bytes or lines that follow and its face indices its
+        vertices, an OBJ must be text with face indices within its vertices.
+        A truncated, garbage or oversized file (over MaximumTriangles) gives
+        an error naming the file, what is wrong and what to do, and an empty
+        output, instead of crashing the session.
+      </Documentation>
+      <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1" animateable="0" panel_visibility="never">
+        <FileListDomain name="files"/>
+        <Documentation>The mesh file: STL (binary or ASCII), OBJ or PLY, recognised by content. It should be a closed surface (Surface To Target Volume refuses an open one).</Documentation>
+      </StringVectorProperty>
+      <IdTypeVectorProperty name="MaximumTriangles" command="SetMaximumTriangles" number_of_elements="1" default_values="16777216" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1"/>
+        <Documentation>Largest accepted mesh, in triangles (a polygon of n vertices counts n - 2) and in vertices, at least 1; default 16777216 (2^24). Larger meshes are refused before they are read, protecting the session's memory; simplify the mesh (Decimate) or raise this if the machine has the memory.</Documentation>
+      </IdTypeVectorProperty>
+      <StringVectorProperty name="FileCheckMessage" command="GetFileCheckMessage" information_only="1">
+        <SimpleStringInformationHelper/>
+        <Documentation>Why the last file could not be read (empty after a good read).</Documentation>
+      </StringVectorProperty>
+      <Hints>
+        <ReaderFactory extensions="stl obj ply" file_description="BubbleFlow Target Mesh"/>
+      </Hints>
+    </SourceProxy>
+
+    <!-- ============================================================ -->
     <SourceProxy name="BubbleSeed" class="vtkBubbleSeedSource" label="Bubble Seed">
       <Documentation short_help="A starting bubble placed by hand: a circle (2D) or a sphere (3D) of Radius about Center."
                      long_help="Creates one starting bubble for Bubble Flow where you put it: a circle or a sphere of Radius about Center.">

@@ -1,5 +1,6 @@
 set(classes
-  vtkTargetImageReader)
+  vtkTargetImageReader
+  vtkTargetMeshReader)
 
 vtk_module_add_module(BubbleFlow::Readers
   CLASSES ${classes})

@@ -153,20 +153,26 @@ def check_target_3d(path):
 def check_mesh(path):
     """Why the mesh file at `path` cannot be a target (Target Mesh Reader's
     check: truncated, garbage, huge counts, ...), or None when it reads.
-    The reader's own error report is held back so the caller prints the
-    message once."""
+    In this process (pvpython, pvbatch) the reader's own error report is
+    held back, so the caller prints the message once."""
     load_plugin()
-    from vtkmodules.vtkCommonCore import vtkObject
     reader = simple.TargetMeshReader(FileName=os.path.abspath(path))
-    shown = vtkObject.GetGlobalWarningDisplay()
-    vtkObject.GlobalWarningDisplayOff()
+    # An ErrorEvent observer takes the error instead of the output window
+    # (vtkOutputWindowDisplayErrorText); ParaView turns the global warning
+    # display back on for every request, so only observers can hold it.
+    held = []
+    algorithm = reader.GetClientSideObject()
+    if algorithm is not None:
+        for obj in (algorithm, algorithm.GetExecutive()):
+            held.append((obj, obj.AddObserver("ErrorEvent", lambda *args: None)))
     try:
         reader.UpdatePipeline()
         reader.UpdatePropertyInformation()
         message = reader.GetProperty("FileCheckMessage").GetElement(0)
         empty = reader.GetDataInformation().GetNumberOfCells() == 0
     finally:
-        vtkObject.SetGlobalWarningDisplay(shown)
+        for obj, tag in held:
+            obj.RemoveObserver(tag)
         simple.Delete(reader)
     if message:
         return message

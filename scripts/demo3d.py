@@ -2,8 +2,10 @@
 @brief ./scripts/demo --3d [TARGET]: a 3D bubble taking a 3D target.
 
 The target is a voxel volume (.vti with a TargetMask point array, such as
-Data/Targets3D/*.vti) or a closed surface mesh (.stl, .obj, .ply, voxelised
-by Surface To Target Volume); the pipeline is bubbleflow_pipeline's
+Data/Targets3D/*.vti) or a closed surface mesh (.stl, .obj, .ply, read by
+Target Mesh Reader, which checks the file first, and voxelised by Surface To
+Target Volume; a bad mesh ends with one "[bubbleflow] error: ..." line and
+status 2); the pipeline is bubbleflow_pipeline's
 build_pipeline_3d, the one a GUI user builds by hand. Writes the default
 demo's outputs into --out: bubble.pvd (+ bubble/*.vtp, the surface per
 frame), field.vti, frames/frame_NNNN.png (the bubble over the target's
@@ -208,11 +210,27 @@ def check_inputs(args, p):
     return None
 
 
+def check_mesh(path):
+    """None when the mesh file reads, else one line saying what is wrong
+    (Target Mesh Reader's check, before any pipeline is built)."""
+    bf.load_plugin()
+    if not hasattr(simple, "TargetMeshReader"):
+        return ("this build of the plugin has no Target Mesh Reader, needed for the mesh '%s': "
+                "rebuild it (./scripts/test)" % path)
+    return bf.check_mesh(path)
+
+
 def run_3d(args):
     """--3d [TARGET]: one 3D bubble seeded inside a 3D target."""
     problem = bf.check_target_3d(args.target)
     if problem:
         return fail(problem)
+    if os.path.splitext(args.target)[1].lower() in bf.MESH_EXTENSIONS:
+        problem = check_mesh(args.target)
+        if problem:
+            # A bad mesh (issue 21): one line, status 2, nothing built.
+            sys.stderr.write("[bubbleflow] error: %s\n" % problem)
+            return 2
     start = time.time()
     p, problem = build(args)
     if problem:

@@ -1,5 +1,7 @@
-# VTK-free core: safe target image decoding with OpenCV.
+# VTK-free core: safe target image decoding with OpenCV, and the mesh file
+# check that runs before VTK's STL, OBJ and PLY readers.
 add_library(BubbleFlowReadersCore STATIC
+  MeshFileCheck.cxx
   TargetImageDecoder.cxx
   TargetImageHeaderParser.cxx)
 add_library(BubbleFlow::ReadersCore ALIAS BubbleFlowReadersCore)

@@ -14,6 +14,7 @@
 # crash stays fixed.
 set(bubbleflow_fuzz_targets
   FuzzTargetImageDecoder BubbleFlow::ReadersCore
+  FuzzMeshFileCheck BubbleFlow::ReadersCore
   FuzzBubbleSolver BubbleFlow::FiltersCore
   FuzzSurfaceSolver BubbleFlow::FiltersCore)
 

@@ -21,6 +21,7 @@ bubbleflow_add_python_test(ReaderStack test_reader_stack.py)
 bubbleflow_add_python_test(MorphGoals test_morph_goals.py)
 bubbleflow_add_python_test(Morph test_morph.py)
 bubbleflow_add_python_test(DemoModes test_demo_modes.py)
+bubbleflow_add_python_test(BadMesh test_bad_mesh.py)
 bubbleflow_add_python_test(Bubble3D test_bubble3d.py)
 bubbleflow_add_python_test(SeedScripts test_seed_scripts.py)
 
@@ -94,3 +95,6 @@ endif ()
 # pick the same display, so the demo test never runs beside another X test.
 # (its two --3d runs take about 3 minutes of it)
 set_tests_properties(Python.DemoModes PROPERTIES RESOURCE_LOCK bubbleflow_xvfb TIMEOUT 900)
+# Bad meshes through ./scripts/demo --3d (issue 21): each run ends at the
+# mesh check, before any pipeline, but inside the demo's xvfb-run.
+set_tests_properties(Python.BadMesh PROPERTIES RESOURCE_LOCK bubbleflow_xvfb TIMEOUT 600)
