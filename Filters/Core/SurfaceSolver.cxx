@@ -179,8 +179,57 @@ bool SurfaceSolver::SetSurface(const SurfaceMesh& mesh, const std::vector<double
   this->Steps = 0;
   this->Iterations = 0;
   this->Error.clear();
+  this->Liquid.clear();
+  if (this->Film.Enabled)
+  {
+    this->Liquid = InitialFilmLiquid(this->Mesh, this->Film);
+  }
   this->UpdateDiagnostics();
   return true;
+}
+
+void SurfaceSolver::SetFilmParameters(const FilmParameters& p)
+{
+  this->Film = p;
+  if (!p.Enabled)
+  {
+    this->Liquid.clear();
+  }
+  else if (this->Liquid.size() != this->Mesh.X.size())
+  {
+    this->Liquid = InitialFilmLiquid(this->Mesh, p);
+  }
+}
+
+bool SurfaceSolver::SetFilmThickness(const std::vector<double>& thicknessNm, std::string& error)
+{
+  if (thicknessNm.size() != this->Mesh.X.size())
+  {
+    error = "the film thickness has " + std::to_string(thicknessNm.size()) + " values for " +
+      std::to_string(this->Mesh.X.size()) + " surface points: give one per point";
+    return false;
+  }
+  for (std::size_t v = 0; v < thicknessNm.size(); ++v)
+  {
+    if (!(thicknessNm[v] >= 0.0) || !std::isfinite(thicknessNm[v]))
+    {
+      error = "the film thickness of point " + std::to_string(v) + " is " + std::to_string(thicknessNm[v]) +
+        "; thicknesses must be finite numbers of nanometres, 0 or more";
+      return false;
+    }
+  }
+  this->Film.Enabled = true;
+  this->Liquid = FilmLiquidFromThickness(this->Mesh, thicknessNm);
+  return true;
+}
+
+std::vector<double> SurfaceSolver::FilmThickness() const
+{
+  if (this->Liquid.size() != this->Mesh.X.size())
+  {
+    return {};
+  }
+  return FilmThicknessFromLiquid(this->Liquid, VertexAreas(this->Mesh));
 }
 
 double SurfaceSolver::TargetVolumeAt(int component, double t) const
@@ -674,12 +723,22 @@ SurfaceSolver::Status SurfaceSolver::Step()
     this->Error = "there is no surface to simulate: SetSurface first";
     return Status::BadParameters;
   }
+  if (this->Film.Enabled && !ValidateFilmParameters(this->Film, err))
+  {
+    this->Error = err;
+    return Status::BadParameters;
+  }
+  if (this->Film.Enabled && this->Liquid.size() != this->Mesh.X.size())
+  {
+    this->Liquid = InitialFilmLiquid(this->Mesh, this->Film);
+  }
+  std::vector<double>* liquid = this->Film.Enabled ? &this->Liquid : nullptr;
   const SolverParameters& p = this->Params;
   const double L = p.EdgeLength > 0.0 ? p.EdgeLength : this->EdgeLength;
   this->Remeshed = RemeshStats{};
   if (p.Remesh)
   {
-    this->Remeshed = RemeshSurface(this->Mesh, this->Topology, L, this->ThreadCount());
+    this->Remeshed = RemeshSurface(this->Mesh, this->Topology, L, this->ThreadCount(), liquid);
   }
   const std::size_t nv = this->Mesh.X.size();
   if (nv > std::max(RunawayMinimumVertices, RunawayGrowthFactor * this->InitialVertexCount) ||
@@ -702,6 +761,10 @@ SurfaceSolver::Status SurfaceSolver::Step()
   if (st != Status::Ok)
   {
     return st;
+  }
+  if (liquid)
+  {
+    this->Drainage.Step(this->Mesh, this->Topology, this->Film, p.TimeStep, this->Liquid, this->ThreadCount());
   }
   ++this->Steps;
   this->CurrentTime = static_cast<double>(this->Steps) * p.TimeStep;

@@ -17,7 +17,10 @@
  *   2. exact volume correction per bubble: x = x* + d n (unit vertex normals
  *      of x*), d the root nearest zero of the cubic V(d) = target, toward the
  *      bubble's absolute target volume (so errors never accumulate);
- *   3. v = exp(-Attenuation dt) (x_new - x) / dt.
+ *   3. v = exp(-Attenuation dt) (x_new - x) / dt;
+ *   4. with a film (FilmParameters::Enabled): the film's liquid per vertex
+ *      moved with the vertices (and through the remeshing of step 0) is
+ *      drained by gravity at the new positions (FilmDrainage).
  * Shares SolverParameters with BubbleSolver: SurfaceTension, Attenuation,
  * TimeStep, EdgeLength, Remesh, AreaRampTime (the target volume ramps from
  * the start volume like the 2D area), DrivingStrength and NormalForceOnly
@@ -30,6 +33,7 @@
 #define bubbleflow_SurfaceSolver_h
 
 #include "BubbleSolver.h"
+#include "FilmThickness.h"
 #include "SurfaceMesh.h"
 
 #include <cstdint>
@@ -71,8 +75,15 @@ struct RemeshStats
  * the area-weighted centroid of each vertex's ring (velocities kept).
  * Components are preserved; the enclosed volumes change slightly (the
  * solver's next correction restores them).
+ * With `liquid` (the film's liquid per vertex, FilmThickness.h; same size
+ * as mesh.X, else ignored) the liquid follows: a split's new vertex takes
+ * from the edge's ends what their lost area held at their thickness, a
+ * collapse and a flip share their patch's liquid by RedistributeLiquid,
+ * relaxation keeps each vertex's liquid. Each bubble's sum is unchanged to
+ * rounding.
  */
-RemeshStats RemeshSurface(SurfaceMesh& mesh, HalfedgeTopology& topology, double L, int threads = 0);
+RemeshStats RemeshSurface(SurfaceMesh& mesh, HalfedgeTopology& topology, double L, int threads = 0,
+  std::vector<double>* liquid = nullptr);
 
 /// How step 1's sparse system is solved (the benchmark compares them).
 enum class TensionSolve : int
@@ -102,6 +113,23 @@ public:
    * refused (see CleanSurface) or a target is not finite.
    */
   bool SetSurface(const SurfaceMesh& mesh, const std::vector<double>& targetVolumes, std::string& error);
+
+  /**
+   * The film (FilmThickness.h). Enabling it on a surface without a film
+   * starts one at InitialThickness (as SetSurface does); disabling drops
+   * it. A running film keeps its liquid when the parameters change.
+   */
+  void SetFilmParameters(const FilmParameters& p);
+  const FilmParameters& GetFilmParameters() const { return this->Film; }
+  /// Continues a film of this thickness per vertex (nm, one per vertex of
+  /// Surface(), finite and >= 0); enables the film. False with a message otherwise.
+  bool SetFilmThickness(const std::vector<double>& thicknessNm, std::string& error);
+  /// Liquid per vertex (nm x world area; empty without a film).
+  const std::vector<double>& FilmLiquid() const { return this->Liquid; }
+  /// Thickness per vertex at the current positions, nm (empty without a film).
+  std::vector<double> FilmThickness() const;
+  /// The total liquid, sum of FilmLiquid (compensated sum; 0 without a film).
+  double LiquidVolume() const { return TotalLiquid(this->Liquid); }
 
   /// Not owned; it must outlive the solver's use of it (copies share it). nullptr: tension only.
   void SetDrive(const SurfaceDrive* drive) { this->DriveSource = drive; }
@@ -163,6 +191,10 @@ private:
   int ThreadCount() const;
 
   SolverParameters Params;
+  FilmParameters Film;
+  /// The film's liquid per vertex (empty: no film), and its drainage buffers.
+  std::vector<double> Liquid;
+  FilmDrainage Drainage;
   const SurfaceDrive* DriveSource{ nullptr };
   int Threads{ 0 };
   TensionSolve Method{ TensionSolve::ConjugateGradient };

@@ -38,13 +38,20 @@ SurfaceMesh Bubble(int frequency)
 }
 
 /// The project's defaults (sigma 0.5, Attenuation 4, dt 0.1, remeshing on,
-/// edge length = the input's mean), tension only.
-SurfaceSolver MakeSolver(int frequency, int threads, TensionSolve method)
+/// edge length = the input's mean), tension only; the film (issue 22) off,
+/// on without gravity (carried through the remeshing only), or on and
+/// draining under a gravity of 0.05 (a 1 um film slides 0.05 edges per
+/// step at 10^5 vertices).
+SurfaceSolver MakeSolver(int frequency, int threads, TensionSolve method, int film = 0)
 {
   SurfaceSolver s;
   SolverParameters p;
   p.DrivingStrength = 0.0;
   s.SetParameters(p);
+  FilmParameters f;
+  f.Enabled = film > 0;
+  f.Gravity = { 0.0, 0.0, film > 1 ? -0.05 : 0.0 };
+  s.SetFilmParameters(f);
   s.SetThreadCount(threads);
   s.SetTensionSolve(method);
   std::string error;
@@ -61,11 +68,13 @@ SurfaceSolver MakeSolver(int frequency, int threads, TensionSolve method)
   return s;
 }
 
-/// Args: icosphere frequency, threads, tension solve (0 CG, 1 LDLT).
+/// Args: icosphere frequency, threads, tension solve (0 CG, 1 LDLT), and
+/// optionally the film (0 off, 1 carried, 2 carried and drained).
 void BM_SurfaceStep(benchmark::State& state)
 {
   const int frequency = static_cast<int>(state.range(0));
-  SurfaceSolver s = MakeSolver(frequency, static_cast<int>(state.range(1)), static_cast<TensionSolve>(state.range(2)));
+  SurfaceSolver s = MakeSolver(frequency, static_cast<int>(state.range(1)), static_cast<TensionSolve>(state.range(2)),
+    state.range(3));
   double vertices = 0.0, iterations = 0.0, ops = 0.0;
   for (auto _ : state)
   {
@@ -222,18 +231,32 @@ BENCHMARK(BM_SurfaceStepDeforming)
 // 10^4 and 10^5 vertices, 1 and 2 threads, CG; Cholesky at 10^4 and 10^5 on
 // one thread (it is serial); 10^6 as a few steps.
 BENCHMARK(BM_SurfaceStep)
-  ->Args({ 32, 1, 0 })
-  ->Args({ 32, 2, 0 })
-  ->Args({ 32, 1, 1 })
-  ->Args({ 100, 1, 0 })
-  ->Args({ 100, 2, 0 })
-  ->Args({ 100, 1, 1 })
+  ->Args({ 32, 1, 0, 0 })
+  ->Args({ 32, 2, 0, 0 })
+  ->Args({ 32, 1, 1, 0 })
+  ->Args({ 100, 1, 0, 0 })
+  ->Args({ 100, 2, 0, 0 })
+  ->Args({ 100, 1, 1, 0 })
+  ->Unit(benchmark::kMillisecond)
+  ->MinTime(1.0)
+  ->UseRealTime();
+// The film's cost at 10^5 vertices (issue 22: under 10 % of a step to be on
+// by default): off, carried, carried and drained; 1 and 2 threads.
+BENCHMARK(BM_SurfaceStep)
+  ->Name("BM_SurfaceStepFilm")
+  ->ArgNames({ "frequency", "threads", "solve", "film" })
+  ->Args({ 100, 1, 0, 0 })
+  ->Args({ 100, 1, 0, 1 })
+  ->Args({ 100, 1, 0, 2 })
+  ->Args({ 100, 2, 0, 0 })
+  ->Args({ 100, 2, 0, 1 })
+  ->Args({ 100, 2, 0, 2 })
   ->Unit(benchmark::kMillisecond)
   ->MinTime(1.0)
   ->UseRealTime();
 BENCHMARK(BM_SurfaceStep)
-  ->Args({ 316, 1, 0 })
-  ->Args({ 316, 2, 0 })
+  ->Args({ 316, 1, 0, 0 })
+  ->Args({ 316, 2, 0, 0 })
   ->Unit(benchmark::kMillisecond)
   ->Iterations(5)
   ->UseRealTime();
