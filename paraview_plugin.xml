@@ -773,10 +773,36 @@
         <Documentation>How 2D bubbles are written. Bubbles (default): one closed polyline per bubble, walls shared by two bubbles repeated in both, cell arrays BubbleId, Area and TargetArea (color by BubbleId to tell bubbles apart). Films: one polyline per film of the foam, junction points shared, cell array Regions (the bubble on the left and on the right of each film, -1 outside) and point array JunctionDegree (films meeting at a point: 3 at a triple junction, 2 inside a film); this is also the form Bubble Flow reads back as a foam. 3D bubbles are always triangle surfaces.</Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="SimulateFilm" command="SetSimulateFilm" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Carry a soap film's thickness on 3D bubbles: each point holds liquid, so where the film stretches it thins; with Gravity it drains downhill, the total liquid (field data LiquidVolume) conserved exactly and no film thinner than a 10 nm black film. Output point arrays FilmThickness (nm) and FilmColor, the film's interference colour (color by FilmColor with Map Scalars off to see a soap film). An input with a FilmThickness point array, such as a previous run's output, continues that film. The shape does not feel the film. Default off (carrying the film costs more than a tenth of a step); 2D bubbles ignore it.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="InitialThickness" command="SetInitialThickness" number_of_elements="1" default_values="500">
+        <DoubleRangeDomain name="range" min="1" max="100000"/>
+        <Documentation>Film thickness at the start, nm, &gt; 0. Default 500 (second-order colours); 100 to 1500 nm show interference colours, thicker films wash out to white, below about 30 nm a film is black.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="InitialThicknessGradient" command="SetInitialThicknessGradient" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <Documentation>Change of the starting thickness per world unit of height, nm, measured from each bubble's mid-height (up is against Gravity, +z without gravity): negative for a film that starts thicker at the bottom, as one that has already drained. Never below 10 nm. Default 0.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Gravity" command="SetGravity" number_of_elements="3" default_values="0 0 0">
+        <Documentation>Gravity for the film's drainage, world units per time^2. Default 0 0 0 (no drainage: no length scale fits every scene). For a bubble some tens of units across try 0 0 -0.05: the top thins through the colours to black while the bottom thickens.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="DrainageRate" command="SetDrainageRate" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1000000"/>
+        <Documentation>How fast the film drains: a 1 um film slides DrainageRate x (gravity along the film) world units per time unit, a thinner one as the square of its thickness (lubrication). 0 or more; default 1.</Documentation>
+      </DoubleVectorProperty>
+
       <PropertyGroup label="Physics">
         <Property name="SurfaceTension"/>
         <Property name="Attenuation"/>
         <Property name="Equilibrate"/>
+      </PropertyGroup>
+      <PropertyGroup label="Soap film (3D)">
+        <Property name="SimulateFilm"/>
+        <Property name="InitialThickness"/>
+        <Property name="InitialThicknessGradient"/>
+        <Property name="Gravity"/>
+        <Property name="DrainageRate"/>
       </PropertyGroup>
       <PropertyGroup label="Output">
         <Property name="OutputMode"/>

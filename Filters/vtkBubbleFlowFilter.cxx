@@ -145,6 +145,14 @@ vtkBubbleFlowFilter::vtkBubbleFlowFilter()
   this->BlurAnnealTime = defaults.BlurAnnealTime;
   this->NormalForceOnly = defaults.NormalForceOnly ? 1 : 0;
   this->TargetVelocityFeedForward = defaults.TargetVelocityFeedForward ? 1 : 0;
+  const bubbleflow::FilmParameters film; // and the film's: bubbleflow::FilmParameters
+  this->SimulateFilm = film.Enabled ? 1 : 0;
+  this->InitialThickness = film.InitialThickness;
+  this->InitialThicknessGradient = film.InitialThicknessGradient;
+  this->Gravity[0] = film.Gravity.x;
+  this->Gravity[1] = film.Gravity.y;
+  this->Gravity[2] = film.Gravity.z;
+  this->DrainageRate = film.DrainageRate;
 }
 
 vtkBubbleFlowFilter::~vtkBubbleFlowFilter() = default;
@@ -503,6 +511,45 @@ bool vtkBubbleFlowFilter::StaticFieldUnchanged(vtkImageData* field)
   return bubbleflow::FieldArraysFromImage(field, needs, now, error, warning) && now.SameAs(*current);
 }
 
+bool vtkBubbleFlowFilter::ApplyFilmParameters()
+{
+  bubbleflow::FilmParameters film;
+  film.Enabled = this->SimulateFilm != 0;
+  film.InitialThickness = this->InitialThickness;
+  film.InitialThicknessGradient = this->InitialThicknessGradient;
+  film.Gravity = { this->Gravity[0], this->Gravity[1], this->Gravity[2] };
+  film.DrainageRate = this->DrainageRate;
+  std::string error;
+  if (film.Enabled && !bubbleflow::ValidateFilmParameters(film, error))
+  {
+    vtkErrorMacro(<< "The soap film's parameters are not valid: " << error
+                  << " (or turn SimulateFilm off).");
+    return false;
+  }
+  this->Internal->Simulation.SetFilmParameters(film);
+  return true;
+}
+
+bool vtkBubbleFlowFilter::LoadSurface(vtkPolyData* input, const std::vector<double>& volumes,
+  const bubbleflow::SurfaceMesh& mesh, bool pointsKept, std::string& error)
+{
+  FlowSimulation& sim = this->Internal->Simulation;
+  if (!sim.SetSurface(mesh, volumes, error))
+  {
+    return false;
+  }
+  if (!this->SimulateFilm)
+  {
+    return true;
+  }
+  std::vector<double> thickness;
+  if (!bubbleflow::FilmThicknessFromPolyData(input, pointsKept, thickness, error))
+  {
+    return false;
+  }
+  return thickness.empty() || sim.Surface().SetFilmThickness(thickness, error);
+}
+
 bool vtkBubbleFlowFilter::ResetSurfaceSimulation(vtkPolyData* input, vtkImageData* field, bool temporal)
 {
   Internals& I = *this->Internal;
@@ -539,10 +586,15 @@ bool vtkBubbleFlowFilter::ResetSurfaceSimulation(vtkPolyData* input, vtkImageDat
   I.Simulation.Reset(ParametersOf(this), this->StepsPerFrame);
   I.Keyframes = nullptr;
   I.Mode = Internals::TargetMode::None;
+  if (!this->ApplyFilmParameters())
+  {
+    return false;
+  }
   std::vector<std::string> warnings;
   bubbleflow::SurfaceMesh mesh;
   std::vector<double> seedVolumes;
-  bool ok = bubbleflow::SurfaceFromPolyData(input, mesh, error, warnings, &seedVolumes);
+  bool pointsKept = false;
+  bool ok = bubbleflow::SurfaceFromPolyData(input, mesh, error, warnings, &seedVolumes, &pointsKept);
   for (const std::string& w : warnings)
   {
     vtkWarningMacro(<< w);
@@ -564,7 +616,7 @@ bool vtkBubbleFlowFilter::ResetSurfaceSimulation(vtkPolyData* input, vtkImageDat
       v *= field3D->TargetVolume / total;
     }
   }
-  ok = ok && I.Simulation.SetSurface(mesh, volumes, error) &&
+  ok = ok && this->LoadSurface(input, volumes, mesh, pointsKept, error) &&
     I.Simulation.SetStaticField3D(std::move(field3D), error);
   if (!ok)
   {
@@ -606,9 +658,14 @@ bool vtkBubbleFlowFilter::LoadBubbles(
                 ".vti mask, an image stack, or Surface To Target Volume of a mesh), or give 2D loops.";
         return report(false);
       }
+      if (!this->ApplyFilmParameters())
+      {
+        return false;
+      }
       bubbleflow::SurfaceMesh mesh;
-      const bool ok = bubbleflow::SurfaceFromPolyData(input, mesh, error, warnings) &&
-        I.Simulation.SetSurface(mesh, {}, error);
+      bool pointsKept = false;
+      const bool ok = bubbleflow::SurfaceFromPolyData(input, mesh, error, warnings, nullptr, &pointsKept) &&
+        this->LoadSurface(input, {}, mesh, pointsKept, error);
       return report(ok);
     }
     case bubbleflow::InputDimension::Curves:
@@ -694,6 +751,7 @@ void vtkBubbleFlowFilter::WriteOutput(vtkPolyData* output)
   {
     case FlowSimulation::Representation::Surface:
       bubbleflow::PolyDataFromSurface(sim.Surface(), output);
+      bubbleflow::AddFilmArrays(sim.Surface(), output);
       return;
     case FlowSimulation::Representation::Network:
       bubbleflow::PolyDataFromFoam(sim.Foam(), this->OutputMode == FILMS, output);
@@ -784,4 +842,9 @@ void vtkBubbleFlowFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "UseTargetMotionPose: " << this->UseTargetMotionPose << "\n";
   os << indent << "OutputMode: " << this->OutputMode << "\n";
   os << indent << "Equilibrate: " << this->Equilibrate << "\n";
+  os << indent << "SimulateFilm: " << this->SimulateFilm << "\n";
+  os << indent << "InitialThickness: " << this->InitialThickness << "\n";
+  os << indent << "InitialThicknessGradient: " << this->InitialThicknessGradient << "\n";
+  os << indent << "Gravity: " << this->Gravity[0] << " " << this->Gravity[1] << " " << this->Gravity[2] << "\n";
+  os << indent << "DrainageRate: " << this->DrainageRate << "\n";
 }

@@ -109,8 +109,9 @@
  * shared, cell array Regions, point array JunctionDegree (the form read
  * back as a network). Point arrays Velocity (3), Curvature, DrivingForce
  * (3). 3D: the triangles, point arrays Velocity, Curvature (mean curvature
- * H = kappa_1 + kappa_2), DrivingForce, Normals; cell BubbleId; field data
- * Volume and TargetVolume per bubble. Always field data SimulationTime and
+ * H = kappa_1 + kappa_2), DrivingForce, Normals, with SimulateFilm
+ * FilmThickness and FilmColor; cell BubbleId; field data Volume and
+ * TargetVolume per bubble (and LiquidVolume with the film). Always field data SimulationTime and
  * StepCount.
  */
 #ifndef vtkBubbleFlowFilter_h
@@ -120,12 +121,15 @@
 #include "vtkPolyDataAlgorithm.h"
 
 #include <memory>
+#include <string>
+#include <vector>
 
 class vtkImageData;
 class vtkPolyData;
 namespace bubbleflow
 {
 struct FieldArrays;
+struct SurfaceMesh;
 }
 
 class BUBBLEFLOWFILTERS_EXPORT vtkBubbleFlowFilter : public vtkPolyDataAlgorithm
@@ -330,6 +334,37 @@ public:
   vtkBooleanMacro(Equilibrate, vtkTypeBool);
   ///@}
 
+  ///@{
+  /// The soap film on 3D bubbles (bubbleflow::FilmParameters, METHOD.md
+  /// section 10): each point carries liquid, so a film that stretches thins;
+  /// with Gravity the film drains downhill (the shape does not feel it), the
+  /// total liquid conserved exactly and never below a 10 nm black film.
+  /// Output: point arrays FilmThickness (nm) and FilmColor (the interference
+  /// colour as unsigned char RGB: colour by it with MapScalars off), field
+  /// data LiquidVolume. An input with a FilmThickness point array (a
+  /// previous run's output) continues that film. Default off (carrying it
+  /// costs more than a tenth of a step; the soap-film look turns it on);
+  /// ignored for 2D bubbles.
+  vtkSetMacro(SimulateFilm, vtkTypeBool);
+  vtkGetMacro(SimulateFilm, vtkTypeBool);
+  vtkBooleanMacro(SimulateFilm, vtkTypeBool);
+  /// Thickness at the start, nm (> 0; default 500: a second-order magenta-blue).
+  vtkSetMacro(InitialThickness, double);
+  vtkGetMacro(InitialThickness, double);
+  /// Change of the starting thickness per world unit of height (up is
+  /// -Gravity, +z without gravity), nm; negative: thicker at the bottom, as a
+  /// film that has drained. Default 0.
+  vtkSetMacro(InitialThicknessGradient, double);
+  vtkGetMacro(InitialThicknessGradient, double);
+  /// Gravity for the drainage, world units per time^2 (default 0 0 0: no
+  /// drainage; try 0 0 -0.05 for a bubble of radius ~20).
+  vtkSetVector3Macro(Gravity, double);
+  vtkGetVector3Macro(Gravity, double);
+  /// How fast a 1 um film slides per unit of tangential gravity (>= 0, default 1).
+  vtkSetMacro(DrainageRate, double);
+  vtkGetMacro(DrainageRate, double);
+  ///@}
+
   /// Solver steps computed since this filter was made (a diagnostic of the
   /// frame cache: asking for the next frame costs StepsPerFrame steps, an
   /// input change restarts from frame 0 or the nearest snapshot).
@@ -368,6 +403,11 @@ protected:
   vtkTypeBool UseTargetMotionPose = 1;
   int OutputMode = BUBBLES;
   vtkTypeBool Equilibrate = 0;
+  vtkTypeBool SimulateFilm = 0;
+  double InitialThickness = 500.0;
+  double InitialThicknessGradient = 0.0;
+  double Gravity[3] = { 0.0, 0.0, 0.0 };
+  double DrainageRate = 1.0;
 
 private:
   vtkBubbleFlowFilter(const vtkBubbleFlowFilter&) = delete;
@@ -382,6 +422,13 @@ private:
   /// True when a static field with a new MTime holds the arrays the run
   /// already uses (read as ResetSimulation would read them).
   bool StaticFieldUnchanged(vtkImageData* field);
+  /// The film parameters from the properties into the simulation; false
+  /// (reported) when they are not valid.
+  bool ApplyFilmParameters();
+  /// SetSurface of the input's surface, continuing its FilmThickness array;
+  /// false with `error`.
+  bool LoadSurface(vtkPolyData* input, const std::vector<double>& volumes, const bubbleflow::SurfaceMesh& mesh,
+    bool pointsKept, std::string& error);
   /// ResetSimulation for a 3D DriverField: closed surfaces driven by it.
   bool ResetSurfaceSimulation(vtkPolyData* input, vtkImageData* field, bool temporal);
   /// The input's bubbles into the (reset) simulation, as loops, a film

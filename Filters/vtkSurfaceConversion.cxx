@@ -3,6 +3,7 @@
 
 #include "BubbleSolver.h"
 #include "SurfaceSolver.h"
+#include "ThinFilmOptics.h"
 #include "vtkBubbleFlowPipelineHelpers.h"
 
 #include "vtkCellArray.h"
@@ -18,8 +19,11 @@
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkTypeInt64Array.h"
+#include "vtkUnsignedCharArray.h"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <cmath>
 #include <sstream>
 
@@ -82,7 +86,7 @@ InputDimension ClassifyBubbleInput(vtkPolyData* input, std::string& error)
 }
 
 bool SurfaceFromPolyData(vtkPolyData* input, SurfaceMesh& mesh, std::string& error,
-  std::vector<std::string>& warnings, std::vector<double>* componentTargetVolumes)
+  std::vector<std::string>& warnings, std::vector<double>* componentTargetVolumes, bool* pointsKept)
 {
   mesh = SurfaceMesh();
   const vtkIdType np = input->GetNumberOfPoints();
@@ -109,6 +113,11 @@ bool SurfaceFromPolyData(vtkPolyData* input, SurfaceMesh& mesh, std::string& err
   {
     error = "The input surface cannot be a 3D bubble: " + why;
     return false;
+  }
+  if (pointsKept)
+  {
+    *pointsKept = report.MergedVertices == 0 && report.DroppedVertices == 0 &&
+      mesh.X.size() == static_cast<std::size_t>(np);
   }
   std::ostringstream os;
   if (report.MergedVertices > 0)
@@ -237,6 +246,87 @@ void PolyDataFromSurface(SurfaceSolver& solver, vtkPolyData* output)
   output->GetFieldData()->AddArray(targetVolume);
   output->GetFieldData()->AddArray(time);
   output->GetFieldData()->AddArray(steps);
+}
+
+bool FilmThicknessFromPolyData(
+  vtkPolyData* input, bool pointsKept, std::vector<double>& thicknessNm, std::string& error)
+{
+  thicknessNm.clear();
+  vtkDataArray* h = input->GetPointData()->GetArray("FilmThickness");
+  if (!h)
+  {
+    return true;
+  }
+  const vtkIdType np = input->GetNumberOfPoints();
+  if (h->GetNumberOfComponents() != 1 || h->GetNumberOfTuples() != np)
+  {
+    std::ostringstream os;
+    os << "The input's point array FilmThickness has " << h->GetNumberOfTuples() << " tuples of "
+       << h->GetNumberOfComponents() << " components for " << np
+       << " points; a film thickness is one value (nm) per point. Remove the array to start a new "
+          "film at InitialThickness.";
+    error = os.str();
+    return false;
+  }
+  if (!pointsKept)
+  {
+    error = "The input has a FilmThickness point array but its surface had coincident or unused "
+            "points that were merged or dropped, so the thickness no longer matches the points. "
+            "Clean the surface first (ParaView's Clean filter) or remove the array to start a new "
+            "film at InitialThickness.";
+    return false;
+  }
+  thicknessNm.resize(static_cast<std::size_t>(np));
+  for (vtkIdType i = 0; i < np; ++i)
+  {
+    const double v = h->GetComponent(i, 0);
+    if (!(v >= 0.0) || !std::isfinite(v))
+    {
+      std::ostringstream os;
+      os << "The input's FilmThickness at point " << i << " is " << v
+         << "; a film thickness is a finite number of nanometres, 0 or more.";
+      error = os.str();
+      thicknessNm.clear();
+      return false;
+    }
+    thicknessNm[static_cast<std::size_t>(i)] = v;
+  }
+  return true;
+}
+
+void AddFilmArrays(const SurfaceSolver& solver, vtkPolyData* output)
+{
+  const std::vector<double> h = solver.FilmThickness();
+  if (h.empty() || h.size() != static_cast<std::size_t>(output->GetNumberOfPoints()))
+  {
+    return;
+  }
+  // One table for the process: thickness -> sRGB every nanometre to 3 um.
+  static const FilmColorTable colors;
+  const vtkIdType n = static_cast<vtkIdType>(h.size());
+  vtkNew<vtkDoubleArray> thickness;
+  thickness->SetName("FilmThickness");
+  thickness->SetNumberOfTuples(n);
+  vtkNew<vtkUnsignedCharArray> rgb;
+  rgb->SetName("FilmColor");
+  rgb->SetNumberOfComponents(3);
+  rgb->SetNumberOfTuples(n);
+  unsigned char* c = rgb->GetPointer(0);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const double v = h[static_cast<std::size_t>(i)];
+    thickness->SetValue(i, v);
+    const std::array<std::uint8_t, 3> col = colors.Color8(v);
+    c[3 * i] = col[0];
+    c[3 * i + 1] = col[1];
+    c[3 * i + 2] = col[2];
+  }
+  output->GetPointData()->AddArray(thickness);
+  output->GetPointData()->AddArray(rgb);
+  vtkNew<vtkDoubleArray> liquid;
+  liquid->SetName("LiquidVolume");
+  liquid->InsertNextValue(solver.LiquidVolume());
+  output->GetFieldData()->AddArray(liquid);
 }
 //------------------------------------------------------------------------------
 bool IsVolumeImage(vtkImageData* image)

@@ -42,9 +42,26 @@ InputDimension ClassifyBubbleInput(vtkPolyData* input, std::string& error);
 /// With `componentTargetVolumes`: the input's cell array TargetVolume per
 /// connected surface (Bubble Seed's part volumes; the value of the
 /// surface's first triangle), or empty when the array is missing, not
-/// positive, or triangles were dropped by the repair.
+/// positive, or triangles were dropped by the repair. With `pointsKept`:
+/// true when mesh.X is the input's points in their order (nothing merged
+/// or dropped), so point arrays of the input apply to the mesh.
 bool SurfaceFromPolyData(vtkPolyData* input, SurfaceMesh& mesh, std::string& error,
-  std::vector<std::string>& warnings, std::vector<double>* componentTargetVolumes = nullptr);
+  std::vector<std::string>& warnings, std::vector<double>* componentTargetVolumes = nullptr,
+  bool* pointsKept = nullptr);
+
+/// The input's point array FilmThickness (nm) for a surface read from it,
+/// to continue a film: empty when the input has none. False with `error`
+/// when it cannot be continued (not one finite value >= 0 per point, or the
+/// points were merged or dropped by the repair: pointsKept false).
+bool FilmThicknessFromPolyData(vtkPolyData* input, bool pointsKept, std::vector<double>& thicknessNm,
+  std::string& error);
+
+/// The film of `solver` into `output` (PolyDataFromSurface's): point arrays
+/// FilmThickness (nm) and FilmColor (unsigned char RGB, the interference
+/// colour at normal incidence under D65: ThinFilmOptics' FilmColorTable;
+/// draw it with MapScalars off) and field data LiquidVolume (the total
+/// liquid, nm x world area). Nothing when the solver has no film.
+void AddFilmArrays(const SurfaceSolver& solver, vtkPolyData* output);
 
 /// True for an image with more than one point along z (a 3D driver field or
 /// target volume); a 2D image has one.

@@ -7,9 +7,8 @@
  *
  * VTK-free. The state is the liquid volume V_i of each vertex (nm times
  * world area); the thickness is h_i = V_i / A_i with A_i the vertex's lumped
- * (barycentric) area, a third of its triangles' areas. Vertices carry their
- * liquid when the surface moves, so a film stretched by s^2 in area thins by
- * 1 / s^2 with nothing to compute, and the total liquid sum V_i only changes
+ * (barycentric) area, a third of its triangles' areas. A film stretched by
+ * s^2 in area thins by 1 / s^2, and the total liquid sum V_i only changes
  * by what drainage moves between vertices (nothing, to rounding).
  *
  * Drainage is a vertex-centred finite-volume step on the barycentric dual
@@ -27,9 +26,12 @@
  * Remeshing (SurfaceRemesh.cxx) keeps the liquid: a split's new vertex
  * takes from the edge's two ends what their lost area held at their own
  * thickness; a flip or a collapse shares the liquid of the vertices it
- * touches among them by RedistributeLiquid; relaxation moves vertices with
- * their liquid, as the flow does (the vertices are the film's material
- * points). Sum V_i is unchanged to rounding.
+ * touches among them by RedistributeLiquid; relaxation slides vertices
+ * along the film, so they keep their thickness (RescaleLiquid). The flow
+ * moves the vertices as material points only along the normal: the film
+ * thins by the area its normal motion adds (exp(-H d_n)), and a tangential
+ * drift of the mesh does not change it (RescaleLiquid again). Each bubble's
+ * sum V_i is unchanged to rounding.
  */
 #ifndef bubbleflow_FilmThickness_h
 #define bubbleflow_FilmThickness_h
@@ -52,8 +54,11 @@ constexpr double DrainageReferenceThickness = 1000.0;
 
 struct FilmParameters
 {
-  /// Carry, drain and output the film thickness.
-  bool Enabled{ true };
+  /// Carry, drain and output the film thickness. Off by default: carrying
+  /// it costs more than a tenth of a 3D step (BM_SurfaceStepFilm: 20 ms a
+  /// step at 1e5 vertices, 29 ms carried, 38 ms drained, one thread), the
+  /// bar for a default; the soap-film look turns it on.
+  bool Enabled{ false };
   /// Thickness when the simulation starts, nm (> 0).
   double InitialThickness{ 500.0 };
   /// Initial thickness change per world unit of height along -Gravity
@@ -108,6 +113,19 @@ void RedistributeLiquid(std::size_t count, const std::size_t* vertices, const do
 /// ring: parallel, deterministic). faceArea2 receives twice each triangle's area.
 void LumpedAreas(const SurfaceMesh& mesh, const HalfedgeTopology& topology, std::vector<double>& faceArea2,
   std::vector<double>& areas, int threads);
+
+/**
+ * Multiplies each vertex's liquid by factor[v] and then scales each bubble's
+ * (connected component's) liquid back to its total before: the rule by
+ * which the film follows mesh motion that is not the film's own. A vertex
+ * slid along the surface (remeshing's relaxation, the tangential drift of a
+ * discrete flow) keeps its thickness with factor = A_after / A_before; a
+ * film stretched by the flow's normal motion thins with factor =
+ * exp(-H d_n) A_after / A_before (dA / A = H d_n). Each bubble's liquid is
+ * unchanged to rounding and a uniform film stays uniform exactly.
+ */
+void RescaleLiquid(const SurfaceMesh& mesh, const HalfedgeTopology& topology, const double* factor,
+  std::vector<double>& liquid);
 
 /**
  * One explicit drainage step of length dt (see the file comment) on the

@@ -46,6 +46,7 @@ bool FlowSimulation::SetSurface(
 {
   SurfaceSolver solver;
   solver.SetParameters(this->Parameters());
+  solver.SetFilmParameters(this->Film);
   if (!solver.SetSurface(mesh, targetVolumes, error))
   {
     return false;

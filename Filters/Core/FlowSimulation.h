@@ -68,6 +68,11 @@ public:
   /// Simulates closed triangle surfaces instead of loops
   /// (SurfaceSolver::SetSurface); false with `error` when refused.
   bool SetSurface(const SurfaceMesh& mesh, const std::vector<double>& targetVolumes, std::string& error);
+  /// The film (FilmThickness.h) of the surfaces SetSurface loads from now on
+  /// (Reset keeps it): set it before SetSurface so the film starts at its
+  /// InitialThickness.
+  void SetFilmParameters(const FilmParameters& p) { this->Film = p; }
+  const FilmParameters& GetFilmParameters() const { return this->Film; }
 
   enum class Representation
   {
@@ -140,6 +145,7 @@ private:
   std::unique_ptr<TargetFieldProvider> TargetField;
   std::shared_ptr<const FieldArrays3D> Field3D;
   SurfaceRegionDrive Drive3D; ///< samples Field3D; every surface solver points here
+  FilmParameters Film;
   int Steps{ 1 };
   int CurrentFrame{ 0 };
   int Interval{ 1 };

@@ -817,11 +817,22 @@ void Remesher::Relax(int threads)
     const Vec3 delta = (1.0 / area) * centroid - x;
     moved[v] = x + RelaxWeight * (delta - Dot(delta, n) * n);
   }
-  // The liquid stays with its vertex (Liquid unchanged): tension pulls a
-  // relaxed vertex part of the way back every step, and a vertex that kept
-  // its thickness here while giving it back there would ratchet (measured:
-  // 7 % over 2000 steps on a sphere at rest).
   this->M.X.swap(movedBuffer);
+  if (this->Liquid)
+  {
+    // Relaxation slides vertices along the film: each keeps its thickness
+    // (the solver's flow likewise counts only normal motion as stretching,
+    // so a vertex pulled back by tension does not ratchet its thickness).
+    std::vector<double>& before = this->S.Area;
+    static thread_local std::vector<double> afterBuffer, faceBuffer;
+    LumpedAreas(this->M, this->T, faceBuffer, afterBuffer, threads);
+    for (std::size_t v = 0; v < nv; ++v)
+    {
+      before[v] = before[v] > 0.0 ? afterBuffer[v] / before[v] : 1.0;
+    }
+    RescaleLiquid(this->M, this->T, before.data(), *this->Liquid);
+    before.swap(afterBuffer);
+  }
 }
 } // namespace
 

@@ -664,6 +664,78 @@ bool SurfaceSolver::VolumeOffsets()
   return true;
 }
 
+void SurfaceSolver::StretchFilm()
+{
+  // The film's material points move with their bubble's translation plus
+  // the normal deformation (the shape flow says nothing of the film's own
+  // tangential motion, and the mesh's tangential drift is not the film's).
+  // The translation U of each bubble is the least-squares fit of its normal
+  // displacements, U . n_i ~ d_n,i (the flow moves vertices along their
+  // normals, so a bubble that only translates has d_n,i = U . n_i exactly).
+  // The rest stretches the film, dA / A = H (d_n - U . n), so
+  // h *= exp(-H (d_n - U . n)); otherwise each vertex keeps its thickness
+  // moving from area Mass (before the move) to its new lumped area.
+  const SurfaceMesh& m = this->Mesh;
+  const std::size_t nv = m.X.size();
+  const double dt = this->Params.TimeStep;
+  const double back = dt / std::exp(-this->Params.Attenuation * dt); // V -> displacement
+  std::size_t components = this->TargetVolume.size();
+  for (int c : this->VertexComponent)
+  {
+    components = std::max(components, static_cast<std::size_t>(c) + 1);
+  }
+  // Per bubble: sum A n n^T (xx, yy, zz, xy, xz, yz) and sum A d_n n.
+  std::vector<std::array<double, 9>> sums(components, std::array<double, 9>{});
+  for (std::size_t v = 0; v < nv; ++v)
+  {
+    const Vec3& n = this->Normal[v];
+    const double a = this->Mass[v];
+    const double dn = back * Dot(m.V[v], n);
+    std::array<double, 9>& S = sums[static_cast<std::size_t>(this->VertexComponent[v])];
+    S[0] += a * n.x * n.x;
+    S[1] += a * n.y * n.y;
+    S[2] += a * n.z * n.z;
+    S[3] += a * n.x * n.y;
+    S[4] += a * n.x * n.z;
+    S[5] += a * n.y * n.z;
+    S[6] += a * dn * n.x;
+    S[7] += a * dn * n.y;
+    S[8] += a * dn * n.z;
+  }
+  std::vector<Vec3> translation(components, Vec3{});
+  for (std::size_t c = 0; c < components; ++c)
+  {
+    const std::array<double, 9>& S = sums[c];
+    // Cramer's rule on the symmetric 3 x 3 system (well conditioned for a
+    // closed surface: about a third of its area on the diagonal).
+    const double a = S[0], b = S[3], d = S[4], e = S[1], f = S[5], g = S[2];
+    const double det = a * (e * g - f * f) - b * (b * g - f * d) + d * (b * f - e * d);
+    const double scale = a + e + g;
+    if (!(std::abs(det) > 1e-12 * scale * scale * scale))
+    {
+      continue;
+    }
+    const double r0 = S[6], r1 = S[7], r2 = S[8];
+    translation[c] = { (r0 * (e * g - f * f) - b * (r1 * g - f * r2) + d * (r1 * f - e * r2)) / det,
+      (a * (r1 * g - f * r2) - r0 * (b * g - f * d) + d * (b * r2 - r1 * d)) / det,
+      (a * (e * r2 - r1 * f) - b * (b * r2 - r1 * d) + r0 * (b * f - e * d)) / det };
+  }
+  LumpedAreas(m, this->Topology, this->FilmFaceArea2, this->FilmArea, this->ThreadCount());
+  std::vector<double>& factor = this->FilmArea; // reused in place
+  for (std::size_t v = 0; v < nv; ++v)
+  {
+    const Vec3& n = this->Normal[v];
+    const double own =
+      back * Dot(m.V[v], n) - Dot(translation[static_cast<std::size_t>(this->VertexComponent[v])], n);
+    const double x = std::clamp(-this->Curvature[v] * own, -1.0, 1.0);
+    // exp(x); a step stretches by a small fraction: the series to x^3 is
+    // exact to 1e-10 below |x| = 0.01 and far cheaper.
+    const double stretch = std::abs(x) < 0.01 ? 1.0 + x * (1.0 + x * (0.5 + x / 6.0)) : std::exp(x);
+    factor[v] = this->Mass[v] > 0.0 ? stretch * factor[v] / this->Mass[v] : 1.0;
+  }
+  RescaleLiquid(m, this->Topology, factor.data(), this->Liquid);
+}
+
 SurfaceSolver::Status SurfaceSolver::CorrectAndMove()
 {
   if (!this->VolumeOffsets())
@@ -764,6 +836,7 @@ SurfaceSolver::Status SurfaceSolver::Step()
   }
   if (liquid)
   {
+    this->StretchFilm();
     this->Drainage.Step(this->Mesh, this->Topology, this->Film, p.TimeStep, this->Liquid, this->ThreadCount());
   }
   ++this->Steps;

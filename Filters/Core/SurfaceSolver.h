@@ -188,6 +188,8 @@ private:
   bool VolumeOffsets();
   /// Steps 2 and 3; Status::Ok or the guard that stopped it.
   Status CorrectAndMove();
+  /// Step 4's carrying of the film through the move (FilmThickness.h).
+  void StretchFilm();
   int ThreadCount() const;
 
   SolverParameters Params;
@@ -195,6 +197,7 @@ private:
   /// The film's liquid per vertex (empty: no film), and its drainage buffers.
   std::vector<double> Liquid;
   FilmDrainage Drainage;
+  std::vector<double> FilmArea, FilmFaceArea2;
   const SurfaceDrive* DriveSource{ nullptr };
   int Threads{ 0 };
   TensionSolve Method{ TensionSolve::ConjugateGradient };

@@ -30,6 +30,14 @@ std::string Sci(double v)
   return buf;
 }
 
+/// The film on (it is off by default).
+FilmParameters On()
+{
+  FilmParameters f;
+  f.Enabled = true;
+  return f;
+}
+
 SolverParameters Physics(double dt, double attenuation, bool remesh)
 {
   SolverParameters p;
@@ -57,6 +65,7 @@ double MaxRelativeDeviation(const std::vector<double>& h, double h0)
 SurfaceMesh SettledSphere(int frequency, bool remesh, int steps = 20000)
 {
   SurfaceSolver s;
+  s.SetFilmParameters(On());
   s.SetParameters(Physics(0.01, 4.0, remesh));
   FilmParameters off;
   off.Enabled = false;
@@ -119,37 +128,38 @@ std::vector<double> ThicknessByHeight(const SurfaceSolver& s, int bins)
 TEST(FilmThickness, ParametersAreValidated)
 {
   std::string error;
-  FilmParameters p;
+  FilmParameters p = On();
   EXPECT_TRUE(ValidateFilmParameters(p, error)) << error;
   for (double bad : { -1.0, 0.0, std::numeric_limits<double>::quiet_NaN(), HUGE_VAL })
   {
-    FilmParameters q;
+    FilmParameters q = On();
     q.InitialThickness = bad;
     error.clear();
     EXPECT_FALSE(ValidateFilmParameters(q, error)) << bad;
     EXPECT_NE(error.find("InitialThickness"), std::string::npos) << error;
   }
-  FilmParameters q;
+  FilmParameters q = On();
   q.Gravity = { 0.0, std::numeric_limits<double>::quiet_NaN(), -1.0 };
   EXPECT_FALSE(ValidateFilmParameters(q, error));
   EXPECT_NE(error.find("Gravity"), std::string::npos) << error;
-  q = FilmParameters{};
+  q = On();
   q.DrainageRate = -1.0;
   EXPECT_FALSE(ValidateFilmParameters(q, error));
-  q = FilmParameters{};
+  q = On();
   q.InitialThicknessGradient = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(ValidateFilmParameters(q, error));
 
   // The solver refuses to step with them, and a thickness of the wrong length.
   SurfaceSolver s;
+  s.SetFilmParameters(On());
   s.SetParameters(Physics(0.01, 4.0, true));
   ASSERT_TRUE(s.SetSurface(MakeIcosphere({}, 1.0, 4), {}, error)) << error;
-  FilmParameters nan;
+  FilmParameters nan = On();
   nan.InitialThickness = std::numeric_limits<double>::quiet_NaN();
   s.SetFilmParameters(nan);
   EXPECT_EQ(s.Step(), SurfaceSolver::Status::BadParameters);
   EXPECT_NE(s.LastError().find("InitialThickness"), std::string::npos) << s.LastError();
-  s.SetFilmParameters(FilmParameters{});
+  s.SetFilmParameters(On());
   EXPECT_FALSE(s.SetFilmThickness(std::vector<double>(s.Surface().X.size() - 1, 500.0), error));
   EXPECT_NE(error.find("one per point"), std::string::npos) << error;
   std::vector<double> h(s.Surface().X.size(), 500.0);
@@ -163,7 +173,7 @@ TEST(FilmThickness, ParametersAreValidated)
 TEST(FilmThickness, InitialFilmAndItsGradient)
 {
   const SurfaceMesh m = MakeIcosphere({ 0.0, 0.0, 5.0 }, 2.0, 8);
-  FilmParameters p;
+  FilmParameters p = On();
   const std::vector<double> liquid = InitialFilmLiquid(m, p);
   const std::vector<double> a = VertexAreas(m);
   EXPECT_LT(MaxRelativeDeviation(FilmThicknessFromLiquid(liquid, a), 500.0), 1e-14);
@@ -187,7 +197,7 @@ TEST(FilmThickness, StretchedFilmThinsByItsAreaRatio)
 {
   // A uniform scaling by s: every lumped area grows by s^2 exactly.
   SurfaceMesh m = MakeIcosphere({}, 1.0, 10);
-  const std::vector<double> liquid = InitialFilmLiquid(m, FilmParameters{});
+  const std::vector<double> liquid = InitialFilmLiquid(m, On());
   for (double s : { 0.5, 1.7, 3.0 })
   {
     SurfaceMesh scaled = m;
@@ -202,6 +212,7 @@ TEST(FilmThickness, StretchedFilmThinsByItsAreaRatio)
   // radius) with remeshing keeping the edges near their length (thousands of
   // splits): the film thins to a quarter, uniformly.
   SurfaceSolver s;
+  s.SetFilmParameters(On());
   SolverParameters p = Physics(0.02, 4.0, true);
   p.AreaRampTime = 4.0;
   s.SetParameters(p);
@@ -231,15 +242,124 @@ TEST(FilmThickness, StretchedFilmThinsByItsAreaRatio)
   }
   rms = std::sqrt(rms / SurfaceArea(s.Surface()));
   RecordProperty("rms_thickness_deviation", Sci(rms));
-  // The mean is exact. The spread is the remesher's: a vertex just split
-  // off at an edge's midpoint then relaxes toward its ring's centroid with
-  // its liquid (relaxation keeps the liquid per vertex, see RemeshSurface),
-  // changing its area by up to a factor 2 while this bubble quadruples its
-  // area in 4 time units (measured: worst 1.04, RMS 0.27; issue 22 keeps
-  // this open).
+  // The mean is exact; the spread is what 1830 splits and their relaxation
+  // leave while this bubble quadruples its area in 4 time units (measured:
+  // worst 0.022, RMS 0.0053; before relaxed vertices kept their thickness
+  // and the flow's tangential drift stopped counting as stretching: worst
+  // 1.04, RMS 0.27).
   EXPECT_NEAR(TotalLiquid(s.FilmLiquid()) / SurfaceArea(s.Surface()), 500.0 / ratio, 1e-9 * 500.0);
-  EXPECT_LT(rms, 0.4);
+  EXPECT_LT(rms, 0.02);
+  EXPECT_LT(worst, 0.08);
   EXPECT_LT(std::abs(s.LiquidVolume() / L0 - 1.0), 1e-12);
+}
+
+/// Pulls the poles out and the equator in (l = 2): a sphere becomes a cigar.
+class PullPoles : public SurfaceDrive
+{
+public:
+  void Acceleration(const Vec3* x, const Vec3* n, std::size_t count, double, Vec3* out) const override
+  {
+    for (std::size_t i = 0; i < count; ++i)
+    {
+      const double r2 = Dot(x[i], x[i]);
+      const double u2 = r2 > 0.0 ? x[i].z * x[i].z / r2 : 0.0;
+      out[i] = (1.5 * (3.0 * u2 - 1.0)) * n[i];
+    }
+  }
+};
+
+// A film stretched where the bubble grows thins there: a sphere pulled into
+// a cigar stretches its film at the poles and gathers it at the waist.
+TEST(FilmThickness, LocalStretchThinsWhereTheFilmGrows)
+{
+  SurfaceSolver s;
+  s.SetFilmParameters(On());
+  SolverParameters p = Physics(0.02, 4.0, true);
+  p.DrivingStrength = 1.0;
+  s.SetParameters(p);
+  const PullPoles pull;
+  s.SetDrive(&pull);
+  std::string error;
+  ASSERT_TRUE(s.SetSurface(MakeIcosphere({}, 1.0, 12), {}, error)) << error;
+  const double L0 = s.LiquidVolume();
+  for (int k = 0; k < 100; ++k)
+  {
+    ASSERT_EQ(s.Step(), SurfaceSolver::Status::Ok) << s.LastError();
+  }
+  const std::vector<double> h = s.FilmThickness();
+  const std::vector<double> a = VertexAreas(s.Surface());
+  double hPole = 0.0, aPole = 0.0, hWaist = 0.0, aWaist = 0.0, zmax = 0.0, rmax = 0.0;
+  for (std::size_t v = 0; v < h.size(); ++v)
+  {
+    const Vec3& x = s.Surface().X[v];
+    zmax = std::max(zmax, std::abs(x.z));
+    rmax = std::max(rmax, std::hypot(x.x, x.y));
+  }
+  for (std::size_t v = 0; v < h.size(); ++v)
+  {
+    const Vec3& x = s.Surface().X[v];
+    if (std::abs(x.z) > 0.8 * zmax)
+    {
+      hPole += h[v] * a[v];
+      aPole += a[v];
+    }
+    else if (std::abs(x.z) < 0.2 * zmax)
+    {
+      hWaist += h[v] * a[v];
+      aWaist += a[v];
+    }
+  }
+  hPole /= aPole;
+  hWaist /= aWaist;
+  RecordProperty("aspect", Sci(zmax / rmax));
+  RecordProperty("mean_h_poles", Sci(hPole));
+  RecordProperty("mean_h_waist", Sci(hWaist));
+  EXPECT_GT(zmax / rmax, 1.3); // a cigar
+  EXPECT_LT(hPole, 0.95 * 500.0);
+  EXPECT_GT(hWaist, 500.0);
+  EXPECT_LT(std::abs(s.LiquidVolume() / L0 - 1.0), 1e-12);
+}
+
+/// The same push everywhere: the bubble translates without deforming.
+class PushAlongX : public SurfaceDrive
+{
+public:
+  void Acceleration(const Vec3*, const Vec3*, std::size_t count, double, Vec3* out) const override
+  {
+    for (std::size_t i = 0; i < count; ++i)
+    {
+      out[i] = { 1.0, 0.0, 0.0 };
+    }
+  }
+};
+
+// A bubble that moves carries its film: no side is stretched.
+TEST(FilmThickness, TranslatingBubbleKeepsItsFilm)
+{
+  SurfaceSolver s;
+  s.SetFilmParameters(On());
+  SolverParameters p = Physics(0.02, 0.5, true);
+  p.DrivingStrength = 1.0;
+  p.NormalForceOnly = false;
+  s.SetParameters(p);
+  const PushAlongX push;
+  s.SetDrive(&push);
+  std::string error;
+  ASSERT_TRUE(s.SetSurface(SettledSphere(8, true), {}, error)) << error;
+  for (int k = 0; k < 200; ++k)
+  {
+    ASSERT_EQ(s.Step(), SurfaceSolver::Status::Ok) << s.LastError();
+  }
+  double cx = 0.0;
+  for (const Vec3& x : s.Surface().X)
+  {
+    cx += x.x / static_cast<double>(s.Surface().X.size());
+  }
+  const double worst = MaxRelativeDeviation(s.FilmThickness(), 500.0);
+  RecordProperty("moved", Sci(cx));
+  RecordProperty("worst", Sci(worst));
+  EXPECT_GT(cx, 1.0); // moved by more than its radius
+  EXPECT_LT(worst, 1e-3);
 }
 
 TEST(FilmThickness, StillSphereKeepsAUniformFilm)
@@ -247,48 +367,35 @@ TEST(FilmThickness, StillSphereKeepsAUniformFilm)
   for (bool remesh : { false, true })
   {
     SurfaceSolver s;
+    s.SetFilmParameters(On());
     s.SetParameters(Physics(0.01, 4.0, remesh));
     std::string error;
     ASSERT_TRUE(s.SetSurface(SettledSphere(8, remesh), {}, error)) << error;
-    const std::vector<double> a0 = VertexAreas(s.Surface());
-    double worst = 0.0, worstLagrangian = 0.0;
+    double worst = 0.0;
     for (int k = 0; k < 2000; ++k)
     {
       ASSERT_EQ(s.Step(), SurfaceSolver::Status::Ok) << s.LastError();
       if (k % 100 == 99)
       {
-        const std::vector<double> h = s.FilmThickness();
-        worst = std::max(worst, MaxRelativeDeviation(h, 500.0));
-        const std::vector<double> a = VertexAreas(s.Surface());
-        for (std::size_t v = 0; !remesh && v < h.size(); ++v)
-        {
-          worstLagrangian = std::max(worstLagrangian, std::abs(h[v] * a[v] / (500.0 * a0[v]) - 1.0));
-        }
+        worst = std::max(worst, MaxRelativeDeviation(s.FilmThickness(), 500.0));
       }
     }
     RecordProperty(remesh ? "worst_remeshed" : "worst", Sci(worst));
-    if (remesh)
-    {
-      // Relaxation and tension balance on the settled mesh: nothing moves.
-      EXPECT_LT(worst, 1e-9) << "remeshed";
-    }
-    else
-    {
-      // Without relaxation the icosphere's vertices keep creeping along the
-      // sphere (slow tangential modes: 2.4e-5 of their area in 2000 steps
-      // after 20000 settling steps); each keeps its liquid exactly.
-      RecordProperty("worst_liquid_per_vertex", Sci(worstLagrangian));
-      EXPECT_LT(worstLagrangian, 1e-12);
-      EXPECT_LT(worst, 1e-4);
-    }
+    // The icosphere's vertices keep creeping along the sphere (slow
+    // tangential modes: 2.4e-5 of their area in 2000 steps after 20000
+    // settling steps) and relaxation slides them: neither is the film's own
+    // motion, so the thickness stays (measured 4.8e-8 without remeshing,
+    // 5.8e-9 with it: the exp(-H d_n) of a sphere's discrete curvature).
+    EXPECT_LT(worst, 1e-6) << (remesh ? "remeshed" : "not remeshed");
   }
 }
 
 TEST(FilmThickness, GravityDrainsTheTopIntoTheBottom)
 {
   SurfaceSolver s;
+  s.SetFilmParameters(On());
   s.SetParameters(Physics(0.01, 4.0, true));
-  FilmParameters f;
+  FilmParameters f = On();
   f.Gravity = { 0.0, 0.0, -1.0 };
   f.DrainageRate = 1.0;
   s.SetFilmParameters(f);
@@ -338,6 +445,7 @@ TEST(FilmThickness, LiquidIsConservedThroughRemeshing)
   // steps, drainage every step.
   const double R = 1.0;
   SurfaceSolver s;
+  s.SetFilmParameters(On());
   SolverParameters p = Physics(0.01, 2.0, true);
   p.DrivingStrength = 1.0;
   const SurfaceMesh start = MakeIcosphere({}, R, 10);
@@ -345,7 +453,7 @@ TEST(FilmThickness, LiquidIsConservedThroughRemeshing)
   s.SetParameters(p);
   const Wobble wobble(3.0 * R);
   s.SetDrive(&wobble);
-  FilmParameters f;
+  FilmParameters f = On();
   f.Gravity = { 0.3, 0.0, -1.0 };
   s.SetFilmParameters(f);
   std::string error;
@@ -384,7 +492,7 @@ TEST(FilmThickness, RemeshingAloneKeepsTheLiquid)
   HalfedgeTopology t;
   std::string error;
   ASSERT_TRUE(BuildHalfedgeTopology(m, t, error)) << error;
-  std::vector<double> liquid = InitialFilmLiquid(m, FilmParameters{});
+  std::vector<double> liquid = InitialFilmLiquid(m, On());
   const double L0 = TotalLiquid(liquid);
   const RemeshStats stats = RemeshSurface(m, t, 0.6 * MeanEdgeLength(m), 1, &liquid);
   ASSERT_EQ(liquid.size(), m.X.size());
@@ -393,16 +501,18 @@ TEST(FilmThickness, RemeshingAloneKeepsTheLiquid)
   RecordProperty("worst_thickness_deviation", Sci(worst));
   EXPECT_GT(stats.Splits, 1000u);
   EXPECT_LT(std::abs(TotalLiquid(liquid) / L0 - 1.0), 1e-13);
-  // Splits alone keep it exactly; the relaxation that follows moves the new
-  // vertices with their liquid (measured 0.084).
-  EXPECT_LT(worst, 0.15);
+  // Splits share the edge's liquid by area, collapses and flips by
+  // thickness times area, relaxation keeps each vertex's thickness
+  // (measured 9.4e-4; 0.084 when relaxed vertices kept their liquid).
+  EXPECT_LT(worst, 5e-3);
 }
 
 TEST(FilmThickness, FloorHoldsUnderStrongGravity)
 {
   SurfaceSolver s;
+  s.SetFilmParameters(On());
   s.SetParameters(Physics(0.01, 4.0, true));
-  FilmParameters f;
+  FilmParameters f = On();
   f.Gravity = { 0.0, 0.0, -50.0 };
   f.DrainageRate = 2.0;
   s.SetFilmParameters(f);
@@ -434,6 +544,7 @@ TEST(FilmThickness, FloorHoldsUnderStrongGravity)
 TEST(FilmThickness, OffMeansNoFilm)
 {
   SurfaceSolver s;
+  s.SetFilmParameters(On());
   s.SetParameters(Physics(0.01, 4.0, true));
   FilmParameters off;
   off.Enabled = false;
