@@ -341,10 +341,15 @@ def run_tracking(path, motion_name, variant):
             continue
         metrics.UpdatePipeline(t)
         table = servermanager.Fetch(metrics)
-        ious.append(table.GetColumnByName("IoU").GetValue(0))
+        column = table.GetColumnByName("IoU") if table else None
         loops = bf.loops_of(bf.fetch(flow, t))
-        if not loops:
-            raise RuntimeError("the simulation stopped at t = %g" % t)
+        if column is None or not loops:
+            # the flow's own error (printed above) stopped it, e.g. a bubble
+            # that wrinkled: a failed row, not a crash of the whole table
+            for proxy in (metrics, mask, flow, seed, field, moving, reader):
+                simple.Delete(proxy)
+            raise RuntimeError("the simulation stopped before t = %g (its error above)" % t)
+        ious.append(column.GetValue(0))
         (bx, by), _ = bf.area_centroid(loops[0])
         mask.UpdatePipeline(t)
         fd = servermanager.Fetch(mask).GetFieldData()

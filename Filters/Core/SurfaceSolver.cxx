@@ -730,7 +730,15 @@ void SurfaceSolver::StretchFilm()
     const double x = std::clamp(-this->Curvature[v] * own, -1.0, 1.0);
     // exp(x); a step stretches by a small fraction: the series to x^3 is
     // exact to 1e-10 below |x| = 0.01 and far cheaper.
-    const double stretch = std::abs(x) < 0.01 ? 1.0 + x * (1.0 + x * (0.5 + x / 6.0)) : std::exp(x);
+    double stretch = std::abs(x) < 0.01 ? 1.0 + x * (1.0 + x * (0.5 + x / 6.0)) : std::exp(x);
+    if (this->Mass[v] > 0.0 && stretch < 1.0)
+    {
+      // Stretching thins a film to the black film's floor, no further (as
+      // drainage); what it would have taken stays there, and the bubble's
+      // total is kept by the rescale.
+      const double h = this->Liquid[v] / this->Mass[v];
+      stretch = h > FilmFloorThickness ? std::max(stretch, FilmFloorThickness / h) : 1.0;
+    }
     factor[v] = this->Mass[v] > 0.0 ? stretch * factor[v] / this->Mass[v] : 1.0;
   }
   RescaleLiquid(m, this->Topology, factor.data(), this->Liquid);

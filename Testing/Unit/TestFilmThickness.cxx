@@ -320,6 +320,36 @@ TEST(FilmThickness, LocalStretchThinsWhereTheFilmGrows)
   EXPECT_LT(std::abs(s.LiquidVolume() / L0 - 1.0), 1e-12);
 }
 
+// Stretching, like drainage, stops at the black film's floor: a 30 nm film
+// pulled into the same cigar would be about 5 nm at the poles; it stays at
+// the floor (to the few per cent the bubble's rescale to its exact liquid
+// moves it), the liquid exact.
+TEST(FilmThickness, StretchingStopsAtTheFloor)
+{
+  SurfaceSolver s;
+  FilmParameters f = On();
+  f.InitialThickness = 30.0;
+  s.SetFilmParameters(f);
+  SolverParameters p = Physics(0.02, 4.0, true);
+  p.DrivingStrength = 1.0;
+  s.SetParameters(p);
+  const PullPoles pull;
+  s.SetDrive(&pull);
+  std::string error;
+  ASSERT_TRUE(s.SetSurface(MakeIcosphere({}, 1.0, 12), {}, error)) << error;
+  const double L0 = s.LiquidVolume();
+  for (int k = 0; k < 100; ++k)
+  {
+    ASSERT_EQ(s.Step(), SurfaceSolver::Status::Ok) << s.LastError();
+  }
+  const std::vector<double> h = s.FilmThickness();
+  const double thinnest = *std::min_element(h.begin(), h.end());
+  RecordProperty("thinnest", Sci(thinnest));
+  EXPECT_GT(thinnest, 0.9 * FilmFloorThickness);
+  EXPECT_LT(thinnest, 1.1 * FilmFloorThickness); // it did reach the floor
+  EXPECT_LT(std::abs(s.LiquidVolume() / L0 - 1.0), 1e-12);
+}
+
 /// The same push everywhere: the bubble translates without deforming.
 class PushAlongX : public SurfaceDrive
 {
