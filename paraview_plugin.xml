@@ -792,6 +792,11 @@
         <Documentation>How fast the film drains: a 1 um film slides DrainageRate x (gravity along the film) world units per time unit, a thinner one as the square of its thickness (lubrication). 0 or more; default 1.</Documentation>
       </DoubleVectorProperty>
 
+      <DoubleVectorProperty name="FilmDiffusion" command="SetFilmDiffusion" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="1e12"/>
+        <Documentation>How fast the film's thickness evens out along it, world units^2 per time, 0 or more: a diffusion standing in for the Marangoni flow with which a real film draws liquid into where it is stretched thin. On a sphere of radius R a thickness pattern of degree l fades as exp(-FilmDiffusion l (l+1) t / R^2); about 0.05 R^2 evens a bubble out over tens of time units. Default 0 (none).</Documentation>
+      </DoubleVectorProperty>
+
       <PropertyGroup label="Physics">
         <Property name="SurfaceTension"/>
         <Property name="Attenuation"/>
@@ -803,6 +808,7 @@
         <Property name="InitialThicknessGradient"/>
         <Property name="Gravity"/>
         <Property name="DrainageRate"/>
+        <Property name="FilmDiffusion"/>
       </PropertyGroup>
       <PropertyGroup label="Output">
         <Property name="OutputMode"/>

@@ -153,6 +153,7 @@ vtkBubbleFlowFilter::vtkBubbleFlowFilter()
   this->Gravity[1] = film.Gravity.y;
   this->Gravity[2] = film.Gravity.z;
   this->DrainageRate = film.DrainageRate;
+  this->FilmDiffusion = film.Diffusion;
 }
 
 vtkBubbleFlowFilter::~vtkBubbleFlowFilter() = default;
@@ -519,6 +520,7 @@ bool vtkBubbleFlowFilter::ApplyFilmParameters()
   film.InitialThicknessGradient = this->InitialThicknessGradient;
   film.Gravity = { this->Gravity[0], this->Gravity[1], this->Gravity[2] };
   film.DrainageRate = this->DrainageRate;
+  film.Diffusion = this->FilmDiffusion;
   std::string error;
   if (film.Enabled && !bubbleflow::ValidateFilmParameters(film, error))
   {
@@ -847,4 +849,5 @@ void vtkBubbleFlowFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "InitialThicknessGradient: " << this->InitialThicknessGradient << "\n";
   os << indent << "Gravity: " << this->Gravity[0] << " " << this->Gravity[1] << " " << this->Gravity[2] << "\n";
   os << indent << "DrainageRate: " << this->DrainageRate << "\n";
+  os << indent << "FilmDiffusion: " << this->FilmDiffusion << "\n";
 }

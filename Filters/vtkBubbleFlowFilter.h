@@ -363,6 +363,12 @@ public:
   /// How fast a 1 um film slides per unit of tangential gravity (>= 0, default 1).
   vtkSetMacro(DrainageRate, double);
   vtkGetMacro(DrainageRate, double);
+  /// How fast the thickness evens out along the film, world units^2 per
+  /// time (>= 0, default 0): a diffusion standing in for the Marangoni flow
+  /// of a real film; about 0.05 R^2 evens a bubble of radius R out over
+  /// tens of time units.
+  vtkSetMacro(FilmDiffusion, double);
+  vtkGetMacro(FilmDiffusion, double);
   ///@}
 
   /// Solver steps computed since this filter was made (a diagnostic of the
@@ -408,6 +414,7 @@ protected:
   double InitialThicknessGradient = 0.0;
   double Gravity[3] = { 0.0, 0.0, 0.0 };
   double DrainageRate = 1.0;
+  double FilmDiffusion = 0.0;
 
 private:
   vtkBubbleFlowFilter(const vtkBubbleFlowFilter&) = delete;

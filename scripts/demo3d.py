@@ -11,7 +11,12 @@ demo's outputs into --out: bubble.pvd (+ bubble/*.vtp, the surface per
 frame), field.vti, frames/frame_NNNN.png (the bubble over the target's
 translucent surface, a 3/4 perspective view), final.png, bubble.avi and
 metrics.json (the shape metrics of the last frame against the goals, and
-the volume error and vertex count of every frame).
+the volume error and vertex count of every frame). The bubble is drawn as
+a soap film (issue 22): Bubble Flow's SimulateFilm on, the film thinning
+as the bubble grows and spreading along it (FILM_* below), coloured by its
+interference colour FilmColor; for renderers, mesh/bubble_NNNN.ply per
+frame (colour and thickness per vertex) and final.gltf (the last frame
+with its colours), see film_export.py and docs/export.md.
 """
 import math
 import os
@@ -20,6 +25,7 @@ import time
 
 import bubbleflow_pipeline as bf
 import demo
+import film_export
 
 from paraview import servermanager, simple
 
@@ -39,6 +45,23 @@ TARGET_OPACITY = 0.25
 # box (and the corners between them) show.
 VIEW_DIRECTION = (0.72, -1.0, 0.62)
 VIEW_ANGLE = 30.0
+# The soap film of the demo. The seed grows into the target and its film
+# thins by the area it gains, most where the bubble reaches into the
+# target's far parts: it starts thick enough to be FILM_THICKNESS_AT_TARGET
+# on average once the bubble has the target's area (white at first, the
+# interference colours appearing as it grows), and spreads along the film
+# (FilmDiffusion, in units of the radius of the target's sphere squared per
+# time) so that the far parts are not stretched to black. No gravity: a
+# film tens of micrometres thick drains as h^3, and any gravity that shows
+# on the final film would pour the young seed's film to its bottom point
+# within a frame.
+FILM_THICKNESS_AT_TARGET = 500.0  # nm, the mean once the bubble fills the target
+FILM_DIFFUSION_PER_RADIUS2 = 0.01
+# The soap-film look: FilmColor as the colour (no colour map), a
+# translucent film with a strong, tight highlight.
+FILM_OPACITY = 0.45
+FILM_SPECULAR = 1.0
+FILM_SPECULAR_POWER = 100.0
 
 
 def film_lut(target_volume):
@@ -83,17 +106,42 @@ def make_view_3d(p, size, target_volume):
 
     bubble = simple.Show(p.flow, view)
     bubble.Representation = "Surface"
-    simple.ColorBy(bubble, ("POINTS", "Curvature"))
-    film_lut(target_volume)
+    if p.flow.SimulateFilm:
+        simple.ColorBy(bubble, ("POINTS", "FilmColor"))
+        bubble.MapScalars = 0  # the RGB as it is: the interference colour
+        bubble.Opacity = FILM_OPACITY
+        bubble.Specular = FILM_SPECULAR
+        bubble.SpecularPower = FILM_SPECULAR_POWER
+    else:
+        simple.ColorBy(bubble, ("POINTS", "Curvature"))
+        film_lut(target_volume)
+        bubble.Opacity = 0.6
+        bubble.Specular = 0.8
+        bubble.SpecularPower = 60.0
     bubble.SetScalarBarVisibility(view, False)
-    bubble.Opacity = 0.6
-    bubble.Specular = 0.8
-    bubble.SpecularPower = 60.0
     bubble.Interpolation = "Gouraud"
 
     surface.UpdatePipeline()
     camera_3d(view, surface.GetDataInformation().GetBounds())
     return view
+
+
+def triangle_area(poly):
+    """The area of a triangle surface (0 for anything else)."""
+    from vtkmodules.util import numpy_support as ns
+    if not poly or not poly.GetNumberOfPoints() or not poly.GetPolys().GetNumberOfCells():
+        return 0.0
+    x = ns.vtk_to_numpy(poly.GetPoints().GetData()).astype(float)
+    tri = ns.vtk_to_numpy(poly.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+    a, b, c = x[tri[:, 0]], x[tri[:, 1]], x[tri[:, 2]]
+    return 0.5 * float(((((b - a)[:, [1, 2, 0]] * (c - a)[:, [2, 0, 1]]
+                         - (b - a)[:, [2, 0, 1]] * (c - a)[:, [1, 2, 0]]) ** 2).sum(axis=1) ** 0.5).sum())
+
+
+def film_value(poly, name):
+    """A one-value field data array of a Bubble Flow output (NaN if none)."""
+    a = poly.GetFieldData().GetArray(name)
+    return a.GetValue(0) if a else float("nan")
 
 
 def surface_state(poly):
@@ -245,10 +293,23 @@ def run_3d(args):
            % (os.path.basename(args.target), dims[0], dims[1], dims[2], voxel, len(times), times[-1]))
     simple.SaveData(os.path.join(out, "field.vti"), proxy=p.field, **bf.XML_WRITE_OPTIONS)
 
+    radius = (3.0 * target_volume / (4.0 * math.pi)) ** (1.0 / 3.0) if target_volume > 0 else 1.0
+    p.flow.SimulateFilm = 1
+    p.flow.FilmDiffusion = FILM_DIFFUSION_PER_RADIUS2 * radius * radius
+    # The seed grows into the target and its film thins by the area it
+    # gains: start it thick enough to be FILM_THICKNESS_AT_TARGET on average
+    # once the bubble has the target's area.
+    seed_area = triangle_area(bf.fetch(p.seed))
+    target_area = triangle_area(bf.fetch(simple.Contour(Input=p.reader, ContourBy=["POINTS", "TargetMask"],
+                                                        Isosurfaces=[0.5], ComputeScalars=0)))
+    if seed_area > 0 and target_area > 0:
+        p.flow.InitialThickness = min(FILM_THICKNESS_AT_TARGET * target_area / seed_area, 1e5)
     view = make_view_3d(p, [args.size, args.size], target_volume)
     track = {"time": [], "vertices": [], "volume_error": []}
     pvd = []
     centroids = []
+    liquid = []
+    last = None
     every = max(1, len(times) // 10)
     for k, t in enumerate(times):
         view.ViewTime = t
@@ -261,6 +322,10 @@ def run_3d(args):
             sys.stderr.write("demo: the simulation stopped at t = %g (see the error above)\n" % t)
             return 1
         write_surface(poly, out, k, t, pvd)
+        os.makedirs(os.path.join(out, "mesh"), exist_ok=True)
+        film_export.write_ply(poly, os.path.join(out, "mesh", "bubble_%04d.ply" % k))
+        liquid.append(film_value(poly, "LiquidVolume"))
+        last = poly
         track["time"].append(t)
         track["vertices"].append(n)
         track["volume_error"].append(abs(volume - target_volume) / target_volume)
@@ -269,6 +334,8 @@ def run_3d(args):
             bf.log("frame %d/%d  t = %.2f  %d vertices  volume error %.1e  %.1f s"
                    % (k, len(times) - 1, t, n, track["volume_error"][-1], time.time() - start))
     write_pvd(os.path.join(out, "bubble.pvd"), pvd)
+    film_export.write_gltf(last, os.path.join(out, "final.gltf"))
+    thickness = last.GetPointData().GetArray("FilmThickness").GetRange()
     movie = write_outputs(view, out, args.size, len(times))
 
     probe = simple.BubbleShapeMetrics(Input=p.flow, Target=p.field)
@@ -295,9 +362,16 @@ def run_3d(args):
         "track": track,
         "wall_time_s": time.time() - start,
         "animation": movie,
+        "film": {"initial_thickness_nm": p.flow.InitialThickness, "diffusion": p.flow.FilmDiffusion,
+                 "thickness_nm_min": thickness[0],
+                 "thickness_nm_max": thickness[1],
+                 "liquid_relative_change_max": max(abs(v / liquid[0] - 1.0) for v in liquid),
+                 "ply_frames": len(liquid), "gltf": "final.gltf"},
     }
     metrics.update(result)
     bf.write_json(os.path.join(out, "metrics.json"), metrics)
+    bf.log("film %.0f to %.0f nm, liquid kept to %.1e; wrote final.gltf and mesh/bubble_NNNN.ply"
+           % (thickness[0], thickness[1], metrics["film"]["liquid_relative_change_max"]))
     bf.log("done in %.1f s: IoU %.4f, Hausdorff %.2f vox, mean distance %.2f vox, volume error "
            "%.1e, %d vertices: %s -> %s"
            % (metrics["wall_time_s"], result["iou"], result["hausdorff_vox"],

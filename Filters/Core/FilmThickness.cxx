@@ -40,6 +40,11 @@ bool ValidateFilmParameters(const FilmParameters& p, std::string& error)
     error = "DrainageRate must be a finite number of time units, 0 or more (0: no drainage)";
     return false;
   }
+  if (!(p.Diffusion >= 0.0) || !FiniteNumber(p.Diffusion))
+  {
+    error = "the film's Diffusion must be a finite number of world units^2 per time, 0 or more (0: none)";
+    return false;
+  }
   return true;
 }
 
@@ -303,6 +308,59 @@ void RescaleLiquid(const SurfaceMesh& mesh, const HalfedgeTopology& topology, co
   for (std::size_t v = 0; v < nv; ++v)
   {
     liquid[v] *= before[static_cast<std::size_t>(component[v])];
+  }
+}
+
+void DiffuseFilm(const SurfaceMesh& mesh, const HalfedgeTopology& topology, const double* halfWeight,
+  const std::vector<double>& area, double D, double dt, std::vector<double>& liquid,
+  std::vector<double>& scratch)
+{
+  const std::size_t nv = mesh.X.size(), nh = 3 * mesh.Triangles.size();
+  if (!(D > 0.0) || !(dt > 0.0) || liquid.size() != nv || area.size() != nv)
+  {
+    return;
+  }
+  // The stable substep: D dt_s sum_j w_ij / A_i <= 0.45 at every vertex.
+  scratch.assign(nv, 0.0);
+  for (std::size_t h = 0; h < nh; ++h)
+  {
+    const std::size_t o = topology.Opposite[h];
+    if (h < o)
+    {
+      const double w = std::max(0.0, halfWeight[h] + halfWeight[o]);
+      scratch[HalfedgeOrigin(mesh, h)] += w;
+      scratch[HalfedgeTarget(mesh, h)] += w;
+    }
+  }
+  double rate = 0.0;
+  for (std::size_t v = 0; v < nv; ++v)
+  {
+    if (area[v] > 0.0)
+    {
+      rate = std::max(rate, D * scratch[v] / area[v]);
+    }
+  }
+  const int substeps = static_cast<int>(std::min(256.0, std::max(1.0, std::ceil(dt * rate / 0.45))));
+  const double ds = dt / substeps;
+  std::vector<double>& h = scratch;
+  for (int k = 0; k < substeps; ++k)
+  {
+    for (std::size_t v = 0; v < nv; ++v)
+    {
+      h[v] = area[v] > 0.0 ? liquid[v] / area[v] : 0.0;
+    }
+    for (std::size_t e = 0; e < nh; ++e)
+    {
+      const std::size_t o = topology.Opposite[e];
+      if (e < o)
+      {
+        const double w = std::max(0.0, halfWeight[e] + halfWeight[o]);
+        const std::size_t i = HalfedgeOrigin(mesh, e), j = HalfedgeTarget(mesh, e);
+        const double flux = D * ds * w * (h[i] - h[j]);
+        liquid[i] -= flux;
+        liquid[j] += flux;
+      }
+    }
   }
 }
 

@@ -75,6 +75,13 @@ struct FilmParameters
   /// Time units: a DrainageReferenceThickness film slides at DrainageRate
   /// |g_t| world units per time unit.
   double DrainageRate{ 1.0 };
+  /// World units^2 per time: the film's thickness evens out along it as by
+  /// diffusion, dh/dt = Diffusion x (surface Laplacian of h), the stand-in
+  /// for the Marangoni flow with which a real film resists being thinned in
+  /// one place (a thinner film has the higher tension and draws liquid in).
+  /// An l-th spherical harmonic of h on a sphere of radius R decays as
+  /// exp(-Diffusion l (l + 1) t / R^2). 0 (default): none.
+  double Diffusion{ 0.0 };
 };
 
 /// False with a message a user can act on: InitialThickness not positive
@@ -126,6 +133,18 @@ void LumpedAreas(const SurfaceMesh& mesh, const HalfedgeTopology& topology, std:
  */
 void RescaleLiquid(const SurfaceMesh& mesh, const HalfedgeTopology& topology, const double* factor,
   std::vector<double>& liquid);
+
+/**
+ * Diffusion of the thickness along the film for a time dt (explicit, in as
+ * many substeps as keep it stable and positive, at most 256): across each
+ * edge (i, j) the flux D max(0, w_ij) (h_i - h_j) with w_ij the edge's
+ * cotangent weight (halfWeight[h] + halfWeight[opposite h], the solver's),
+ * h = liquid / area. Antisymmetric, so each bubble's liquid is unchanged to
+ * rounding. Nothing to do for D or dt not positive.
+ */
+void DiffuseFilm(const SurfaceMesh& mesh, const HalfedgeTopology& topology, const double* halfWeight,
+  const std::vector<double>& area, double D, double dt, std::vector<double>& liquid,
+  std::vector<double>& scratch);
 
 /**
  * One explicit drainage step of length dt (see the file comment) on the

@@ -721,7 +721,8 @@ void SurfaceSolver::StretchFilm()
       (a * (e * r2 - r1 * f) - b * (b * r2 - r1 * d) + r0 * (b * f - e * d)) / det };
   }
   LumpedAreas(m, this->Topology, this->FilmFaceArea2, this->FilmArea, this->ThreadCount());
-  std::vector<double>& factor = this->FilmArea; // reused in place
+  std::vector<double>& factor = this->FilmFactor;
+  factor.resize(nv);
   for (std::size_t v = 0; v < nv; ++v)
   {
     const Vec3& n = this->Normal[v];
@@ -739,9 +740,13 @@ void SurfaceSolver::StretchFilm()
       const double h = this->Liquid[v] / this->Mass[v];
       stretch = h > FilmFloorThickness ? std::max(stretch, FilmFloorThickness / h) : 1.0;
     }
-    factor[v] = this->Mass[v] > 0.0 ? stretch * factor[v] / this->Mass[v] : 1.0;
+    factor[v] = this->Mass[v] > 0.0 ? stretch * this->FilmArea[v] / this->Mass[v] : 1.0;
   }
   RescaleLiquid(m, this->Topology, factor.data(), this->Liquid);
+  // Marangoni-like spreading on the step's cotangent weights (before the
+  // move: O(dt) from the new ones; the flux is antisymmetric either way).
+  DiffuseFilm(m, this->Topology, this->HalfWeight.data(), this->FilmArea, this->Film.Diffusion, dt,
+    this->Liquid, this->FilmFactor);
 }
 
 SurfaceSolver::Status SurfaceSolver::CorrectAndMove()

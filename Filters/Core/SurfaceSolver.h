@@ -197,7 +197,7 @@ private:
   /// The film's liquid per vertex (empty: no film), and its drainage buffers.
   std::vector<double> Liquid;
   FilmDrainage Drainage;
-  std::vector<double> FilmArea, FilmFaceArea2;
+  std::vector<double> FilmArea, FilmFaceArea2, FilmFactor;
   const SurfaceDrive* DriveSource{ nullptr };
   int Threads{ 0 };
   TensionSolve Method{ TensionSolve::ConjugateGradient };

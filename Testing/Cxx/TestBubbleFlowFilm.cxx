@@ -231,6 +231,13 @@ TEST(BubbleFlowFilm, BadParametersAreErrorsWithTheReason)
   }
   {
     FreeBubble run;
+    run.Flow->SetFilmDiffusion(-1.0);
+    MessageCatcher messages(run.Flow);
+    EXPECT_EQ(run.At(0.0)->GetNumberOfPoints(), 0);
+    EXPECT_TRUE(messages.ErrorContains("Diffusion")) << messages.All();
+  }
+  {
+    FreeBubble run;
     run.Flow->SetDrainageRate(-1.0);
     MessageCatcher messages(run.Flow);
     EXPECT_EQ(run.At(0.0)->GetNumberOfPoints(), 0);

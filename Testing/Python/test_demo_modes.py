@@ -386,6 +386,84 @@ if m:
     check_outputs("--text Hi", out, m, bubbles=3)
 
 # --- ./scripts/demo --3d: the default 3D target, and an STL of the user's ------------
+def check_film_exports(label, out, m, n):
+    """The soap film (issue 22): its liquid kept, and the renderer exports,
+    final.gltf and mesh/bubble_NNNN.ply, read back by VTK's own readers with
+    the last frame's points, colours and thickness."""
+    from vtkmodules.util import numpy_support as ns
+    from vtkmodules.vtkIOGeometry import vtkGLTFReader
+    from vtkmodules.vtkIOPLY import vtkPLYReader
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+    film = m.get("film", {})
+    check(film.get("liquid_relative_change_max", 1) <= 1e-9,
+          "%s: the film's liquid is kept to 1e-9 over the run (%s)"
+          % (label, film.get("liquid_relative_change_max")))
+    check(10.0 <= film.get("thickness_nm_min", 0) < film.get("thickness_nm_max", 0) <= 3000.0,
+          "%s: the last film is between 10 nm and 3 um and not uniform (%s to %s nm)"
+          % (label, film.get("thickness_nm_min"), film.get("thickness_nm_max")))
+    plys = sorted(f for f in os.listdir(os.path.join(out, "mesh"))) \
+        if os.path.isdir(os.path.join(out, "mesh")) else []
+    check(len(plys) == n and all(f.endswith(".ply") for f in plys),
+          "%s: one PLY per frame in mesh/ (%d, %d frames)" % (label, len(plys), n))
+    vtp = os.path.join(out, "bubble", "bubble_0_%d.vtp" % (n - 1))
+    if not plys or not os.path.isfile(vtp):
+        return
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(vtp)
+    r.Update()
+    last = r.GetOutput()
+    xyz = ns.vtk_to_numpy(last.GetPoints().GetData())
+    rgb = ns.vtk_to_numpy(last.GetPointData().GetArray("FilmColor")).astype(float)
+    h = ns.vtk_to_numpy(last.GetPointData().GetArray("FilmThickness"))
+    scale = float(np.abs(xyz).max())
+    # PLY: vtkPLYReader gives the points and the colours ("RGB")
+    ply = vtkPLYReader()
+    ply.SetFileName(os.path.join(out, "mesh", plys[-1]))
+    ply.Update()
+    p = ply.GetOutput()
+    same = p.GetNumberOfPoints() == len(xyz) and p.GetNumberOfCells() == last.GetNumberOfCells()
+    check(same, "%s: %s has the last frame's %d points and %d triangles (read %d, %d)"
+          % (label, plys[-1], len(xyz), last.GetNumberOfCells(), p.GetNumberOfPoints(),
+             p.GetNumberOfCells()))
+    if same:
+        dx = np.abs(ns.vtk_to_numpy(p.GetPoints().GetData()) - xyz).max()
+        colors = p.GetPointData().GetArray("RGB")
+        dc = np.abs(ns.vtk_to_numpy(colors).astype(float) - rgb).max() if colors else 1e9
+        check(dx <= 1e-6 * scale and dc == 0, "%s: the PLY's points (to %.1e) and colours "
+              "(to %s) are the frame's" % (label, dx, dc))
+        # the thickness, an extra vertex property VTK's reader skips: read it here
+        with open(os.path.join(out, "mesh", plys[-1]), "rb") as f:
+            data = f.read()
+        head = data[:data.index(b"end_header\n") + len(b"end_header\n")]
+        names = [line.split()[-1] for line in head.decode().splitlines()
+                 if line.startswith("property float") or line.startswith("property uchar")]
+        check(names[:7] == ["x", "y", "z", "red", "green", "blue", "film_thickness"],
+              "%s: the PLY's vertex properties are x y z red green blue film_thickness (%s)"
+              % (label, names[:7]))
+        vertex = np.dtype([("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("r", "u1"), ("g", "u1"),
+                           ("b", "u1"), ("h", "<f4")])
+        got = np.frombuffer(data, dtype=vertex, count=len(xyz), offset=len(head))
+        dh = np.abs(got["h"] - h).max() / h.max()
+        check(dh <= 1e-6, "%s: the PLY's film_thickness is the frame's (to %.1e)" % (label, dh))
+    # glTF: vtkGLTFReader gives the mesh and its COLOR_0 (normalised to [0, 1])
+    g = vtkGLTFReader()
+    g.SetFileName(os.path.join(out, "final.gltf"))
+    g.Update()
+    it = g.GetOutput().NewIterator()
+    it.InitTraversal()
+    mesh = None if it.IsDoneWithTraversal() else it.GetCurrentDataObject()
+    ok = mesh is not None and mesh.GetNumberOfPoints() == len(xyz)
+    check(ok, "%s: final.gltf holds the last frame's %d points (read %s)"
+          % (label, len(xyz), mesh.GetNumberOfPoints() if mesh else None))
+    if ok:
+        dx = np.abs(ns.vtk_to_numpy(mesh.GetPoints().GetData()) - xyz).max()
+        c = mesh.GetPointData().GetArray("COLOR_0")
+        dc = np.abs(255.0 * ns.vtk_to_numpy(c)[:, :3] - rgb).max() if c and c.GetNumberOfTuples() \
+            else 1e9
+        check(dx <= 1e-6 * scale and dc <= 0.5, "%s: final.gltf's points (to %.1e) and colours "
+              "(to %.2f of 255) are the last frame's" % (label, dx, dc))
+
+
 def check_3d(label, out, m, target):
     check(m.get("mode") == "3d" and m.get("target") == target,
           "%s: metrics say mode 3d, target %s" % (label, target))
@@ -413,6 +491,7 @@ def check_3d(label, out, m, target):
     check(len(m.get("track", {}).get("volume_error", [])) == n and
           max(m["track"]["volume_error"] or [1]) <= 1e-3,
           "%s: the volume error of every frame is tracked and <= 1e-3" % label)
+    check_film_exports(label, out, m, n)
     if len(frames) == n and n > 1:
         # the coloured bubble grows inside the gray target (R = G = B nearly)
         def bubble_px(frame):

@@ -148,6 +148,13 @@ TEST(FilmThickness, ParametersAreValidated)
   q = On();
   q.InitialThicknessGradient = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(ValidateFilmParameters(q, error));
+  for (double bad : { -0.5, std::numeric_limits<double>::quiet_NaN() })
+  {
+    q = On();
+    q.Diffusion = bad;
+    EXPECT_FALSE(ValidateFilmParameters(q, error)) << bad;
+    EXPECT_NE(error.find("Diffusion"), std::string::npos) << error;
+  }
 
   // The solver refuses to step with them, and a thickness of the wrong length.
   SurfaceSolver s;
@@ -348,6 +355,61 @@ TEST(FilmThickness, StretchingStopsAtTheFloor)
   EXPECT_GT(thinnest, 0.9 * FilmFloorThickness);
   EXPECT_LT(thinnest, 1.1 * FilmFloorThickness); // it did reach the floor
   EXPECT_LT(std::abs(s.LiquidVolume() / L0 - 1.0), 1e-12);
+}
+
+// Diffusion against theory: on a sphere of radius R an l-th spherical
+// harmonic of the thickness decays as exp(-D l (l + 1) t / R^2). Measured
+// by projecting h onto z (l = 1) and onto P2(z) (l = 2) on a still sphere;
+// the liquid is exact throughout.
+TEST(FilmThickness, DiffusionDecaysSphericalHarmonicsAtTheirRates)
+{
+  const double R = 1.0, D = 0.05, T = 5.0;
+  const SurfaceMesh sphere = SettledSphere(12, false, 5000);
+  for (int l : { 1, 2 })
+  {
+    SurfaceSolver s;
+    FilmParameters f = On();
+    f.Diffusion = D;
+    s.SetFilmParameters(f);
+    s.SetParameters(Physics(0.01, 4.0, false));
+    std::string error;
+    ASSERT_TRUE(s.SetSurface(sphere, {}, error)) << error;
+    auto shape = [l](const Vec3& x) {
+      const double u = x.z / Norm(x);
+      return l == 1 ? u : 0.5 * (3.0 * u * u - 1.0);
+    };
+    // h = 500 + 100 Y_l
+    std::vector<double> h0(s.Surface().X.size());
+    for (std::size_t v = 0; v < h0.size(); ++v)
+    {
+      h0[v] = 500.0 + 100.0 * shape(s.Surface().X[v]);
+    }
+    ASSERT_TRUE(s.SetFilmThickness(h0, error)) << error;
+    auto amplitude = [&]() {
+      const std::vector<double> h = s.FilmThickness();
+      const std::vector<double> a = VertexAreas(s.Surface());
+      double num = 0.0, den = 0.0;
+      for (std::size_t v = 0; v < h.size(); ++v)
+      {
+        const double y = shape(s.Surface().X[v]);
+        num += a[v] * (h[v] - 500.0) * y;
+        den += a[v] * y * y;
+      }
+      return num / den;
+    };
+    const double a0 = amplitude(), L0 = s.LiquidVolume();
+    const int steps = static_cast<int>(std::lround(T / 0.01));
+    for (int k = 0; k < steps; ++k)
+    {
+      ASSERT_EQ(s.Step(), SurfaceSolver::Status::Ok) << s.LastError();
+    }
+    const double measured = amplitude() / a0, theory = std::exp(-D * l * (l + 1) * T / (R * R));
+    RecordProperty(l == 1 ? "decay_l1" : "decay_l2", Sci(measured));
+    RecordProperty(l == 1 ? "theory_l1" : "theory_l2", Sci(theory));
+    // measured 0.6064 / 0.6065 (l = 1) and 0.2235 / 0.2231 (l = 2)
+    EXPECT_NEAR(measured, theory, 0.005 * theory) << "l = " << l;
+    EXPECT_LT(std::abs(s.LiquidVolume() / L0 - 1.0), 1e-12);
+  }
 }
 
 /// The same push everywhere: the bubble translates without deforming.
