@@ -132,7 +132,9 @@ def commit():
         return subprocess.run(["git"] + list(a), cwd=ROOT, stdout=subprocess.PIPE,
                               stderr=subprocess.DEVNULL, universal_newlines=True).stdout.strip()
     rev = git("rev-parse", "--short", "HEAD") or "unknown"
-    dirty = git("status", "--porcelain", "--untracked-files=no")
+    # bench-all's own outputs (the pages and the plot it writes) do not make
+    # the measured code dirty: only changes elsewhere are reported
+    dirty = git("status", "--porcelain", "--untracked-files=no", "--", ".", ":!docs", ":!Data/Gallery")
     return rev + (" with uncommitted changes" if dirty else "")
 
 
