@@ -157,8 +157,12 @@ def benchmark_table(path):
     with open(path) as f:
         data = json.load(f)
     rows = data.get("benchmarks", [])
-    if any(r.get("aggregate_name") for r in rows):
+    if any(r.get("aggregate_name") == "median" for r in rows):
         rows = [r for r in rows if r.get("aggregate_name") == "median"]
+    else:
+        # no repetitions: the runs themselves (not a complexity fit's BigO
+        # and RMS rows, which would otherwise leave the table empty)
+        rows = [r for r in rows if r.get("run_type") != "aggregate"]
     skip = {"name", "run_name", "run_type", "repetitions", "repetition_index", "threads",
             "iterations", "real_time", "cpu_time", "time_unit", "family_index",
             "per_family_instance_index", "aggregate_name", "aggregate_unit", "label",
