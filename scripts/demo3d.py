@@ -138,6 +138,26 @@ def triangle_area(poly):
                          - (b - a)[:, [2, 0, 1]] * (c - a)[:, [1, 2, 0]]) ** 2).sum(axis=1) ** 0.5).sum())
 
 
+def soap_film(p, target_volume):
+    """The demo's soap film on the pipeline's Bubble Flow (FILM_* above):
+    SimulateFilm, an InitialThickness that is FILM_THICKNESS_AT_TARGET once
+    the seed has grown to the target's area, FilmDiffusion scaled to the
+    target's size."""
+    radius = (3.0 * target_volume / (4.0 * math.pi)) ** (1.0 / 3.0) if target_volume > 0 else 1.0
+    p.flow.SimulateFilm = 1
+    p.flow.FilmDiffusion = FILM_DIFFUSION_PER_RADIUS2 * radius * radius
+    # The seed grows into the target and its film thins by the area it
+    # gains: start it thick enough to be FILM_THICKNESS_AT_TARGET on average
+    # once the bubble has the target's area.
+    seed_area = triangle_area(bf.fetch(p.seed))
+    surface = simple.Contour(Input=p.reader, ContourBy=["POINTS", "TargetMask"], Isosurfaces=[0.5],
+                             ComputeScalars=0)
+    target_area = triangle_area(bf.fetch(surface))
+    simple.Delete(surface)
+    if seed_area > 0 and target_area > 0:
+        p.flow.InitialThickness = min(FILM_THICKNESS_AT_TARGET * target_area / seed_area, 1e5)
+
+
 def film_value(poly, name):
     """A one-value field data array of a Bubble Flow output (NaN if none)."""
     a = poly.GetFieldData().GetArray(name)
@@ -293,17 +313,7 @@ def run_3d(args):
            % (os.path.basename(args.target), dims[0], dims[1], dims[2], voxel, len(times), times[-1]))
     simple.SaveData(os.path.join(out, "field.vti"), proxy=p.field, **bf.XML_WRITE_OPTIONS)
 
-    radius = (3.0 * target_volume / (4.0 * math.pi)) ** (1.0 / 3.0) if target_volume > 0 else 1.0
-    p.flow.SimulateFilm = 1
-    p.flow.FilmDiffusion = FILM_DIFFUSION_PER_RADIUS2 * radius * radius
-    # The seed grows into the target and its film thins by the area it
-    # gains: start it thick enough to be FILM_THICKNESS_AT_TARGET on average
-    # once the bubble has the target's area.
-    seed_area = triangle_area(bf.fetch(p.seed))
-    target_area = triangle_area(bf.fetch(simple.Contour(Input=p.reader, ContourBy=["POINTS", "TargetMask"],
-                                                        Isosurfaces=[0.5], ComputeScalars=0)))
-    if seed_area > 0 and target_area > 0:
-        p.flow.InitialThickness = min(FILM_THICKNESS_AT_TARGET * target_area / seed_area, 1e5)
+    soap_film(p, target_volume)
     view = make_view_3d(p, [args.size, args.size], target_volume)
     track = {"time": [], "vertices": [], "volume_error": []}
     pvd = []

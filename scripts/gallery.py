@@ -6,7 +6,7 @@ Run through ./scripts/gallery (which installs, builds and starts this under
 pvpython and Xvfb). Usage:
   gallery.py [--out DIR] [--targets NAME ...] [--flow NAME]
              [--strip-frames N] [--gif-frames N] [--gif-size PX]
-             [--no-motion] [--no-morph]
+             [--no-motion] [--no-morph] [--no-film3d]
 
 Writes into DIR (default Data/Gallery/, the pictures README shows):
   gallery.png  every target of Data/Targets (sorted by name) in a grid: the
@@ -24,6 +24,12 @@ Writes into DIR (default Data/Gallery/, the pictures README shows):
                gray target the moving mask at each frame's time, each
                labelled with t and the IoU with the moving mask (skip with
                --no-motion)
+  film3d.png   one 3D bubble taking Data/Targets3D/jack.vti as a soap film,
+               the demo's pipeline and look (scripts/demo3d.py): FILM3D_TIMES
+               frames from the thick white seed through the interference
+               colours appearing as it grows to the settled film, each
+               labelled with t and the film's thickness range (skip with
+               --no-film3d)
   morph.png    the keyframed targets of Data/Examples/bubbleflow_morph.png.series
                (circle, heart, star; TargetInterpolation Linear): the seed, then
                for each keyframe the end of its hold (settled) and, between
@@ -51,6 +57,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bubbleflow_pipeline as bf  # noqa: E402
 import demo  # noqa: E402  (make_view: the demo's look, shared on purpose)
+import demo3d  # noqa: E402  (the 3D demo's soap film and view, shared on purpose)
 
 from paraview import servermanager, simple  # noqa: E402
 
@@ -75,6 +82,9 @@ MOTION_FRAMES = 6
 MORPH_SERIES = os.path.join(EXAMPLES_DIR, "bubbleflow_morph.png.series")
 MORPH_SEED = {"Center": [127.5, 127.5, 0.0], "Radius": 40.0}
 MORPH_FLOW = {"TargetInterpolation": "Linear", "NumberOfFrames": 140}
+# film3d.png: the 3D demo's target and frames (its times are whole time units).
+FILM3D_TARGET = os.path.join(bf.ROOT, "Data", "Targets3D", "jack.vti")
+FILM3D_TIMES = (5.0, 12.0, 20.0, 60.0)
 
 # Layout in pixels (the checker's contract, see the docstring).
 CELL = 300
@@ -510,6 +520,37 @@ def make_morph(out, tmp):
     return dest, "%d x %d, %d frames" % (w, h, len(cells))
 
 
+def make_film3d(out, tmp):
+    """film3d.png: one 3D bubble taking the jack as a soap film, the demo's
+    pipeline and look (demo3d: build_pipeline_3d, soap_film, make_view_3d):
+    FILM3D_FRAMES frames from the thick white seed to the settled film."""
+    start = time.time()
+    p = bf.build_pipeline_3d(FILM3D_TARGET)
+    _, _, target_volume = demo3d.field_geometry(p.field)
+    demo3d.soap_film(p, target_volume)
+    view = demo3d.make_view_3d(p, [STRIP_CELL, STRIP_CELL], target_volume)
+    times = list(p.times)
+    cells, labels = [], []
+    for j, t_want in enumerate(FILM3D_TIMES):
+        t = min(times, key=lambda x: abs(x - t_want))
+        view.ViewTime = t
+        p.flow.UpdatePipeline(t)
+        poly = bf.fetch(p.flow, t)
+        h = poly.GetPointData().GetArray("FilmThickness")
+        if not poly.GetNumberOfPoints() or h is None:
+            raise RuntimeError("the 3D film's simulation stopped before t = %g" % t)
+        lo, hi = h.GetRange()
+        cells.append(shoot(view, t, os.path.join(tmp, "film3d_%02d.png" % j), STRIP_CELL))
+        labels.append("t = %g   %.0f\u2013%.0f nm" % (t, lo, hi))
+        bf.log("film3d: t = %g  film %.0f to %.0f nm" % (t, lo, hi))
+    dest = os.path.join(out, "film3d.png")
+    title = "a 3D bubble taking the jack as a soap film: thinning as it grows, interference colours"
+    w, h = compose(cells, labels, STRIP_CELL, title, dest, len(cells))
+    simple.Delete(view)
+    bf.log("film3d: strip (%.1f s)" % (time.time() - start))
+    return dest, "%d x %d, %d frames" % (w, h, len(cells))
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description="Render README's pictures of BubbleFlow.")
     ap.add_argument("--out", default=DEFAULT_OUT, help="output folder (default Data/Gallery/)")
@@ -523,6 +564,7 @@ def main(argv):
     ap.add_argument("--gif-size", type=int, default=256, help="GIF size in pixels (default 256)")
     ap.add_argument("--no-motion", action="store_true", help="do not write motion.png")
     ap.add_argument("--no-morph", action="store_true", help="do not write morph.png")
+    ap.add_argument("--no-film3d", action="store_true", help="do not write film3d.png")
     args = ap.parse_args(argv)
     if args.strip_frames < 2:
         return fail("--strip-frames must be at least 2 (got %d)" % args.strip_frames)
@@ -555,6 +597,8 @@ def main(argv):
             check_readable(MOTION_TARGET)
         if not args.no_morph:
             check_readable(MORPH_SERIES)
+        if not args.no_film3d and not os.path.isfile(FILM3D_TARGET):
+            raise ValueError("the 3D target of film3d.png is missing: %s" % FILM3D_TARGET)
     except (ValueError, RuntimeError) as e:
         return fail(str(e))
     try:
@@ -573,6 +617,8 @@ def main(argv):
             report(make_motion(out, tmp))
         if not args.no_morph:
             report(make_morph(out, tmp))
+        if not args.no_film3d:
+            report(make_film3d(out, tmp))
     except (ValueError, RuntimeError) as e:
         return fail(str(e))
     finally:

@@ -8,9 +8,12 @@
 # of the same volume (kept exactly), and with little attenuation it
 # overshoots and oscillates about it in the l = 2 mode, omega^2 =
 # sigma (l - 1)(l + 2) / R^2 (METHOD.md section 7: about 4.5 time units per
-# period here), slowly damped. The bubble is drawn with the project's bubble
-# preset: translucent, specular, coloured by mean curvature through a
-# thin-film palette, on a dark background.
+# period here), slowly damped. It carries a soap film (SimulateFilm): 700 nm
+# at mid-height, thinner toward the top, draining slowly under a small
+# gravity along -z, stretched and gathered as the bubble oscillates. It is
+# drawn with the soap-film preset: the film's own interference colour
+# (FilmColor, Map Scalars off), translucent and strongly specular, on a dark
+# background; seen from above, the bands are rings.
 #
 # Laid out as the states ParaView itself writes (File > Save State, .py).
 # Open it with
@@ -136,28 +139,28 @@ flow.Attenuation = 0.3
 flow.TimeStep = 0.05
 flow.StepsPerFrame = 4
 flow.NumberOfFrames = 150
+# The soap film: 700 nm at mid-height, 400 nm thinner per unit of height
+# (390 nm at the top, 1010 at the bottom), draining under 0.02 per time^2
+# (a 1 um film slides 0.02 units per time unit along the slope).
+flow.SimulateFilm = 1
+flow.InitialThickness = 700.0
+flow.InitialThicknessGradient = -400.0
+flow.Gravity = [0.0, 0.0, -0.02]
 
 # ----------------------------------------------------------------
 # setup the visualization in view 'renderView1'
 # ----------------------------------------------------------------
-# The bubble preset: translucent, specular, a thin-film palette on the mean
-# curvature H (2/R on a sphere), its range fixed around the sphere's value
-# so that colours show where the film bends more or less than the sphere.
+# The soap-film preset: the film's interference colour as it is (FilmColor,
+# unsigned char RGB, Map Scalars off: no colour map), translucent, a strong
+# tight highlight.
 flowDisplay = simple.Show(flow, renderView1, "GeometryRepresentation")
 flowDisplay.Representation = "Surface"
-simple.ColorBy(flowDisplay, ("POINTS", "Curvature"))
-filmLUT = simple.GetColorTransferFunction("Curvature")
-filmLUT.RGBPoints = [1.2, 0.85, 0.55, 0.95,
-                     1.7, 0.35, 0.55, 0.95,
-                     2.0, 0.35, 0.85, 0.95,
-                     2.3, 0.55, 0.95, 0.55,
-                     3.0, 0.95, 0.85, 0.35]
-filmLUT.AutomaticRescaleRangeMode = "Never"
-filmLUT.RescaleTransferFunction(1.2, 3.0)
+simple.ColorBy(flowDisplay, ("POINTS", "FilmColor"))
+flowDisplay.MapScalars = 0
 flowDisplay.SetScalarBarVisibility(renderView1, False)
-flowDisplay.Opacity = 0.6
-flowDisplay.Specular = 0.8
-flowDisplay.SpecularPower = 60.0
+flowDisplay.Opacity = 0.45
+flowDisplay.Specular = 1.0
+flowDisplay.SpecularPower = 100.0
 flowDisplay.Interpolation = "Gouraud"
 
 # The source and its helpers stay in the pipeline browser but are not drawn.

@@ -27,6 +27,7 @@ import numpy as np
 CELL, COLUMNS, MARGIN, GAP, LABEL, TITLE = 300, 3, 12, 12, 28, 36
 INSET, INSET_PAD = 84, 4
 STRIP_CELL, STRIP_FRAMES = 220, 6
+FILM3D_FRAMES = 4  # film3d.png: the jack's soap film at t = 5, 12, 20, 60
 GIF_SIZE = 256
 # motion.png: 6 frames over the motion of Data/Examples/bubbleflow_motion.py
 # (star.png 30 px left, 40 px up and turned 45 degrees counter-clockwise);
@@ -260,6 +261,43 @@ def series_keyframes(series):
     return [n for i, n in enumerate(names) if i == 0 or names[i - 1] != n]
 
 
+def saturated(cell, tol=12, saturation=40):
+    """Pixels of a 3D film cell that are coloured (not the dark background,
+    not the gray target, not white), and their hues in degrees."""
+    rgb = cell.astype(np.int16)
+    bg = rgb[2, 2]
+    drawn = np.any(np.abs(rgb - bg) > tol, axis=2)
+    mx, mn = rgb.max(axis=2), rgb.min(axis=2)
+    sat = drawn & ((mx - mn) > saturation)
+    r, g, b = [rgb[..., k][sat].astype(float) for k in range(3)]
+    hue = (np.degrees(np.arctan2(np.sqrt(3.0) * (g - b), 2.0 * r - g - b)) + 360.0) % 360.0
+    return int(sat.sum()), hue
+
+
+def check_film3d(path):
+    """film3d.png: FILM3D_FRAMES frames of the jack's soap film; the thick
+    young film is white, the settled one shows interference colours of
+    several hues."""
+    img = read_rgb(path)
+    n = FILM3D_FRAMES
+    w = 2 * MARGIN + n * STRIP_CELL + (n - 1) * GAP
+    h = TITLE + MARGIN + STRIP_CELL + LABEL + MARGIN
+    if not check(img.shape[:2] == (h, w), "film3d.png is %d x %d for %d frames (got %d x %d)"
+                 % (w, h, n, img.shape[1], img.shape[0])):
+        return
+    cells = [cell_of(img, k, STRIP_CELL, n) for k in range(n)]
+    first, _ = saturated(cells[0])
+    last, hue = saturated(cells[-1])
+    bins = np.histogram(hue, bins=12, range=(0.0, 360.0))[0] if last else np.zeros(12)
+    hues = int((bins > 0.03 * max(1, last)).sum())
+    print("film3d: coloured px first %d, last %d; hue bins over 3 %%: %d" % (first, last, hues))
+    check(last > 3000, "film3d: the settled film is coloured (%d coloured px)" % last)
+    check(first < 0.3 * max(1, last), "film3d: the young thick film is white, not coloured (%d "
+          "coloured px, %d in the last frame)" % (first, last))
+    check(hues >= 3, "film3d: the settled film shows several interference hues (%d of 12 hue bins "
+          "hold over 3 %% of its coloured pixels)" % hues)
+
+
 def check_morph(path, series):
     """The morph: the seed inside the first target, each keyframe's settled
     frame with the bubble on that target's outline, the frames between two
@@ -342,11 +380,12 @@ def main(argv):
     rc, text = run(cmd, 240)
     check(rc == 0, "scripts/gallery succeeded (exit status %s)" % rc)
     files = {f: os.path.join(out, f)
-             for f in ("gallery.png", "strip.png", "flow.gif", "motion.png", "morph.png")}
+             for f in ("gallery.png", "strip.png", "flow.gif", "motion.png", "morph.png",
+                       "film3d.png")}
     for f, path in files.items():
         there = os.path.isfile(path) and os.path.getsize(path) > 0
         check(there and ("wrote " + path) in text, "%s written and reported" % f)
-    for f in ("gallery.png", "strip.png", "motion.png", "morph.png"):
+    for f in ("gallery.png", "strip.png", "motion.png", "morph.png", "film3d.png"):
         if os.path.isfile(files[f]):
             check(os.path.getsize(files[f]) < 1024 * 1024, "%s is %d KB (< 1 MB)"
                   % (f, os.path.getsize(files[f]) // 1024))
@@ -360,15 +399,18 @@ def main(argv):
         check_motion(files["motion.png"])
     if os.path.isfile(files["morph.png"]):
         check_morph(files["morph.png"], args.morph_series)
+    if os.path.isfile(files["film3d.png"]):
+        check_film3d(files["film3d.png"])
 
     # --no-motion --no-morph: the other pictures only (one small target).
     skip_out = out + "-skip"
     shutil.rmtree(skip_out, ignore_errors=True)
     rc, text = run([args.gallery, "--out", skip_out, "--targets", "circle", "--flow", "circle",
-                    "--gif-frames", "2", "--no-motion", "--no-morph"], 120)
+                    "--gif-frames", "2", "--no-motion", "--no-morph", "--no-film3d"], 120)
     written = sorted(os.listdir(skip_out)) if os.path.isdir(skip_out) else []
     check(rc == 0 and written == ["flow.gif", "gallery.png", "strip.png"],
-          "--no-motion --no-morph write gallery.png, strip.png and flow.gif only (exit status %s, "
+          "--no-motion --no-morph --no-film3d write gallery.png, strip.png and flow.gif only "
+          "(exit status %s, "
           "wrote %s)" % (rc, written))
 
     # Bad input: a clear message, a failing exit status, nothing written.
