@@ -342,9 +342,8 @@ public:
   /// Output: point arrays FilmThickness (nm) and FilmColor (the interference
   /// colour as unsigned char RGB: colour by it with MapScalars off), field
   /// data LiquidVolume. An input with a FilmThickness point array (a
-  /// previous run's output) continues that film. Default off (carrying it
-  /// costs more than a tenth of a step; the soap-film look turns it on);
-  /// ignored for 2D bubbles.
+  /// previous run's output) continues that film. Default on (carried
+  /// without gravity it costs about 6 % of a step); ignored for 2D bubbles.
   vtkSetMacro(SimulateFilm, vtkTypeBool);
   vtkGetMacro(SimulateFilm, vtkTypeBool);
   vtkBooleanMacro(SimulateFilm, vtkTypeBool);
@@ -409,7 +408,7 @@ protected:
   vtkTypeBool UseTargetMotionPose = 1;
   int OutputMode = BUBBLES;
   vtkTypeBool Equilibrate = 0;
-  vtkTypeBool SimulateFilm = 0;
+  vtkTypeBool SimulateFilm = 1;
   double InitialThickness = 500.0;
   double InitialThicknessGradient = 0.0;
   double Gravity[3] = { 0.0, 0.0, 0.0 };

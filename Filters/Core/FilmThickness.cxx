@@ -119,23 +119,6 @@ double TotalLiquid(const std::vector<double>& liquid)
   return sum + compensation;
 }
 
-void RedistributeLiquid(std::size_t count, const std::size_t* vertices, const double* thickness,
-  const double* newArea, double total, double* liquid)
-{
-  double weight = 0.0, area = 0.0;
-  for (std::size_t k = 0; k < count; ++k)
-  {
-    weight += thickness[k] * newArea[k];
-    area += newArea[k];
-  }
-  const bool byThickness = weight > 0.0;
-  const double scale = byThickness ? total / weight : (area > 0.0 ? total / area : 0.0);
-  for (std::size_t k = 0; k < count; ++k)
-  {
-    liquid[vertices[k]] = scale * (byThickness ? thickness[k] * newArea[k] : newArea[k]);
-  }
-}
-
 void LumpedAreas(const SurfaceMesh& mesh, const HalfedgeTopology& topology, std::vector<double>& faceArea2,
   std::vector<double>& areas, int threads)
 {
@@ -268,46 +251,6 @@ void FilmDrainage::Step(const SurfaceMesh& mesh, const HalfedgeTopology& topolog
       e = opp[before];
     } while (e != h0);
     V[jv] += change;
-  }
-}
-
-void RescaleLiquid(const SurfaceMesh& mesh, const HalfedgeTopology& topology, const double* factor,
-  std::vector<double>& liquid)
-{
-  const std::size_t nv = mesh.X.size();
-  if (liquid.size() != nv || nv == 0)
-  {
-    return;
-  }
-  int components = 1;
-  for (int c : mesh.Component)
-  {
-    components = std::max(components, c + 1);
-  }
-  // Per bubble: the liquid before and after the factors (double sums of
-  // positive terms: relative rounding about 1e-16 sqrt(n), far below the
-  // 1e-9 asked of conservation).
-  std::vector<double> before(static_cast<std::size_t>(components), 0.0),
-    after(static_cast<std::size_t>(components), 0.0);
-  std::vector<int> component(nv, 0);
-  for (std::size_t v = 0; v < nv; ++v)
-  {
-    const std::size_t h = topology.VertexHalfedge[v];
-    const std::size_t f = h / 3;
-    component[v] = f < mesh.Component.size() ? mesh.Component[f] : 0;
-    const std::size_t c = static_cast<std::size_t>(component[v]);
-    before[c] += liquid[v];
-    const double f_v = std::isfinite(factor[v]) && factor[v] > 0.0 ? factor[v] : 1.0;
-    liquid[v] *= f_v;
-    after[c] += liquid[v];
-  }
-  for (std::size_t c = 0; c < before.size(); ++c)
-  {
-    before[c] = after[c] > 0.0 ? before[c] / after[c] : 1.0; // the scale
-  }
-  for (std::size_t v = 0; v < nv; ++v)
-  {
-    liquid[v] *= before[static_cast<std::size_t>(component[v])];
   }
 }
 

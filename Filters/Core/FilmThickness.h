@@ -5,11 +5,11 @@
  * gravity with the liquid conserved exactly (METHOD.md section 10, the
  * reduced model; issue 22).
  *
- * VTK-free. The state is the liquid volume V_i of each vertex (nm times
- * world area); the thickness is h_i = V_i / A_i with A_i the vertex's lumped
- * (barycentric) area, a third of its triangles' areas. A film stretched by
- * s^2 in area thins by 1 / s^2, and the total liquid sum V_i only changes
- * by what drainage moves between vertices (nothing, to rounding).
+ * VTK-free. The liquid of a vertex is V_i = h_i A_i (nm times world area)
+ * with h_i its thickness and A_i its lumped (barycentric) area, a third of
+ * its triangles' areas. A film stretched by s^2 in area thins by 1 / s^2,
+ * and each bubble's liquid sum V_i only changes by what drainage and
+ * spreading move between its vertices (nothing, to rounding).
  *
  * Drainage is a vertex-centred finite-volume step on the barycentric dual
  * cells (METHOD.md: lubrication flux q = rho g_t h^3 / (3 mu)): in each
@@ -23,15 +23,15 @@
  * FilmFloorThickness. Explicit in time: accurate while the film slides less
  * than an edge per step; positive (above the floor) whatever the step.
  *
- * Remeshing (SurfaceRemesh.cxx) keeps the liquid: a split's new vertex
- * takes from the edge's two ends what their lost area held at their own
- * thickness; a flip or a collapse shares the liquid of the vertices it
- * touches among them by RedistributeLiquid; relaxation slides vertices
- * along the film, so they keep their thickness (RescaleLiquid). The flow
- * moves the vertices as material points only along the normal: the film
- * thins by the area its normal motion adds (exp(-H d_n)), and a tangential
- * drift of the mesh does not change it (RescaleLiquid again). Each bubble's
- * sum V_i is unchanged to rounding.
+ * The solver (SurfaceSolver) carries the thickness h per vertex and each
+ * bubble's liquid: remeshing carries h as it carries velocities (a split's
+ * mean, a collapse's mean; relaxation and flips slide vertices along the
+ * film, which keeps h); the flow moves each point as its bubble translates
+ * plus its normal motion, and the film thins by the area that normal
+ * motion adds (h *= exp(-H d_n)), so a tangential drift of the mesh does
+ * not change it; at each step's geometry each bubble's h is rescaled so
+ * that sum h_i A_i is the bubble's liquid exactly, and drainage and
+ * spreading move liquid between vertices there (none in or out).
  */
 #ifndef bubbleflow_FilmThickness_h
 #define bubbleflow_FilmThickness_h
@@ -54,11 +54,11 @@ constexpr double DrainageReferenceThickness = 1000.0;
 
 struct FilmParameters
 {
-  /// Carry, drain and output the film thickness. Off by default: carrying
-  /// it costs more than a tenth of a 3D step (BM_SurfaceStepFilm: 20 ms a
-  /// step at 1e5 vertices, 29 ms carried, 38 ms drained, one thread), the
-  /// bar for a default; the soap-film look turns it on.
-  bool Enabled{ false };
+  /// Carry, drain and output the film thickness. On by default: carried
+  /// without gravity it costs under a tenth of a 3D step (BM_SurfaceStepFilm
+  /// at 1e5 vertices, one thread: 20.1 ms off, 21.4 carried); draining
+  /// costs about half a step more, and Gravity is 0 by default.
+  bool Enabled{ true };
   /// Thickness when the simulation starts, nm (> 0).
   double InitialThickness{ 500.0 };
   /// Initial thickness change per world unit of height along -Gravity
@@ -104,35 +104,10 @@ std::vector<double> FilmThicknessFromLiquid(const std::vector<double>& liquid, c
 /// must not be limited by its own rounding).
 double TotalLiquid(const std::vector<double>& liquid);
 
-/**
- * The one rule by which remeshing moves liquid. The `count` vertices of a
- * local operation (a flip's four corners, a collapse's two rings) share
- * `total` (their liquid before it, that of a removed vertex included) in
- * proportion to thickness[k] * newArea[k]: liquid[vertices[k]] =
- * total * w_k / sum w (by area alone if every weight is zero). The sum is
- * unchanged to rounding; a uniform thickness stays uniform, thinned by the
- * patch's area ratio if the operation changed its area.
- */
-void RedistributeLiquid(std::size_t count, const std::size_t* vertices, const double* thickness,
-  const double* newArea, double total, double* liquid);
-
 /// Vertex areas of `mesh` through its corner table (each vertex gathers its
 /// ring: parallel, deterministic). faceArea2 receives twice each triangle's area.
 void LumpedAreas(const SurfaceMesh& mesh, const HalfedgeTopology& topology, std::vector<double>& faceArea2,
   std::vector<double>& areas, int threads);
-
-/**
- * Multiplies each vertex's liquid by factor[v] and then scales each bubble's
- * (connected component's) liquid back to its total before: the rule by
- * which the film follows mesh motion that is not the film's own. A vertex
- * slid along the surface (remeshing's relaxation, the tangential drift of a
- * discrete flow) keeps its thickness with factor = A_after / A_before; a
- * film stretched by the flow's normal motion thins with factor =
- * exp(-H d_n) A_after / A_before (dA / A = H d_n). Each bubble's liquid is
- * unchanged to rounding and a uniform film stays uniform exactly.
- */
-void RescaleLiquid(const SurfaceMesh& mesh, const HalfedgeTopology& topology, const double* factor,
-  std::vector<double>& liquid);
 
 /**
  * Diffusion of the thickness along the film for a time dt (explicit, in as

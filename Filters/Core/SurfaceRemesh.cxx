@@ -6,8 +6,6 @@
  */
 #include "SurfaceSolver.h"
 
-#include "FilmThickness.h"
-
 #include <algorithm>
 
 namespace bubbleflow
@@ -36,11 +34,6 @@ struct RemeshScratch
   std::vector<unsigned char> Flags;
   std::vector<unsigned> Stamp;
   unsigned StampValue{ 0 };
-  /// Film liquid (FilmThickness.h): lumped vertex areas kept up to date by
-  /// every operation, and the patch of the current operation.
-  std::vector<double> Area, FaceArea2, PatchThickness, PatchArea;
-  std::vector<std::size_t> Patch, PatchFaces;
-  double PatchLiquid{ 0.0 };
 };
 
 RemeshScratch& Scratch()
@@ -52,7 +45,7 @@ RemeshScratch& Scratch()
 class Remesher
 {
 public:
-  Remesher(SurfaceMesh& mesh, HalfedgeTopology& topology, double L, std::vector<double>* liquid)
+  Remesher(SurfaceMesh& mesh, HalfedgeTopology& topology, double L, std::vector<double>* thickness)
     : M(mesh)
     , T(topology)
     , Split2(SplitRatio * SplitRatio * L * L)
@@ -69,22 +62,12 @@ public:
     , Stamp(S.Stamp)
     , StampValue(S.StampValue)
     , Ring(S.Ring)
-    , Liquid(liquid && liquid->size() == mesh.X.size() ? liquid : nullptr)
+    , H(thickness && thickness->size() == mesh.X.size() ? thickness : nullptr)
   {
     this->VertexParent.clear();
     this->FaceParent.clear();
     this->Touched.clear();
     this->M.V.resize(this->M.X.size(), Vec3{});
-  }
-
-  /// The lumped areas the liquid's thickness is measured against (once per
-  /// pass; the operations then update them locally).
-  void BeginLiquid(int threads)
-  {
-    if (this->Liquid)
-    {
-      LumpedAreas(this->M, this->T, this->S.FaceArea2, this->S.Area, threads);
-    }
   }
 
   /// One parallel pass over the triangles marks what may need work (long
@@ -229,18 +212,6 @@ public:
   void Relax(int threads);
 
 private:
-  double TriangleArea(const Triangle& t) const { return 0.5 * Norm(this->FaceCross(t)); }
-  /// Liquid around an operation on the faces in S.PatchFaces: before it
-  /// changes them, each corner's thickness (with `merged` given, `into`
-  /// takes the thickness of the two together), the patch's liquid, and the
-  /// areas with those faces taken out.
-  void LiquidBefore(std::size_t merged = None, std::size_t into = None);
-  /// After it: the areas with the faces' new shapes (dead faces add
-  /// nothing), and the patch's liquid shared out (RedistributeLiquid); the
-  /// removed vertex keeps none. A collapse's two faces are dead; a flip
-  /// (after Compact, when DeadFace is stale) has none.
-  void LiquidAfter(std::size_t removed = None);
-
   std::size_t Opp(std::size_t h) const { return this->T.Opposite[h]; }
   std::size_t Org(std::size_t h) const { return HalfedgeOrigin(this->M, h); }
   std::size_t Dst(std::size_t h) const { return HalfedgeTarget(this->M, h); }
@@ -302,86 +273,10 @@ private:
   std::vector<unsigned>& Stamp;
   unsigned& StampValue;
   std::vector<std::size_t>& Ring;
-  /// Liquid per vertex, or nullptr: no film.
-  std::vector<double>* Liquid;
+  /// The film's thickness per vertex (FilmThickness.h), carried as the
+  /// velocities are; nullptr: no film.
+  std::vector<double>* H;
 };
-
-void Remesher::LiquidBefore(std::size_t merged, std::size_t into)
-{
-  RemeshScratch& s = this->S;
-  std::vector<double>& V = *this->Liquid;
-  s.Patch.clear();
-  for (std::size_t f : s.PatchFaces)
-  {
-    for (std::size_t v : this->M.Triangles[f])
-    {
-      if (std::find(s.Patch.begin(), s.Patch.end(), v) == s.Patch.end())
-      {
-        s.Patch.push_back(v);
-      }
-    }
-  }
-  s.PatchThickness.resize(s.Patch.size());
-  s.PatchLiquid = 0.0;
-  for (std::size_t k = 0; k < s.Patch.size(); ++k)
-  {
-    const std::size_t v = s.Patch[k];
-    const double a = s.Area[v];
-    s.PatchThickness[k] = a > 0.0 ? V[v] / a : 0.0;
-    if (v == into && merged != None)
-    {
-      const double both = a + s.Area[merged];
-      s.PatchThickness[k] = both > 0.0 ? (V[v] + V[merged]) / both : 0.0;
-    }
-    s.PatchLiquid += V[v];
-  }
-  for (std::size_t f : s.PatchFaces)
-  {
-    const Triangle& t = this->M.Triangles[f];
-    const double third = this->TriangleArea(t) / 3.0;
-    for (std::size_t v : t)
-    {
-      s.Area[v] -= third;
-    }
-  }
-}
-
-void Remesher::LiquidAfter(std::size_t removed)
-{
-  RemeshScratch& s = this->S;
-  std::vector<double>& V = *this->Liquid;
-  for (std::size_t f : s.PatchFaces)
-  {
-    if (removed != None && this->DeadFace[f])
-    {
-      continue;
-    }
-    const Triangle& t = this->M.Triangles[f];
-    const double third = this->TriangleArea(t) / 3.0;
-    for (std::size_t v : t)
-    {
-      s.Area[v] += third;
-    }
-  }
-  std::size_t kept = 0;
-  s.PatchArea.resize(s.Patch.size());
-  for (std::size_t k = 0; k < s.Patch.size(); ++k)
-  {
-    const std::size_t v = s.Patch[k];
-    if (v == removed)
-    {
-      s.Area[v] = 0.0;
-      V[v] = 0.0;
-      continue;
-    }
-    s.Area[v] = std::max(0.0, s.Area[v]);
-    s.Patch[kept] = v;
-    s.PatchThickness[kept] = s.PatchThickness[k];
-    s.PatchArea[kept] = s.Area[v];
-    ++kept;
-  }
-  RedistributeLiquid(kept, s.Patch.data(), s.PatchThickness.data(), s.PatchArea.data(), s.PatchLiquid, V.data());
-}
 
 void Remesher::Split(std::size_t h)
 {
@@ -393,28 +288,15 @@ void Remesher::Split(std::size_t h)
   const std::size_t oBC = this->Opp(NextHalfedge(h)), oCA = this->Opp(PrevHalfedge(h));
   const std::size_t oAD = this->Opp(NextHalfedge(g)), oDB = this->Opp(PrevHalfedge(g));
   const std::size_t m = this->M.X.size();
-  if (this->Liquid)
-  {
-    // The midpoint halves both triangles: a and b each give the new vertex
-    // a sixth of the two triangles' area, with their liquid at their own
-    // thickness (c and d keep theirs).
-    std::vector<double>& V = *this->Liquid;
-    std::vector<double>& A = this->S.Area;
-    const double given = (this->TriangleArea(this->M.Triangles[f0]) + this->TriangleArea(this->M.Triangles[f1])) / 6.0;
-    const double fromA = A[a] > 0.0 ? V[a] * std::min(1.0, given / A[a]) : 0.0;
-    const double fromB = A[b] > 0.0 ? V[b] * std::min(1.0, given / A[b]) : 0.0;
-    V[a] -= fromA;
-    V[b] -= fromB;
-    V.push_back(fromA + fromB);
-    A[a] = std::max(0.0, A[a] - given);
-    A[b] = std::max(0.0, A[b] - given);
-    A.push_back(2.0 * given);
-  }
   this->VertexParent.push_back(a);
   this->FaceParent.push_back(f0);
   this->FaceParent.push_back(f1);
   this->M.X.push_back(0.5 * (this->M.X[a] + this->M.X[b]));
   this->M.V.push_back(0.5 * (this->M.V[a] + this->M.V[b]));
+  if (this->H)
+  {
+    this->H->push_back(0.5 * ((*this->H)[a] + (*this->H)[b]));
+  }
   this->T.VertexHalfedge.push_back(None);
   const std::size_t f2 = this->M.Triangles.size(), f3 = f2 + 1;
   this->M.Triangles.resize(f2 + 2);
@@ -529,19 +411,6 @@ bool Remesher::TryCollapse(std::size_t h)
   const std::size_t a = this->Org(h), b = this->Dst(h);
   const std::size_t c = this->Org(PrevHalfedge(h)), d = this->Org(PrevHalfedge(g));
   const Vec3 p = 0.5 * (this->M.X[a] + this->M.X[b]);
-  if (this->Liquid)
-  {
-    this->S.PatchFaces.clear();
-    for (std::size_t s = 0; s < this->Ring.size(); ++s)
-    {
-      const std::size_t f = this->Ring[s] / 3;
-      if (s < valenceA || (f != f0 && f != f1))
-      {
-        this->S.PatchFaces.push_back(f);
-      }
-    }
-    this->LiquidBefore(a, b);
-  }
   // Faces around a now use b; the two faces of the edge disappear and their
   // outer neighbours are linked across.
   for (std::size_t s = 0; s < valenceA; ++s)
@@ -559,16 +428,16 @@ bool Remesher::TryCollapse(std::size_t h)
   vh[d] = x2;
   vh[a] = None;
   this->M.V[b] = 0.5 * (this->M.V[a] + this->M.V[b]);
+  if (this->H)
+  {
+    (*this->H)[b] = 0.5 * ((*this->H)[a] + (*this->H)[b]);
+  }
   this->M.X[b] = p;
   this->DeadFace[f0] = this->DeadFace[f1] = 1;
   this->DeadVertex[a] = 1;
   for (std::size_t r : this->Ring)
   {
     this->Touched.push_back(r / 3);
-  }
-  if (this->Liquid)
-  {
-    this->LiquidAfter(a);
   }
   return true;
 }
@@ -621,11 +490,6 @@ bool Remesher::TryFlip(std::size_t h)
   } while (e != hc);
   const std::size_t oBC = this->Opp(NextHalfedge(h)), oCA = this->Opp(PrevHalfedge(h));
   const std::size_t oAD = this->Opp(NextHalfedge(g)), oDB = this->Opp(PrevHalfedge(g));
-  if (this->Liquid)
-  {
-    this->S.PatchFaces.assign({ f0, f1 });
-    this->LiquidBefore();
-  }
   this->M.Triangles[f0] = { a, d, c };
   this->M.Triangles[f1] = { d, b, c };
   this->Link(3 * f0, oAD);
@@ -638,10 +502,6 @@ bool Remesher::TryFlip(std::size_t h)
   vh[d] = 3 * f0 + 1;
   vh[c] = 3 * f0 + 2;
   vh[b] = 3 * f1 + 1;
-  if (this->Liquid)
-  {
-    this->LiquidAfter();
-  }
   return true;
 }
 
@@ -721,20 +581,17 @@ void Remesher::Compact()
     }
     comp2[i] = this->M.Component[f];
   }
-  // Swapped, not copied: the old storage is the next call's scratch.
-  if (this->Liquid)
+  if (this->H)
   {
-    static thread_local std::vector<double> liquid2, area2;
-    liquid2.resize(liveVertices);
-    area2.resize(liveVertices);
+    static thread_local std::vector<double> h2;
+    h2.resize(liveVertices);
     for (std::size_t i = 0; i < liveVertices; ++i)
     {
-      liquid2[i] = (*this->Liquid)[vertexOrder[i]];
-      area2[i] = this->S.Area[vertexOrder[i]];
+      h2[i] = (*this->H)[vertexOrder[i]];
     }
-    this->Liquid->swap(liquid2);
-    this->S.Area.swap(area2);
+    this->H->swap(h2);
   }
+  // Swapped, not copied: the old storage is the next call's scratch.
   this->M.X.swap(x2);
   this->M.V.swap(v2);
   this->M.Triangles.swap(tri2);
@@ -818,26 +675,11 @@ void Remesher::Relax(int threads)
     moved[v] = x + RelaxWeight * (delta - Dot(delta, n) * n);
   }
   this->M.X.swap(movedBuffer);
-  if (this->Liquid)
-  {
-    // Relaxation slides vertices along the film: each keeps its thickness
-    // (the solver's flow likewise counts only normal motion as stretching,
-    // so a vertex pulled back by tension does not ratchet its thickness).
-    std::vector<double>& before = this->S.Area;
-    static thread_local std::vector<double> afterBuffer, faceBuffer;
-    LumpedAreas(this->M, this->T, faceBuffer, afterBuffer, threads);
-    for (std::size_t v = 0; v < nv; ++v)
-    {
-      before[v] = before[v] > 0.0 ? afterBuffer[v] / before[v] : 1.0;
-    }
-    RescaleLiquid(this->M, this->T, before.data(), *this->Liquid);
-    before.swap(afterBuffer);
-  }
 }
 } // namespace
 
 RemeshStats RemeshSurface(
-  SurfaceMesh& mesh, HalfedgeTopology& topology, double L, int threads, std::vector<double>* liquid)
+  SurfaceMesh& mesh, HalfedgeTopology& topology, double L, int threads, std::vector<double>* thickness)
 {
   RemeshStats stats;
   if (!(L > 0.0) || mesh.Triangles.empty())
@@ -845,8 +687,7 @@ RemeshStats RemeshSurface(
     return stats;
   }
   const int t = threads > 0 ? threads : 1;
-  Remesher r(mesh, topology, L, liquid);
-  r.BeginLiquid(t);
+  Remesher r(mesh, topology, L, thickness);
   r.Classify(t);
   r.SplitPass(stats);
   r.CollapsePass(stats);

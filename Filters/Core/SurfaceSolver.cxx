@@ -179,13 +179,43 @@ bool SurfaceSolver::SetSurface(const SurfaceMesh& mesh, const std::vector<double
   this->Steps = 0;
   this->Iterations = 0;
   this->Error.clear();
-  this->Liquid.clear();
-  if (this->Film.Enabled)
-  {
-    this->Liquid = InitialFilmLiquid(this->Mesh, this->Film);
-  }
+  this->StartFilm();
   this->UpdateDiagnostics();
   return true;
+}
+
+void SurfaceSolver::StartFilm()
+{
+  this->Thickness.clear();
+  this->LiquidTotal.clear();
+  if (this->Film.Enabled && !this->Mesh.X.empty())
+  {
+    this->SetFilmFromLiquid(InitialFilmLiquid(this->Mesh, this->Film));
+  }
+}
+
+void SurfaceSolver::SetFilmFromLiquid(const std::vector<double>& liquid)
+{
+  this->Thickness = FilmThicknessFromLiquid(liquid, VertexAreas(this->Mesh));
+  this->LiquidTotal.assign(static_cast<std::size_t>(std::max(1, ComponentCount(this->Mesh))), 0.0);
+  const std::vector<int> component = this->VertexComponents();
+  for (std::size_t v = 0; v < liquid.size(); ++v)
+  {
+    this->LiquidTotal[static_cast<std::size_t>(component[v])] += liquid[v];
+  }
+}
+
+std::vector<int> SurfaceSolver::VertexComponents() const
+{
+  std::vector<int> component(this->Mesh.X.size(), 0);
+  for (std::size_t t = 0; t < this->Mesh.Triangles.size(); ++t)
+  {
+    for (std::size_t v : this->Mesh.Triangles[t])
+    {
+      component[v] = this->Mesh.Component[t];
+    }
+  }
+  return component;
 }
 
 void SurfaceSolver::SetFilmParameters(const FilmParameters& p)
@@ -193,11 +223,12 @@ void SurfaceSolver::SetFilmParameters(const FilmParameters& p)
   this->Film = p;
   if (!p.Enabled)
   {
-    this->Liquid.clear();
+    this->Thickness.clear();
+    this->LiquidTotal.clear();
   }
-  else if (this->Liquid.size() != this->Mesh.X.size())
+  else if (this->Thickness.size() != this->Mesh.X.size())
   {
-    this->Liquid = InitialFilmLiquid(this->Mesh, p);
+    this->StartFilm();
   }
 }
 
@@ -219,17 +250,42 @@ bool SurfaceSolver::SetFilmThickness(const std::vector<double>& thicknessNm, std
     }
   }
   this->Film.Enabled = true;
-  this->Liquid = FilmLiquidFromThickness(this->Mesh, thicknessNm);
+  this->SetFilmFromLiquid(FilmLiquidFromThickness(this->Mesh, thicknessNm));
   return true;
+}
+
+std::vector<double> SurfaceSolver::FilmLiquid() const
+{
+  // The thickness carried through the step, scaled per bubble so that its
+  // liquid at the current positions is the bubble's total exactly.
+  if (this->Thickness.empty() || this->Thickness.size() != this->Mesh.X.size())
+  {
+    return {};
+  }
+  std::vector<double> liquid = FilmLiquidFromThickness(this->Mesh, this->Thickness);
+  const std::vector<int> component = this->VertexComponents();
+  std::vector<double> sum(this->LiquidTotal.size(), 0.0);
+  for (std::size_t v = 0; v < liquid.size(); ++v)
+  {
+    sum[static_cast<std::size_t>(component[v])] += liquid[v];
+  }
+  for (std::size_t v = 0; v < liquid.size(); ++v)
+  {
+    const std::size_t c = static_cast<std::size_t>(component[v]);
+    liquid[v] *= sum[c] > 0.0 ? this->LiquidTotal[c] / sum[c] : 1.0;
+  }
+  return liquid;
 }
 
 std::vector<double> SurfaceSolver::FilmThickness() const
 {
-  if (this->Liquid.size() != this->Mesh.X.size())
-  {
-    return {};
-  }
-  return FilmThicknessFromLiquid(this->Liquid, VertexAreas(this->Mesh));
+  const std::vector<double> liquid = this->FilmLiquid();
+  return liquid.empty() ? liquid : FilmThicknessFromLiquid(liquid, VertexAreas(this->Mesh));
+}
+
+double SurfaceSolver::LiquidVolume() const
+{
+  return TotalLiquid(this->FilmLiquid());
 }
 
 double SurfaceSolver::TargetVolumeAt(int component, double t) const
@@ -720,9 +776,7 @@ void SurfaceSolver::StretchFilm()
       (a * (r1 * g - f * r2) - r0 * (b * g - f * d) + d * (b * r2 - r1 * d)) / det,
       (a * (e * r2 - r1 * f) - b * (b * r2 - r1 * d) + r0 * (b * f - e * d)) / det };
   }
-  LumpedAreas(m, this->Topology, this->FilmFaceArea2, this->FilmArea, this->ThreadCount());
-  std::vector<double>& factor = this->FilmFactor;
-  factor.resize(nv);
+  double* h = this->Thickness.data();
   for (std::size_t v = 0; v < nv; ++v)
   {
     const Vec3& n = this->Normal[v];
@@ -732,21 +786,65 @@ void SurfaceSolver::StretchFilm()
     // exp(x); a step stretches by a small fraction: the series to x^3 is
     // exact to 1e-10 below |x| = 0.01 and far cheaper.
     double stretch = std::abs(x) < 0.01 ? 1.0 + x * (1.0 + x * (0.5 + x / 6.0)) : std::exp(x);
-    if (this->Mass[v] > 0.0 && stretch < 1.0)
+    if (stretch < 1.0)
     {
       // Stretching thins a film to the black film's floor, no further (as
-      // drainage); what it would have taken stays there, and the bubble's
-      // total is kept by the rescale.
-      const double h = this->Liquid[v] / this->Mass[v];
-      stretch = h > FilmFloorThickness ? std::max(stretch, FilmFloorThickness / h) : 1.0;
+      // drainage); the bubble's total is kept by the next rescale.
+      stretch = h[v] > FilmFloorThickness ? std::max(stretch, FilmFloorThickness / h[v]) : 1.0;
     }
-    factor[v] = this->Mass[v] > 0.0 ? stretch * this->FilmArea[v] / this->Mass[v] : 1.0;
+    h[v] *= stretch;
   }
-  RescaleLiquid(m, this->Topology, factor.data(), this->Liquid);
-  // Marangoni-like spreading on the step's cotangent weights (before the
-  // move: O(dt) from the new ones; the flux is antisymmetric either way).
-  DiffuseFilm(m, this->Topology, this->HalfWeight.data(), this->FilmArea, this->Film.Diffusion, dt,
-    this->Liquid, this->FilmFactor);
+}
+
+void SurfaceSolver::ConserveAndSpreadFilm()
+{
+  // At the step's geometry (after remeshing; Mass the lumped areas): each
+  // bubble's thickness scaled so that its liquid is its total exactly (the
+  // remeshing's averages, the relaxation and the last move's tangential
+  // drift kept thickness, not liquid), then drainage and spreading as
+  // liquid on these areas (both move liquid between vertices, none in or out).
+  const std::size_t nv = this->Mesh.X.size();
+  const std::size_t nc = this->LiquidTotal.size();
+  std::vector<double> scale(nc, 0.0);
+  double* h = this->Thickness.data();
+  for (std::size_t v = 0; v < nv; ++v)
+  {
+    scale[static_cast<std::size_t>(this->VertexComponent[v])] += h[v] * this->Mass[v];
+  }
+  for (std::size_t c = 0; c < nc; ++c)
+  {
+    scale[c] = scale[c] > 0.0 ? this->LiquidTotal[c] / scale[c] : 1.0;
+  }
+  for (std::size_t v = 0; v < nv; ++v)
+  {
+    h[v] *= scale[static_cast<std::size_t>(this->VertexComponent[v])];
+  }
+  const bool drains = this->Film.DrainageRate > 0.0 && Norm(this->Film.Gravity) > 0.0;
+  const bool spreads = this->Film.Diffusion > 0.0;
+  if (!drains && !spreads)
+  {
+    return;
+  }
+  std::vector<double>& liquid = this->FilmLiquidScratch;
+  liquid.resize(nv);
+  for (std::size_t v = 0; v < nv; ++v)
+  {
+    liquid[v] = h[v] * this->Mass[v];
+  }
+  const double dt = this->Params.TimeStep;
+  if (drains)
+  {
+    this->Drainage.Step(this->Mesh, this->Topology, this->Film, dt, liquid, this->ThreadCount());
+  }
+  if (spreads)
+  {
+    DiffuseFilm(this->Mesh, this->Topology, this->HalfWeight.data(), this->Mass, this->Film.Diffusion, dt, liquid,
+      this->FilmScratch);
+  }
+  for (std::size_t v = 0; v < nv; ++v)
+  {
+    h[v] = this->Mass[v] > 0.0 ? liquid[v] / this->Mass[v] : h[v];
+  }
 }
 
 SurfaceSolver::Status SurfaceSolver::CorrectAndMove()
@@ -813,17 +911,17 @@ SurfaceSolver::Status SurfaceSolver::Step()
     this->Error = err;
     return Status::BadParameters;
   }
-  if (this->Film.Enabled && this->Liquid.size() != this->Mesh.X.size())
+  if (this->Film.Enabled && this->Thickness.size() != this->Mesh.X.size())
   {
-    this->Liquid = InitialFilmLiquid(this->Mesh, this->Film);
+    this->StartFilm();
   }
-  std::vector<double>* liquid = this->Film.Enabled ? &this->Liquid : nullptr;
+  std::vector<double>* thickness = this->Film.Enabled ? &this->Thickness : nullptr;
   const SolverParameters& p = this->Params;
   const double L = p.EdgeLength > 0.0 ? p.EdgeLength : this->EdgeLength;
   this->Remeshed = RemeshStats{};
   if (p.Remesh)
   {
-    this->Remeshed = RemeshSurface(this->Mesh, this->Topology, L, this->ThreadCount(), liquid);
+    this->Remeshed = RemeshSurface(this->Mesh, this->Topology, L, this->ThreadCount(), thickness);
   }
   const std::size_t nv = this->Mesh.X.size();
   if (nv > std::max(RunawayMinimumVertices, RunawayGrowthFactor * this->InitialVertexCount) ||
@@ -836,6 +934,10 @@ SurfaceSolver::Status SurfaceSolver::Step()
     return Status::Runaway;
   }
   this->ComputeGeometry();
+  if (thickness)
+  {
+    this->ConserveAndSpreadFilm();
+  }
   this->ComputeDriveAcceleration();
   if (!this->SolveTension())
   {
@@ -847,10 +949,9 @@ SurfaceSolver::Status SurfaceSolver::Step()
   {
     return st;
   }
-  if (liquid)
+  if (thickness)
   {
     this->StretchFilm();
-    this->Drainage.Step(this->Mesh, this->Topology, this->Film, p.TimeStep, this->Liquid, this->ThreadCount());
   }
   ++this->Steps;
   this->CurrentTime = static_cast<double>(this->Steps) * p.TimeStep;

@@ -18,9 +18,10 @@
  *      of x*), d the root nearest zero of the cubic V(d) = target, toward the
  *      bubble's absolute target volume (so errors never accumulate);
  *   3. v = exp(-Attenuation dt) (x_new - x) / dt;
- *   4. with a film (FilmParameters::Enabled): the film's liquid per vertex
- *      moved with the vertices (and through the remeshing of step 0) is
- *      drained by gravity at the new positions (FilmDrainage).
+ *   4. with a film (FilmParameters::Enabled): the thickness carried per
+ *      vertex through the remeshing of step 0 is rescaled per bubble to
+ *      its liquid at the step's geometry, drained and spread there, and
+ *      thinned by the move's own stretching (FilmThickness.h).
  * Shares SolverParameters with BubbleSolver: SurfaceTension, Attenuation,
  * TimeStep, EdgeLength, Remesh, AreaRampTime (the target volume ramps from
  * the start volume like the 2D area), DrivingStrength and NormalForceOnly
@@ -75,15 +76,15 @@ struct RemeshStats
  * the area-weighted centroid of each vertex's ring (velocities kept).
  * Components are preserved; the enclosed volumes change slightly (the
  * solver's next correction restores them).
- * With `liquid` (the film's liquid per vertex, FilmThickness.h; same size
- * as mesh.X, else ignored) the liquid follows: a split's new vertex takes
- * from the edge's ends what their lost area held at their thickness, a
- * collapse and a flip share their patch's liquid by RedistributeLiquid,
- * relaxation keeps each vertex's liquid. Each bubble's sum is unchanged to
- * rounding.
+ * With `thickness` (the film's thickness per vertex, FilmThickness.h;
+ * same size as mesh.X, else ignored) the thickness is carried as the
+ * velocities are: a split's new vertex takes its edge's mean, a collapse
+ * leaves the mean of the two, relaxation and flips keep it. The liquid is
+ * not conserved here: the solver rescales each bubble's thickness to its
+ * liquid at the next step's geometry.
  */
 RemeshStats RemeshSurface(SurfaceMesh& mesh, HalfedgeTopology& topology, double L, int threads = 0,
-  std::vector<double>* liquid = nullptr);
+  std::vector<double>* thickness = nullptr);
 
 /// How step 1's sparse system is solved (the benchmark compares them).
 enum class TensionSolve : int
@@ -124,12 +125,14 @@ public:
   /// Continues a film of this thickness per vertex (nm, one per vertex of
   /// Surface(), finite and >= 0); enables the film. False with a message otherwise.
   bool SetFilmThickness(const std::vector<double>& thicknessNm, std::string& error);
-  /// Liquid per vertex (nm x world area; empty without a film).
-  const std::vector<double>& FilmLiquid() const { return this->Liquid; }
+  /// Liquid per vertex at the current positions (nm x world area; empty
+  /// without a film): the carried thickness times the lumped areas, scaled
+  /// per bubble to the bubble's liquid.
+  std::vector<double> FilmLiquid() const;
   /// Thickness per vertex at the current positions, nm (empty without a film).
   std::vector<double> FilmThickness() const;
   /// The total liquid, sum of FilmLiquid (compensated sum; 0 without a film).
-  double LiquidVolume() const { return TotalLiquid(this->Liquid); }
+  double LiquidVolume() const;
 
   /// Not owned; it must outlive the solver's use of it (copies share it). nullptr: tension only.
   void SetDrive(const SurfaceDrive* drive) { this->DriveSource = drive; }
@@ -190,14 +193,25 @@ private:
   Status CorrectAndMove();
   /// Step 4's carrying of the film through the move (FilmThickness.h).
   void StretchFilm();
+  /// The film at the step's geometry: each bubble's liquid restored, then
+  /// drainage and spreading.
+  void ConserveAndSpreadFilm();
+  /// A film of InitialThickness (none when the film is off).
+  void StartFilm();
+  /// Thickness and per-bubble totals from liquid per vertex.
+  void SetFilmFromLiquid(const std::vector<double>& liquid);
+  /// The bubble (component) of each vertex.
+  std::vector<int> VertexComponents() const;
   int ThreadCount() const;
 
   SolverParameters Params;
   FilmParameters Film;
-  /// The film's liquid per vertex (empty: no film), and its drainage buffers.
-  std::vector<double> Liquid;
+  /// The film's thickness per vertex (nm; empty: no film), carried through
+  /// remeshing and moves, and each bubble's liquid, which only the user
+  /// changes; drainage and spreading buffers.
+  std::vector<double> Thickness, LiquidTotal;
   FilmDrainage Drainage;
-  std::vector<double> FilmArea, FilmFaceArea2, FilmFactor;
+  std::vector<double> FilmLiquidScratch, FilmScratch;
   const SurfaceDrive* DriveSource{ nullptr };
   int Threads{ 0 };
   TensionSolve Method{ TensionSolve::ConjugateGradient };

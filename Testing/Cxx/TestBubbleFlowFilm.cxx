@@ -196,10 +196,18 @@ TEST(BubbleFlowFilm, AWrittenOutputContinuesItsFilm)
     1e-9 * FieldValue(out, "LiquidVolume"));
 }
 
-TEST(BubbleFlowFilm, OffByDefaultMeansNoFilmArrays)
+TEST(BubbleFlowFilm, OnByDefaultAndOffMeansNoFilmArrays)
 {
+  // A 3D bubble gets its film without asking (Bubble Flow's defaults).
+  vtkNew<vtkBubbleSeedSource> seed;
+  seed->SetDimension(3);
+  seed->SetRadius(10.0);
   vtkNew<vtkBubbleFlowFilter> fresh;
-  EXPECT_EQ(fresh->GetSimulateFilm(), 0);
+  EXPECT_EQ(fresh->GetSimulateFilm(), 1);
+  fresh->SetInputConnection(seed->GetOutputPort());
+  fresh->UpdateTimeStep(0.0);
+  EXPECT_NE(fresh->GetOutput()->GetPointData()->GetArray("FilmColor"), nullptr);
+  EXPECT_NE(fresh->GetOutput()->GetFieldData()->GetArray("LiquidVolume"), nullptr);
   FreeBubble run;
   run.Flow->SimulateFilmOff();
   vtkPolyData* out = run.At(1.0);
