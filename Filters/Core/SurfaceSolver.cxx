@@ -777,11 +777,10 @@ void SurfaceSolver::StretchFilm()
       (a * (e * r2 - r1 * f) - b * (b * r2 - r1 * d) + r0 * (b * f - e * d)) / det };
   }
   double* h = this->Thickness.data();
-  for (std::size_t v = 0; v < nv; ++v)
-  {
+  const Vec3* fit = translation.data();
+  ParallelFor(nv, this->ThreadCount(), [&, h, fit, back](std::size_t v) {
     const Vec3& n = this->Normal[v];
-    const double own =
-      back * Dot(m.V[v], n) - Dot(translation[static_cast<std::size_t>(this->VertexComponent[v])], n);
+    const double own = back * Dot(m.V[v], n) - Dot(fit[static_cast<std::size_t>(this->VertexComponent[v])], n);
     const double x = std::clamp(-this->Curvature[v] * own, -1.0, 1.0);
     // exp(x); a step stretches by a small fraction: the series to x^3 is
     // exact to 1e-10 below |x| = 0.01 and far cheaper.
@@ -793,7 +792,7 @@ void SurfaceSolver::StretchFilm()
       stretch = h[v] > FilmFloorThickness ? std::max(stretch, FilmFloorThickness / h[v]) : 1.0;
     }
     h[v] *= stretch;
-  }
+  });
 }
 
 void SurfaceSolver::ConserveAndSpreadFilm()
@@ -815,10 +814,9 @@ void SurfaceSolver::ConserveAndSpreadFilm()
   {
     scale[c] = scale[c] > 0.0 ? this->LiquidTotal[c] / scale[c] : 1.0;
   }
-  for (std::size_t v = 0; v < nv; ++v)
-  {
-    h[v] *= scale[static_cast<std::size_t>(this->VertexComponent[v])];
-  }
+  const double* factor = scale.data();
+  ParallelFor(nv, this->ThreadCount(),
+    [&, h, factor](std::size_t v) { h[v] *= factor[static_cast<std::size_t>(this->VertexComponent[v])]; });
   const bool drains = this->Film.DrainageRate > 0.0 && Norm(this->Film.Gravity) > 0.0;
   const bool spreads = this->Film.Diffusion > 0.0;
   if (!drains && !spreads)

@@ -55,8 +55,11 @@ std::string WriteSlice(int k, int width = W, int height = H)
   for (int j = 0; j < height; ++j)
     for (int i = 0; i < width; ++i)
       p[j * width + i] = DarkInSlice(k, i, j) ? 0 : 255;
-  const std::string path = TempPath("slice" + std::to_string(k) + "_" + std::to_string(width) +
-    "x" + std::to_string(height) + ".png");
+  // Named after the test too: ctest runs each test in its own process, in
+  // parallel, and two tests writing the same file race (seen under ASan).
+  const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string path = TempPath(std::string(test ? test->name() : "none") + "_slice" + std::to_string(k) +
+    "_" + std::to_string(width) + "x" + std::to_string(height) + ".png");
   vtkNew<vtkPNGWriter> writer;
   writer->SetFileName(path.c_str());
   writer->SetInputData(image);
