@@ -742,12 +742,10 @@ void SurfaceSolver::StretchFilm()
   }
   // Per bubble: sum A n n^T (xx, yy, zz, xy, xz, yz) and sum A d_n n.
   std::vector<std::array<double, 9>> sums(components, std::array<double, 9>{});
-  for (std::size_t v = 0; v < nv; ++v)
-  {
+  auto add = [&](std::size_t v, std::array<double, 9>& S) {
     const Vec3& n = this->Normal[v];
     const double a = this->Mass[v];
     const double dn = back * Dot(m.V[v], n);
-    std::array<double, 9>& S = sums[static_cast<std::size_t>(this->VertexComponent[v])];
     S[0] += a * n.x * n.x;
     S[1] += a * n.y * n.y;
     S[2] += a * n.z * n.z;
@@ -757,6 +755,18 @@ void SurfaceSolver::StretchFilm()
     S[6] += a * dn * n.x;
     S[7] += a * dn * n.y;
     S[8] += a * dn * n.z;
+  };
+  if (components == 1)
+  {
+    // One bubble (the usual case): the step's threads, deterministic blocks.
+    sums[0] = ParallelSums<9>(nv, this->ThreadCount(), add);
+  }
+  else
+  {
+    for (std::size_t v = 0; v < nv; ++v)
+    {
+      add(v, sums[static_cast<std::size_t>(this->VertexComponent[v])]);
+    }
   }
   std::vector<Vec3> translation(components, Vec3{});
   for (std::size_t c = 0; c < components; ++c)
@@ -806,9 +816,17 @@ void SurfaceSolver::ConserveAndSpreadFilm()
   const std::size_t nc = this->LiquidTotal.size();
   std::vector<double> scale(nc, 0.0);
   double* h = this->Thickness.data();
-  for (std::size_t v = 0; v < nv; ++v)
+  if (nc == 1)
   {
-    scale[static_cast<std::size_t>(this->VertexComponent[v])] += h[v] * this->Mass[v];
+    scale[0] = ParallelSums<1>(nv, this->ThreadCount(),
+      [&, h](std::size_t v, std::array<double, 1>& acc) { acc[0] += h[v] * this->Mass[v]; })[0];
+  }
+  else
+  {
+    for (std::size_t v = 0; v < nv; ++v)
+    {
+      scale[static_cast<std::size_t>(this->VertexComponent[v])] += h[v] * this->Mass[v];
+    }
   }
   for (std::size_t c = 0; c < nc; ++c)
   {
