@@ -775,7 +775,7 @@
 
       <IntVectorProperty name="SimulateFilm" command="SetSimulateFilm" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
-        <Documentation>Carry a soap film's thickness on 3D bubbles: each point holds liquid, so where the film stretches it thins; with Gravity it drains downhill, the total liquid (field data LiquidVolume) conserved exactly and no film thinner than a 10 nm black film. Output point arrays FilmThickness (nm) and FilmColor, the film's interference colour (color by FilmColor with Map Scalars off to see a soap film). An input with a FilmThickness point array, such as a previous run's output, continues that film. The shape does not feel the film. Default on (carried without gravity it costs about 6 % of a step; draining about half a step more); 2D bubbles ignore it.</Documentation>
+        <Documentation>Carry a soap film's thickness on 3D bubbles: each point holds liquid, so where the film stretches it thins; with Gravity it drains downhill, the total liquid (field data LiquidVolume) conserved exactly and no film thinner than a 10 nm black film. Output point arrays FilmThickness (nm) and FilmColor, the film's interference colour (color by FilmColor with Map Scalars off to see a soap film). An input with a FilmThickness point array, such as a previous run's output, continues that film. The shape does not feel the film. Default on (carried without gravity it costs 3 to 6 % of a step; draining about 60 % more); 2D bubbles ignore it.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="InitialThickness" command="SetInitialThickness" number_of_elements="1" default_values="500">
         <DoubleRangeDomain name="range" min="1" max="100000"/>

@@ -343,7 +343,7 @@ public:
   /// colour as unsigned char RGB: colour by it with MapScalars off), field
   /// data LiquidVolume. An input with a FilmThickness point array (a
   /// previous run's output) continues that film. Default on (carried
-  /// without gravity it costs about 6 % of a step); ignored for 2D bubbles.
+  /// without gravity it costs 3 to 6 % of a step); ignored for 2D bubbles.
   vtkSetMacro(SimulateFilm, vtkTypeBool);
   vtkGetMacro(SimulateFilm, vtkTypeBool);
   vtkBooleanMacro(SimulateFilm, vtkTypeBool);

@@ -56,8 +56,8 @@ struct FilmParameters
 {
   /// Carry, drain and output the film thickness. On by default: carried
   /// without gravity it costs under a tenth of a 3D step (BM_SurfaceStepFilm
-  /// at 1e5 vertices, one thread: 20.1 ms off, 21.4 carried); draining
-  /// costs about half a step more, and Gravity is 0 by default.
+  /// at 1e5 vertices: 18.7 ms off, 19.3 carried on one thread, 10.2 and
+  /// 10.8 on two); draining costs 60 % more, and Gravity is 0 by default.
   bool Enabled{ true };
   /// Thickness when the simulation starts, nm (> 0).
   double InitialThickness{ 500.0 };
