@@ -4,6 +4,7 @@ add_library(BubbleFlowCore STATIC
   BubbleRemesh.cxx
   BubbleSolver.cxx
   DriverField.cxx
+  DriverFieldDistance.cxx
   DriverField3D.cxx
   DriverField3DBlur.cxx
   DriverFieldView.cxx
@@ -32,6 +33,7 @@ add_library(BubbleFlowCore STATIC
   SurfaceRegionDrive.cxx
   SurfaceRemesh.cxx
   SurfaceSolver.cxx
+  SurfaceSolverFilm.cxx
   SurfaceVoxels.cxx
   ShapeMetrics.cxx
   ShapeMetrics3D.cxx

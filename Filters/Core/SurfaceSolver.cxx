@@ -6,6 +6,8 @@
  */
 #include "SurfaceSolver.h"
 
+#include "SurfaceParallel.h"
+
 #include <algorithm>
 #include <array>
 #include <limits>
@@ -19,6 +21,9 @@
 
 namespace bubbleflow
 {
+using surface_detail::ParallelFor;
+using surface_detail::ParallelSums;
+using surface_detail::SumBlocks;
 
 namespace
 {
@@ -35,51 +40,9 @@ constexpr double SolveTolerance = 1e-10;
 /// 20 times the explicit limit takes about 50 iterations; an absurd time
 /// step (far beyond any physics) would otherwise spin here without progress.
 constexpr int MaxSolveIterations = 200;
-/// Fixed blocks of the parallel sums, whatever the thread count, so that the
-/// result is bit for bit the same with 1 or 2 threads.
-constexpr std::size_t SumBlocks = 64;
 /// Surfaces with fewer vertices run on one thread (see ThreadCount).
 constexpr std::size_t ParallelMinimumVertices = 20000;
 
-template <class F>
-void ParallelFor(std::size_t n, int threads, F&& f)
-{
-  const long long count = static_cast<long long>(n);
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (long long i = 0; i < count; ++i)
-  {
-    f(static_cast<std::size_t>(i));
-  }
-}
-
-/// Deterministic parallel sums of K values: f(i, acc) adds vertex i's terms.
-template <int K, class F>
-std::array<double, K> ParallelSums(std::size_t n, int threads, F&& f)
-{
-  std::array<std::array<double, K>, SumBlocks> partial{};
-  const long long blocks = static_cast<long long>(SumBlocks);
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (long long b = 0; b < blocks; ++b)
-  {
-    std::array<double, K> acc{};
-    const std::size_t lo = n * static_cast<std::size_t>(b) / SumBlocks;
-    const std::size_t hi = n * static_cast<std::size_t>(b + 1) / SumBlocks;
-    for (std::size_t i = lo; i < hi; ++i)
-    {
-      f(i, acc);
-    }
-    partial[static_cast<std::size_t>(b)] = acc;
-  }
-  std::array<double, K> total{};
-  for (const auto& p : partial)
-  {
-    for (int k = 0; k < K; ++k)
-    {
-      total[k] += p[k];
-    }
-  }
-  return total;
-}
 
 /// cot = cos / sin of an angle from its edges' dot product and |cross|.
 inline double Cotangent(double c, double s)
@@ -182,110 +145,6 @@ bool SurfaceSolver::SetSurface(const SurfaceMesh& mesh, const std::vector<double
   this->StartFilm();
   this->UpdateDiagnostics();
   return true;
-}
-
-void SurfaceSolver::StartFilm()
-{
-  this->Thickness.clear();
-  this->LiquidTotal.clear();
-  if (this->Film.Enabled && !this->Mesh.X.empty())
-  {
-    this->SetFilmFromLiquid(InitialFilmLiquid(this->Mesh, this->Film));
-  }
-}
-
-void SurfaceSolver::SetFilmFromLiquid(const std::vector<double>& liquid)
-{
-  this->Thickness = FilmThicknessFromLiquid(liquid, VertexAreas(this->Mesh));
-  this->LiquidTotal.assign(static_cast<std::size_t>(std::max(1, ComponentCount(this->Mesh))), 0.0);
-  const std::vector<int> component = this->VertexComponents();
-  for (std::size_t v = 0; v < liquid.size(); ++v)
-  {
-    this->LiquidTotal[static_cast<std::size_t>(component[v])] += liquid[v];
-  }
-}
-
-std::vector<int> SurfaceSolver::VertexComponents() const
-{
-  std::vector<int> component(this->Mesh.X.size(), 0);
-  for (std::size_t t = 0; t < this->Mesh.Triangles.size(); ++t)
-  {
-    for (std::size_t v : this->Mesh.Triangles[t])
-    {
-      component[v] = this->Mesh.Component[t];
-    }
-  }
-  return component;
-}
-
-void SurfaceSolver::SetFilmParameters(const FilmParameters& p)
-{
-  this->Film = p;
-  if (!p.Enabled)
-  {
-    this->Thickness.clear();
-    this->LiquidTotal.clear();
-  }
-  else if (this->Thickness.size() != this->Mesh.X.size())
-  {
-    this->StartFilm();
-  }
-}
-
-bool SurfaceSolver::SetFilmThickness(const std::vector<double>& thicknessNm, std::string& error)
-{
-  if (thicknessNm.size() != this->Mesh.X.size())
-  {
-    error = "the film thickness has " + std::to_string(thicknessNm.size()) + " values for " +
-      std::to_string(this->Mesh.X.size()) + " surface points: give one per point";
-    return false;
-  }
-  for (std::size_t v = 0; v < thicknessNm.size(); ++v)
-  {
-    if (!(thicknessNm[v] >= 0.0) || !std::isfinite(thicknessNm[v]))
-    {
-      error = "the film thickness of point " + std::to_string(v) + " is " + std::to_string(thicknessNm[v]) +
-        "; thicknesses must be finite numbers of nanometres, 0 or more";
-      return false;
-    }
-  }
-  this->Film.Enabled = true;
-  this->SetFilmFromLiquid(FilmLiquidFromThickness(this->Mesh, thicknessNm));
-  return true;
-}
-
-std::vector<double> SurfaceSolver::FilmLiquid() const
-{
-  // The thickness carried through the step, scaled per bubble so that its
-  // liquid at the current positions is the bubble's total exactly.
-  if (this->Thickness.empty() || this->Thickness.size() != this->Mesh.X.size())
-  {
-    return {};
-  }
-  std::vector<double> liquid = FilmLiquidFromThickness(this->Mesh, this->Thickness);
-  const std::vector<int> component = this->VertexComponents();
-  std::vector<double> sum(this->LiquidTotal.size(), 0.0);
-  for (std::size_t v = 0; v < liquid.size(); ++v)
-  {
-    sum[static_cast<std::size_t>(component[v])] += liquid[v];
-  }
-  for (std::size_t v = 0; v < liquid.size(); ++v)
-  {
-    const std::size_t c = static_cast<std::size_t>(component[v]);
-    liquid[v] *= sum[c] > 0.0 ? this->LiquidTotal[c] / sum[c] : 1.0;
-  }
-  return liquid;
-}
-
-std::vector<double> SurfaceSolver::FilmThickness() const
-{
-  const std::vector<double> liquid = this->FilmLiquid();
-  return liquid.empty() ? liquid : FilmThicknessFromLiquid(liquid, VertexAreas(this->Mesh));
-}
-
-double SurfaceSolver::LiquidVolume() const
-{
-  return TotalLiquid(this->FilmLiquid());
 }
 
 double SurfaceSolver::TargetVolumeAt(int component, double t) const
@@ -718,149 +577,6 @@ bool SurfaceSolver::VolumeOffsets()
     this->Corrections[c] = d;
   }
   return true;
-}
-
-void SurfaceSolver::StretchFilm()
-{
-  // The film's material points move with their bubble's translation plus
-  // the normal deformation (the shape flow says nothing of the film's own
-  // tangential motion, and the mesh's tangential drift is not the film's).
-  // The translation U of each bubble is the least-squares fit of its normal
-  // displacements, U . n_i ~ d_n,i (the flow moves vertices along their
-  // normals, so a bubble that only translates has d_n,i = U . n_i exactly).
-  // The rest stretches the film, dA / A = H (d_n - U . n), so
-  // h *= exp(-H (d_n - U . n)); otherwise each vertex keeps its thickness
-  // moving from area Mass (before the move) to its new lumped area.
-  const SurfaceMesh& m = this->Mesh;
-  const std::size_t nv = m.X.size();
-  const double dt = this->Params.TimeStep;
-  const double back = dt / std::exp(-this->Params.Attenuation * dt); // V -> displacement
-  std::size_t components = this->TargetVolume.size();
-  for (int c : this->VertexComponent)
-  {
-    components = std::max(components, static_cast<std::size_t>(c) + 1);
-  }
-  // Per bubble: sum A n n^T (xx, yy, zz, xy, xz, yz) and sum A d_n n.
-  std::vector<std::array<double, 9>> sums(components, std::array<double, 9>{});
-  auto add = [&](std::size_t v, std::array<double, 9>& S) {
-    const Vec3& n = this->Normal[v];
-    const double a = this->Mass[v];
-    const double dn = back * Dot(m.V[v], n);
-    S[0] += a * n.x * n.x;
-    S[1] += a * n.y * n.y;
-    S[2] += a * n.z * n.z;
-    S[3] += a * n.x * n.y;
-    S[4] += a * n.x * n.z;
-    S[5] += a * n.y * n.z;
-    S[6] += a * dn * n.x;
-    S[7] += a * dn * n.y;
-    S[8] += a * dn * n.z;
-  };
-  if (components == 1)
-  {
-    // One bubble (the usual case): the step's threads, deterministic blocks.
-    sums[0] = ParallelSums<9>(nv, this->ThreadCount(), add);
-  }
-  else
-  {
-    for (std::size_t v = 0; v < nv; ++v)
-    {
-      add(v, sums[static_cast<std::size_t>(this->VertexComponent[v])]);
-    }
-  }
-  std::vector<Vec3> translation(components, Vec3{});
-  for (std::size_t c = 0; c < components; ++c)
-  {
-    const std::array<double, 9>& S = sums[c];
-    // Cramer's rule on the symmetric 3 x 3 system (well conditioned for a
-    // closed surface: about a third of its area on the diagonal).
-    const double a = S[0], b = S[3], d = S[4], e = S[1], f = S[5], g = S[2];
-    const double det = a * (e * g - f * f) - b * (b * g - f * d) + d * (b * f - e * d);
-    const double scale = a + e + g;
-    if (!(std::abs(det) > 1e-12 * scale * scale * scale))
-    {
-      continue;
-    }
-    const double r0 = S[6], r1 = S[7], r2 = S[8];
-    translation[c] = { (r0 * (e * g - f * f) - b * (r1 * g - f * r2) + d * (r1 * f - e * r2)) / det,
-      (a * (r1 * g - f * r2) - r0 * (b * g - f * d) + d * (b * r2 - r1 * d)) / det,
-      (a * (e * r2 - r1 * f) - b * (b * r2 - r1 * d) + r0 * (b * f - e * d)) / det };
-  }
-  double* h = this->Thickness.data();
-  const Vec3* fit = translation.data();
-  ParallelFor(nv, this->ThreadCount(), [&, h, fit, back](std::size_t v) {
-    const Vec3& n = this->Normal[v];
-    const double own = back * Dot(m.V[v], n) - Dot(fit[static_cast<std::size_t>(this->VertexComponent[v])], n);
-    const double x = std::clamp(-this->Curvature[v] * own, -1.0, 1.0);
-    // exp(x); a step stretches by a small fraction: the series to x^3 is
-    // exact to 1e-10 below |x| = 0.01 and far cheaper.
-    double stretch = std::abs(x) < 0.01 ? 1.0 + x * (1.0 + x * (0.5 + x / 6.0)) : std::exp(x);
-    if (stretch < 1.0)
-    {
-      // Stretching thins a film to the black film's floor, no further (as
-      // drainage); the bubble's total is kept by the next rescale.
-      stretch = h[v] > FilmFloorThickness ? std::max(stretch, FilmFloorThickness / h[v]) : 1.0;
-    }
-    h[v] *= stretch;
-  });
-}
-
-void SurfaceSolver::ConserveAndSpreadFilm()
-{
-  // At the step's geometry (after remeshing; Mass the lumped areas): each
-  // bubble's thickness scaled so that its liquid is its total exactly (the
-  // remeshing's averages, the relaxation and the last move's tangential
-  // drift kept thickness, not liquid), then drainage and spreading as
-  // liquid on these areas (both move liquid between vertices, none in or out).
-  const std::size_t nv = this->Mesh.X.size();
-  const std::size_t nc = this->LiquidTotal.size();
-  std::vector<double> scale(nc, 0.0);
-  double* h = this->Thickness.data();
-  if (nc == 1)
-  {
-    scale[0] = ParallelSums<1>(nv, this->ThreadCount(),
-      [&, h](std::size_t v, std::array<double, 1>& acc) { acc[0] += h[v] * this->Mass[v]; })[0];
-  }
-  else
-  {
-    for (std::size_t v = 0; v < nv; ++v)
-    {
-      scale[static_cast<std::size_t>(this->VertexComponent[v])] += h[v] * this->Mass[v];
-    }
-  }
-  for (std::size_t c = 0; c < nc; ++c)
-  {
-    scale[c] = scale[c] > 0.0 ? this->LiquidTotal[c] / scale[c] : 1.0;
-  }
-  const double* factor = scale.data();
-  ParallelFor(nv, this->ThreadCount(),
-    [&, h, factor](std::size_t v) { h[v] *= factor[static_cast<std::size_t>(this->VertexComponent[v])]; });
-  const bool drains = this->Film.DrainageRate > 0.0 && Norm(this->Film.Gravity) > 0.0;
-  const bool spreads = this->Film.Diffusion > 0.0;
-  if (!drains && !spreads)
-  {
-    return;
-  }
-  std::vector<double>& liquid = this->FilmLiquidScratch;
-  liquid.resize(nv);
-  for (std::size_t v = 0; v < nv; ++v)
-  {
-    liquid[v] = h[v] * this->Mass[v];
-  }
-  const double dt = this->Params.TimeStep;
-  if (drains)
-  {
-    this->Drainage.Step(this->Mesh, this->Topology, this->Film, dt, liquid, this->ThreadCount());
-  }
-  if (spreads)
-  {
-    DiffuseFilm(this->Mesh, this->Topology, this->HalfWeight.data(), this->Mass, this->Film.Diffusion, dt, liquid,
-      this->FilmScratch);
-  }
-  for (std::size_t v = 0; v < nv; ++v)
-  {
-    h[v] = this->Mass[v] > 0.0 ? liquid[v] / this->Mass[v] : h[v];
-  }
 }
 
 SurfaceSolver::Status SurfaceSolver::CorrectAndMove()

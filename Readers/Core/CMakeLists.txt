@@ -2,6 +2,9 @@
 # check that runs before VTK's STL, OBJ and PLY readers.
 add_library(BubbleFlowReadersCore STATIC
   MeshFileCheck.cxx
+  MeshFileCheckObj.cxx
+  MeshFileCheckPly.cxx
+  MeshFileCheckStl.cxx
   TargetImageDecoder.cxx
   TargetImageHeaderParser.cxx)
 add_library(BubbleFlow::ReadersCore ALIAS BubbleFlowReadersCore)
