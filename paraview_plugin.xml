@@ -200,15 +200,32 @@
         JunctionDegree, field data TargetArea. Output Bubbles: one closed
         polyline per bubble (shared walls repeated) with cell arrays
         BubbleId, Area and TargetArea. Colour by Regions or BubbleId.
+        With Dimension 3 the disks are balls: their union split by the power
+        diagram into a 3D foam of triangle films (two overlapping balls: two
+        spherical caps and a flat disk wall; three a triple bubble; four in a
+        tetrahedron the tetrahedral cluster), meshed at EdgeLength; Films
+        output each triangle once with the cell array Regions (the normal
+        points from the first region into the second), Bubbles one closed
+        surface per bubble with BubbleId; point array JunctionDegree (3 on a
+        Plateau border), field data TargetVolume and Volume. Bubble Flow runs
+        it as a 3D foam.
       </Documentation>
-      <DoubleVectorProperty name="Centers" command="AddCenter" clean_command="RemoveAllCenters" repeat_command="1" number_of_elements_per_command="2" number_of_elements="4" default_values="100 128 156 128">
-        <Documentation>Disk centres (x, y), world units, one pair per bubble. Default (100, 128) and (156, 128). Two identical centres are an error.</Documentation>
+      <IntVectorProperty name="Dimension" command="SetDimension" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Automatic"/>
+          <Entry value="2" text="2D"/>
+          <Entry value="3" text="3D"/>
+        </EnumerationDomain>
+        <Documentation>Automatic (default) and 2D: disks in the plane z = 0 (the z of Centers is ignored), a 2D foam of polylines. 3D: balls (z used), a 3D foam of triangle films meeting along Plateau borders; TargetAreas are then target volumes and EdgeLength 0 means the smallest radius / 8.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="Centers" command="AddCenter" clean_command="RemoveAllCenters" repeat_command="1" number_of_elements_per_command="3" number_of_elements="6" default_values="100 128 0 156 128 0">
+        <Documentation>Disk or ball centres (x, y, z), world units, one triple per bubble (z is ignored in 2D). Default (100, 128, 0) and (156, 128, 0). Two identical centres are an error.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="Radii" command="AddRadius" clean_command="RemoveAllRadii" repeat_command="1" number_of_elements_per_command="1" number_of_elements="2" default_values="40 40">
         <Documentation>Disk radii, world units, one per centre, each greater than 0 (a different count, or a zero, negative or NaN radius, is an error). Disks that overlap share a straight wall on their radical axis. A disk lying inside another's power cell (a small disk inside a bigger one) would give no bubble and is an error: move it out, enlarge it or remove it. Default 40 and 40.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="TargetAreas" command="AddTargetArea" clean_command="RemoveAllTargetAreas" repeat_command="1" number_of_elements_per_command="1" number_of_elements="0">
-        <Documentation>Optional target area for each disk's bubble, world units squared: none (default: every bubble keeps its initial area), or one value per disk, where 0 keeps that bubble's initial area; negative values are an error. Bubble Flow holds each bubble at its target area.</Documentation>
+        <Documentation>Optional target area for each disk's bubble, world units squared (with Dimension 3: target volume, world units cubed): none (default: every bubble keeps its initial area or volume), or one value per disk, where 0 keeps that bubble's own; negative values are an error. Bubble Flow holds each bubble at its target.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="EdgeLength" command="SetEdgeLength" number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0"/>
@@ -770,7 +787,7 @@
           <Entry value="0" text="Bubbles"/>
           <Entry value="1" text="Films"/>
         </EnumerationDomain>
-        <Documentation>How 2D bubbles are written. Bubbles (default): one closed polyline per bubble, walls shared by two bubbles repeated in both, cell arrays BubbleId, Area and TargetArea (color by BubbleId to tell bubbles apart). Films: one polyline per film of the foam, junction points shared, cell array Regions (the bubble on the left and on the right of each film, -1 outside) and point array JunctionDegree (films meeting at a point: 3 at a triple junction, 2 inside a film); this is also the form Bubble Flow reads back as a foam. 3D bubbles are always triangle surfaces.</Documentation>
+        <Documentation>How 2D bubbles are written. Bubbles (default): one closed polyline per bubble, walls shared by two bubbles repeated in both, cell arrays BubbleId, Area and TargetArea (color by BubbleId to tell bubbles apart). Films: one polyline per film of the foam, junction points shared, cell array Regions (the bubble on the left and on the right of each film, -1 outside) and point array JunctionDegree (films meeting at a point: 3 at a triple junction, 2 inside a film); this is also the form Bubble Flow reads back as a foam. 3D foams (an input with a two-component cell array Regions, from Foam Seed with Dimension 3) the same way in triangles: Bubbles, one closed surface per bubble with its shared films repeated and the cell array BubbleId; Films, each triangle once with the cell array Regions (the normal points from the first region into the second) and the point array JunctionDegree (1 inside a film, 3 on a Plateau border, 6 where four borders meet), the form read back as a 3D foam; both with field data Volume, TargetVolume and Pressure per bubble. Separate 3D bubbles are always triangle surfaces.</Documentation>
       </IntVectorProperty>
 
       <IntVectorProperty name="SimulateFilm" command="SetSimulateFilm" number_of_elements="1" default_values="1">

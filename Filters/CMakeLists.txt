@@ -14,6 +14,7 @@ set(private_classes
   vtkBubbleFlowConversion
   vtkBubbleFlowExecutive
   vtkFoamNetworkConversion
+  vtkFoamSurfaceConversion
   vtkOpenCVImageBridge
   vtkSurfaceConversion
 )

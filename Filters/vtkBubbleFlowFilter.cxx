@@ -7,6 +7,7 @@
 #include "vtkCellData.h"
 #include "vtkBubbleFlowPipelineHelpers.h"
 #include "vtkFoamNetworkConversion.h"
+#include "vtkFoamSurfaceConversion.h"
 #include "vtkSurfaceConversion.h"
 
 #include "vtkDemandDrivenPipeline.h"
@@ -552,6 +553,35 @@ bool vtkBubbleFlowFilter::LoadSurface(vtkPolyData* input, const std::vector<doub
   return thickness.empty() || sim.Surface().SetFilmThickness(thickness, error);
 }
 
+bool vtkBubbleFlowFilter::LoadFoamSurface(vtkPolyData* input, double totalTargetVolume, std::string& error)
+{
+  bubbleflow::FoamSurface foam;
+  std::vector<double> volumes;
+  if (!bubbleflow::FoamSurfaceFromPolyData(input, foam, error, &volumes))
+  {
+    return false;
+  }
+  if (totalTargetVolume > 0.0)
+  {
+    // The bubbles share the target's volume in proportion to their own
+    // targets (Foam Seed's TargetVolume) or their volumes.
+    if (volumes.empty())
+    {
+      volumes = bubbleflow::FoamVolumes(foam);
+    }
+    double total = 0.0;
+    for (double v : volumes)
+    {
+      total += v;
+    }
+    for (double& v : volumes)
+    {
+      v *= totalTargetVolume / total;
+    }
+  }
+  return this->Internal->Simulation.SetFoamSurface(foam, volumes, error);
+}
+
 bool vtkBubbleFlowFilter::ResetSurfaceSimulation(vtkPolyData* input, vtkImageData* field, bool temporal)
 {
   Internals& I = *this->Internal;
@@ -591,6 +621,18 @@ bool vtkBubbleFlowFilter::ResetSurfaceSimulation(vtkPolyData* input, vtkImageDat
   if (!this->ApplyFilmParameters())
   {
     return false;
+  }
+  if (bubbleflow::IsFoamSurfaceInput(input))
+  {
+    const bool ok = this->LoadFoamSurface(input, followField ? field3D->TargetVolume : 0.0, error) &&
+      I.Simulation.SetStaticField3D(std::move(field3D), error);
+    if (!ok)
+    {
+      vtkErrorMacro(<< error);
+      return false;
+    }
+    I.Simulation.Start(I.Frames);
+    return true;
   }
   std::vector<std::string> warnings;
   bubbleflow::SurfaceMesh mesh;
@@ -659,6 +701,10 @@ bool vtkBubbleFlowFilter::LoadBubbles(
                 "cannot drive a 3D bubble. Connect Image To Driver Field of a 3D target volume (a "
                 ".vti mask, an image stack, or Surface To Target Volume of a mesh), or give 2D loops.";
         return report(false);
+      }
+      if (bubbleflow::IsFoamSurfaceInput(input))
+      {
+        return report(this->LoadFoamSurface(input, 0.0, error));
       }
       if (!this->ApplyFilmParameters())
       {
@@ -754,6 +800,9 @@ void vtkBubbleFlowFilter::WriteOutput(vtkPolyData* output)
     case FlowSimulation::Representation::Surface:
       bubbleflow::PolyDataFromSurface(sim.Surface(), output);
       bubbleflow::AddFilmArrays(sim.Surface(), output);
+      return;
+    case FlowSimulation::Representation::Foam3D:
+      bubbleflow::PolyDataFromFoamSolver(sim.Foam3D(), this->OutputMode == FILMS, output);
       return;
     case FlowSimulation::Representation::Network:
       bubbleflow::PolyDataFromFoam(sim.Foam(), this->OutputMode == FILMS, output);

@@ -111,8 +111,15 @@
  * (3). 3D: the triangles, point arrays Velocity, Curvature (mean curvature
  * H = kappa_1 + kappa_2), DrivingForce, Normals, with SimulateFilm
  * FilmThickness and FilmColor; cell BubbleId; field data Volume and
- * TargetVolume per bubble (and LiquidVolume with the film). Always field data SimulationTime and
- * StepCount.
+ * TargetVolume per bubble (and LiquidVolume with the film). A 3D foam (an
+ * input with a two-component cell array Regions: Foam Seed with Dimension
+ * 3, or a Films output read back) runs FoamSurfaceSolver: OutputMode
+ * BUBBLES writes one closed surface per bubble (shared films repeated, cell
+ * BubbleId), FILMS each triangle once (cell Regions); both with point
+ * arrays Velocity, Curvature, DrivingForce, JunctionDegree (films meeting
+ * at the point: 1 inside a film, 3 on a Plateau border) and field data
+ * Volume, TargetVolume and Pressure per bubble; a 3D DriverField drives
+ * the outer films. Always field data SimulationTime and StepCount.
  */
 #ifndef vtkBubbleFlowFilter_h
 #define vtkBubbleFlowFilter_h
@@ -262,8 +269,8 @@ public:
   ///@}
 
   ///@{
-  /// How 2D bubbles are written (OutputModeType). Default BUBBLES. 3D
-  /// surfaces are always written as triangles.
+  /// How foams are written (OutputModeType): 2D bubbles and 3D foams.
+  /// Default BUBBLES. Separate 3D surfaces are always written as triangles.
   vtkSetClampMacro(OutputMode, int, BUBBLES, FILMS);
   vtkGetMacro(OutputMode, int);
   ///@}
@@ -435,6 +442,9 @@ private:
   /// false with `error`.
   bool LoadSurface(vtkPolyData* input, const std::vector<double>& volumes, const bubbleflow::SurfaceMesh& mesh,
     bool pointsKept, std::string& error);
+  /// The input's 3D foam (cell array Regions) into the simulation; with
+  /// totalTargetVolume > 0 its bubbles share that volume. False with `error`.
+  bool LoadFoamSurface(vtkPolyData* input, double totalTargetVolume, std::string& error);
   /// ResetSimulation for a 3D DriverField: closed surfaces driven by it.
   bool ResetSurfaceSimulation(vtkPolyData* input, vtkImageData* field, bool temporal);
   /// The input's bubbles into the (reset) simulation, as loops, a film

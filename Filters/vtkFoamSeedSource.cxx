@@ -2,8 +2,10 @@
 #include "vtkFoamSeedSource.h"
 
 #include "FoamSeed.h"
+#include "FoamSurfaceBuild.h"
 #include "vtkBubbleFlowPipelineHelpers.h"
 #include "vtkFoamNetworkConversion.h"
+#include "vtkFoamSurfaceConversion.h"
 
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
@@ -106,13 +108,13 @@ bool FromDisks(const std::vector<double>& xy, const std::vector<double>& radii,
   const std::vector<double>& targetAreas, double edgeLength, bubbleflow::FoamNetwork& net, double& used,
   std::string& error)
 {
-  if (xy.size() % 2 != 0)
+  if (xy.size() % 3 != 0)
   {
-    error = "Centers holds " + std::to_string(xy.size()) + " numbers; give two (x, y) per disk";
+    error = "Centers holds " + std::to_string(xy.size()) + " numbers; give three (x, y, z) per disk";
     return false;
   }
   std::vector<bubbleflow::Vec2> centers;
-  for (std::size_t k = 0; k + 1 < xy.size(); k += 2)
+  for (std::size_t k = 0; k + 2 < xy.size(); k += 3)
   {
     centers.push_back({ xy[k], xy[k + 1] });
   }
@@ -129,6 +131,64 @@ bool FromDisks(const std::vector<double>& xy, const std::vector<double>& radii,
                           : std::min(AutoPointSpacingInPixels, 2.0 * Pi * smallest / AutoMinimumPointsPerCircle);
   return bubbleflow::FoamFromDisks(centers, radii, targetAreas, used, net, error);
 }
+
+/// The mean edge length of a foam (what Bubble Flow's remeshing keeps).
+void FoamConnectivityStats(const bubbleflow::FoamSurface& foam, double& meanEdge)
+{
+  bubbleflow::FoamConnectivity links;
+  bubbleflow::BuildFoamConnectivity(foam, links);
+  double sum = 0.0;
+  for (const auto& e : links.Edges)
+  {
+    sum += bubbleflow::Norm(foam.X[e[1]] - foam.X[e[0]]);
+  }
+  meanEdge = links.Edges.empty() ? 0.0 : sum / static_cast<double>(links.Edges.size());
+}
+
+/// The power diagram of the balls, meshed; false with `error`.
+bool FromBalls(const std::vector<double>& xyz, const std::vector<double>& radii,
+  const std::vector<double>& targetVolumes, double edgeLength, bubbleflow::FoamSurface& foam,
+  std::vector<double>& targets, std::string& error)
+{
+  if (xyz.size() % 3 != 0)
+  {
+    error = "Centers holds " + std::to_string(xyz.size()) + " numbers; give three (x, y, z) per ball";
+    return false;
+  }
+  std::vector<bubbleflow::Vec3> centers;
+  for (std::size_t k = 0; k + 2 < xyz.size(); k += 3)
+  {
+    centers.push_back({ xyz[k], xyz[k + 1], xyz[k + 2] });
+  }
+  if (!targetVolumes.empty() && targetVolumes.size() != centers.size())
+  {
+    error = "TargetAreas holds " + std::to_string(targetVolumes.size()) + " values for " +
+      std::to_string(centers.size()) + " balls; with Dimension 3 they are target volumes: give none or one per ball";
+    return false;
+  }
+  for (double v : targetVolumes)
+  {
+    if (!(v >= 0.0) || !std::isfinite(v))
+    {
+      error = "a target volume (TargetAreas with Dimension 3) is " + std::to_string(v) +
+        "; give 0 (keep the bubble's volume) or a positive volume";
+      return false;
+    }
+  }
+  if (!bubbleflow::MakeBallFoam(centers, radii, edgeLength, foam, error))
+  {
+    return false;
+  }
+  targets = bubbleflow::FoamVolumes(foam);
+  for (std::size_t k = 0; k < targetVolumes.size() && k < targets.size(); ++k)
+  {
+    if (targetVolumes[k] > 0.0)
+    {
+      targets[k] = targetVolumes[k];
+    }
+  }
+  return true;
+}
 }
 
 vtkFoamSeedSource::vtkFoamSeedSource()
@@ -137,10 +197,11 @@ vtkFoamSeedSource::vtkFoamSeedSource()
   this->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "TargetMask");
 }
 
-void vtkFoamSeedSource::AddCenter(double x, double y)
+void vtkFoamSeedSource::AddCenter(double x, double y, double z)
 {
   this->Centers.push_back(x);
   this->Centers.push_back(y);
+  this->Centers.push_back(z);
   this->Modified();
 }
 
@@ -230,7 +291,29 @@ int vtkFoamSeedSource::RequestData(
     : nullptr;
   bubbleflow::FoamNetwork net;
   std::string error;
-  if (target && target->GetNumberOfPoints() > 0)
+  const bool withTarget = target && target->GetNumberOfPoints() > 0;
+  if (this->Dimension == DIMENSION_3D)
+  {
+    if (withTarget)
+    {
+      vtkErrorMacro(<< "Foam Seed: Dimension is 3 with a Target; filling a target with a 3D foam is not "
+                       "implemented yet. Use Foam Seed (by hand: Centers, Radii) for a 3D foam, or Bubble Seed "
+                       "On Target (Dimension 3) for one bubble per part of a 3D target.");
+      return 0;
+    }
+    bubbleflow::FoamSurface foam;
+    bubbleflow::FoamSurfaceArrays arrays;
+    if (!FromBalls(this->Centers, this->Radii, this->TargetAreas, this->EdgeLength, foam, arrays.TargetVolume,
+          error))
+    {
+      vtkErrorMacro(<< "Foam Seed: " << error << ".");
+      return 0;
+    }
+    FoamConnectivityStats(foam, this->UsedEdgeLength);
+    bubbleflow::PolyDataFromFoamSurface(foam, arrays, this->OutputMode != BUBBLES, output);
+    return 1;
+  }
+  if (withTarget)
   {
     if (!FillTarget(target, this->GetInputArrayToProcess(0, inputVector), this->NumberOfBubbles,
           this->EdgeLength, this->LloydIterations, this->SeedScale, net, this->UsedEdgeLength, error))
@@ -260,9 +343,9 @@ void vtkFoamSeedSource::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Centers:";
-  for (std::size_t k = 0; k + 1 < this->Centers.size(); k += 2)
+  for (std::size_t k = 0; k + 2 < this->Centers.size(); k += 3)
   {
-    os << " (" << this->Centers[k] << ", " << this->Centers[k + 1] << ")";
+    os << " (" << this->Centers[k] << ", " << this->Centers[k + 1] << ", " << this->Centers[k + 2] << ")";
   }
   os << "\n" << indent << "Radii:";
   for (double r : this->Radii)
@@ -275,6 +358,7 @@ void vtkFoamSeedSource::PrintSelf(ostream& os, vtkIndent indent)
     os << " " << a;
   }
   os << "\n" << indent << "NumberOfBubbles: " << this->NumberOfBubbles << "\n";
+  os << indent << "Dimension: " << this->Dimension << "\n";
   os << indent << "EdgeLength: " << this->EdgeLength << "\n";
   os << indent << "LloydIterations: " << this->LloydIterations << "\n";
   os << indent << "SeedScale: " << this->SeedScale << "\n";

@@ -58,10 +58,36 @@ public:
   };
 
   ///@{
-  /// Disk centres (world units), one per bubble. Default (100, 128), (156, 128).
-  void AddCenter(double x, double y);
+  /// DIMENSION_AUTOMATIC (0, default) and DIMENSION_2D: a 2D foam of disks
+  /// (or filling a 2D Target). DIMENSION_3D, without a Target: a 3D foam,
+  /// the union of the balls (Centers, Radii) split by their power diagram
+  /// (two overlapping balls: two spherical caps and a flat disk wall on the
+  /// radical plane; three a triple bubble; four in a tetrahedron the
+  /// tetrahedral cluster), meshed at EdgeLength (0: the smallest radius /
+  /// 8), TargetAreas read as target volumes. Output then: triangles, Films
+  /// (each once, cell Regions: the normal points from the first region into
+  /// the second) or Bubbles (one closed surface per bubble, cell BubbleId),
+  /// point JunctionDegree, field TargetVolume and Volume per bubble; what
+  /// Bubble Flow runs as a 3D foam. A Target with Dimension 3 is an error
+  /// (filling a 3D target with a foam is not implemented yet).
+  enum DimensionType
+  {
+    DIMENSION_AUTOMATIC = 0,
+    DIMENSION_2D = 2,
+    DIMENSION_3D = 3
+  };
+  vtkSetClampMacro(Dimension, int, DIMENSION_AUTOMATIC, DIMENSION_3D);
+  vtkGetMacro(Dimension, int);
+  ///@}
+
+  ///@{
+  /// Disk or ball centres (x, y, z), world units, one per bubble; z is
+  /// ignored by 2D foams. Default (100, 128, 0), (156, 128, 0).
+  void AddCenter(double x, double y, double z);
+  /// A centre in z = 0.
+  void AddCenter(double x, double y) { this->AddCenter(x, y, 0.0); }
   void RemoveAllCenters();
-  int GetNumberOfCenters() const { return static_cast<int>(this->Centers.size() / 2); }
+  int GetNumberOfCenters() const { return static_cast<int>(this->Centers.size() / 3); }
   ///@}
 
   ///@{
@@ -129,7 +155,8 @@ protected:
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  std::vector<double> Centers{ 100.0, 128.0, 156.0, 128.0 };
+  std::vector<double> Centers{ 100.0, 128.0, 0.0, 156.0, 128.0, 0.0 };
+  int Dimension = DIMENSION_AUTOMATIC;
   std::vector<double> Radii{ 40.0, 40.0 };
   std::vector<double> TargetAreas;
   int NumberOfBubbles = 12;

@@ -17,6 +17,11 @@ add_library(BubbleFlowCore STATIC
   FoamPinch.cxx
   FoamRemesh.cxx
   FoamSolver.cxx
+  FoamSurface.cxx
+  FoamSurfaceBuild.cxx
+  FoamSurfaceContact.cxx
+  FoamSurfaceRemesh.cxx
+  FoamSurfaceSolver.cxx
   FoamTopology.cxx
   FoamFill.cxx
   FoamLabels.cxx

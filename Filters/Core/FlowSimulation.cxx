@@ -56,10 +56,26 @@ bool FlowSimulation::SetSurface(
   return true;
 }
 
+bool FlowSimulation::SetFoamSurface(
+  const FoamSurface& foam, const std::vector<double>& targetVolumes, std::string& error)
+{
+  FoamSurfaceSolver solver;
+  solver.SetParameters(this->Parameters());
+  if (!solver.SetFoam(foam, targetVolumes, error))
+  {
+    return false;
+  }
+  this->Solver_ = std::move(solver);
+  this->Attach(this->Solver_);
+  return true;
+}
+
 std::size_t FlowSimulation::VertexCount() const
 {
   switch (this->Kind())
   {
+    case Representation::Foam3D:
+      return this->Foam3D().Foam().X.size();
     case Representation::Network:
       return this->Foam().Network().X.size();
     case Representation::Surface:
@@ -133,6 +149,10 @@ void FlowSimulation::Attach(AnySolver& solver) const
   {
     // Surfaces take only a 3D field (the filter refuses a 2D one).
     surface->SetDrive(this->Field3D ? &this->Drive3D : nullptr);
+  }
+  else if (auto* foam3d = std::get_if<FoamSurfaceSolver>(&solver))
+  {
+    foam3d->SetDrive(this->Field3D ? &this->Drive3D : nullptr);
   }
 }
 

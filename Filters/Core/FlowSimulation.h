@@ -5,8 +5,9 @@
  * One of three representations, each with its own solver behind the same
  * time loop: separate closed curves (BubbleSolver, the default after
  * Reset), a 2D foam network of films and junctions (FoamSolver, after
- * SetNetwork) or closed triangle surfaces in 3D (SurfaceSolver, after
- * SetSurface). Owns what a temporal filter keeps between requests: the solver, the
+ * SetNetwork), closed triangle surfaces in 3D (SurfaceSolver, after
+ * SetSurface) or a 3D foam of films meeting along Plateau borders
+ * (FoamSurfaceSolver, after SetFoamSurface). Owns what a temporal filter keeps between requests: the solver, the
  * static field or the target that changes in time (TargetField.h), the
  * current frame and snapshots every SnapshotInterval frames, so a request
  * for an earlier frame replays at most that many frames. Frame f is the
@@ -26,6 +27,7 @@
 #include "BubbleSolver.h"
 #include "FieldArrays3D.h"
 #include "FoamSolver.h"
+#include "FoamSurfaceSolver.h"
 #include "SurfaceRegionDrive.h"
 #include "SurfaceSolver.h"
 #include "TargetField.h"
@@ -68,6 +70,9 @@ public:
   /// Simulates closed triangle surfaces instead of loops
   /// (SurfaceSolver::SetSurface); false with `error` when refused.
   bool SetSurface(const SurfaceMesh& mesh, const std::vector<double>& targetVolumes, std::string& error);
+  /// Simulates a 3D foam (FoamSurfaceSolver::SetFoam); false with `error`
+  /// when refused. The 3D field drives its outer films.
+  bool SetFoamSurface(const FoamSurface& foam, const std::vector<double>& targetVolumes, std::string& error);
   /// The film (FilmThickness.h) of the surfaces SetSurface loads from now on
   /// (Reset keeps it): set it before SetSurface so the film starts at its
   /// InitialThickness.
@@ -78,7 +83,8 @@ public:
   {
     Loops,   ///< BubbleSolver
     Network, ///< FoamSolver
-    Surface  ///< SurfaceSolver
+    Surface, ///< SurfaceSolver
+    Foam3D   ///< FoamSurfaceSolver
   };
   Representation Kind() const { return static_cast<Representation>(this->Solver_.index()); }
   /// After the loops: stores frame 0 and sizes the snapshot interval so that
@@ -120,6 +126,8 @@ public:
   const BubbleSolver& Solver() const { return std::get<BubbleSolver>(this->Solver_); }
   FoamSolver& Foam() { return std::get<FoamSolver>(this->Solver_); }
   const FoamSolver& Foam() const { return std::get<FoamSolver>(this->Solver_); }
+  FoamSurfaceSolver& Foam3D() { return std::get<FoamSurfaceSolver>(this->Solver_); }
+  const FoamSurfaceSolver& Foam3D() const { return std::get<FoamSurfaceSolver>(this->Solver_); }
   SurfaceSolver& Surface() { return std::get<SurfaceSolver>(this->Solver_); }
   const SurfaceSolver& Surface() const { return std::get<SurfaceSolver>(this->Solver_); }
   /// Vertices in the current state (any representation).
@@ -132,7 +140,7 @@ public:
   static constexpr double SnapshotBudget = 4.0e6;
 
 private:
-  using AnySolver = std::variant<BubbleSolver, FoamSolver, SurfaceSolver>;
+  using AnySolver = std::variant<BubbleSolver, FoamSolver, SurfaceSolver, FoamSurfaceSolver>;
   /// Reattaches the field and target to the solver (after a snapshot copy).
   void Attach(AnySolver& solver) const;
   const SolverParameters& Parameters() const;

@@ -16,6 +16,9 @@ target_link_libraries(BenchBubbleFlow PRIVATE BubbleFlow::FiltersCore benchmark:
 add_executable(BenchFoam BenchFoam.cxx)
 target_link_libraries(BenchFoam PRIVATE BubbleFlow::FiltersCore benchmark::benchmark)
 
+add_executable(BenchFoam3D BenchFoam3D.cxx)
+target_link_libraries(BenchFoam3D PRIVATE BubbleFlow::FiltersCore benchmark::benchmark)
+
 add_executable(BenchSurfaceFlow BenchSurfaceFlow.cxx)
 target_link_libraries(BenchSurfaceFlow PRIVATE BubbleFlow::FiltersCore benchmark::benchmark)
 

@@ -24,13 +24,16 @@ it declares in a line "# GUI check: KIND" (default outline):
   foam     films coloured by bubble (any saturated colour) taking a target;
   surface  a 3D bubble seen against a plain background, relaxing to a sphere;
   surface-target  a coloured 3D bubble growing inside a translucent gray 3D
-           target until it fills the target's projection.
+           target until it fills the target's projection;
+  foam3d   a translucent 3D foam with its Plateau borders as gold tubes,
+           its walls growing as the films turn to 120 degrees.
 
 It passes only if
   - the first frame shows the bubble (outline: a curve inside the target,
     the seed, not yet on the outline; foam: films not yet covering the
     outline; surface: a silhouette that is not round; surface-target: a
-    bubble filling less than half of the target's projection);
+    bubble filling less than half of the target's projection; foam3d: the
+    films and their borders);
   - Play changes the picture several times and ends on the same picture as
     Last Frame (the animation ran to the last time step);
   - on the last frame the bubble has taken the shape (outline: the curve
@@ -38,7 +41,8 @@ It passes only if
     cover the outline and stay inside the target, xgui.foam_on_outline;
     surface: the silhouette is round, xgui.silhouette; surface-target: the
     bubble fills the target's projection and stays inside the projection
-    seen at the first frame, xgui.bubble_in_target) and the render view
+    seen at the first frame, xgui.bubble_in_target; foam3d: the borders
+    longer on screen than at the first frame, xgui.foam3d) and the render view
     matches the baseline (vtkTesting, explicit threshold, PASSED);
   - ParaView quits with status 0 (no crash, no hang).
 Pictures of every stage are left in DIR.
@@ -163,12 +167,40 @@ def last_surface_target(view):
           "(IoU %.4f with the first frame's: the bubble does not spill over)" % overlap)
 
 
+# The 3D foam: its borders' length on screen at the first frame (the walls
+# are small); at the last frame the walls have grown toward Plateau's
+# angles and their borders with them.
+_first_foam3d = {}
+
+
+def seen_foam3d(view):
+    return view is not None and xgui.foam3d(view)["border_px"] > 300
+
+
+def first_foam3d(view):
+    m = xgui.foam3d(view)
+    _first_foam3d.update(m)
+    print("first frame:", m)
+    check(m["px"] > 20000, "first frame: the films are drawn (%d px)" % m["px"])
+    check(m["border_px"] > 300, "first frame: the Plateau borders are drawn (%d gold px)" % m["border_px"])
+
+
+def last_foam3d(view):
+    m = xgui.foam3d(view)
+    print("last frame:", m)
+    first = _first_foam3d.get("border_px", 0)
+    check(m["border_px"] > 1.1 * first, "last frame: the walls grew, their borders with them (%d gold px, "
+          "%d at the first frame)" % (m["border_px"], first))
+    check(m["px"] > 20000, "last frame: the films are drawn (%d px)" % m["px"])
+
+
 # kind -> (the bubble is in view, first-frame checks, last-frame checks)
 JUDGES = {
     "outline": (seen_outline, first_outline, last_outline),
     "foam": (seen_foam, first_foam, last_foam),
     "surface": (seen_surface, first_surface, last_surface),
     "surface-target": (seen_surface_target, first_surface_target, last_surface_target),
+    "foam3d": (seen_foam3d, first_foam3d, last_foam3d),
 }
 
 

@@ -292,6 +292,23 @@ def silhouette(view, tol=12):
     return {"px": n, "aspect": float(w) / h, "fill": n / (np.pi / 4.0 * w * h)}
 
 
+def foam3d(view, tol=12):
+    """A translucent 3D foam with its Plateau borders drawn as gold tubes
+    (on a plain background): returns a dict with
+      px         pixels that are not background (films and borders)
+      border_px  gold pixels (red and green well above blue: the tubes,
+                 lit or in shade; the films are tinted blue, gray or red
+                 and translucent, never that warm)"""
+    view = view[4:-4, 4:-4]  # without the active view's frame
+    colours, counts = np.unique(view.reshape(-1, 3), axis=0, return_counts=True)
+    bg = colours[np.argmax(counts)].astype(np.int16)
+    rgb = view.astype(np.int16)
+    shape = np.any(np.abs(rgb - bg) > tol, axis=2)
+    r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
+    gold = shape & (r > 120) & (g > 80) & (r - b > 90) & (g - b > 50)
+    return {"px": int(shape.sum()), "border_px": int(gold.sum())}
+
+
 def bubble_in_target(view, tol=12, saturation=16):
     """A coloured 3D bubble inside a translucent gray target (both on a plain
     background): the target's projection is every pixel that is not

@@ -67,7 +67,7 @@ check(len(pts2) >= 32 and max(abs(x - 5.0) for x in r2) < 1e-9,
       % (min(r2), max(r2)))
 
 # Disks by hand after other sources.
-foam = simple.FoamSeed(Centers=[100, 100, 150, 100], Radii=[30, 30],
+foam = simple.FoamSeed(Centers=[100, 100, 0, 150, 100, 0], Radii=[30, 30],
                        OutputMode="Bubbles")
 fdata, fpts = points(foam)
 xs = [p[0] for p in fpts]

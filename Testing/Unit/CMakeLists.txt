@@ -5,6 +5,8 @@ foreach (src IN LISTS unit_sources)
   add_executable(Unit${name} "${src}")
   target_link_libraries(Unit${name} PRIVATE
     BubbleFlow::FiltersCore BubbleFlow::ReadersCore GTest::gtest_main)
+  # Eigen (header-only): the 3D foam measures' sphere fits (FoamSurfaceMeasures.h).
+  target_include_directories(Unit${name} SYSTEM PRIVATE /usr/include/eigen3)
   target_compile_definitions(Unit${name} PRIVATE
     BUBBLEFLOW_DATA_DIR="${BUBBLEFLOW_DATA_DIR}"
     BUBBLEFLOW_TEST_TEMP_DIR="${BUBBLEFLOW_TEST_TEMP_DIR}")
