@@ -33,6 +33,24 @@ using bubbleflow::Vec2;
 
 namespace
 {
+/// Scales the bubbles' shares (their own areas or volumes, or a seed's
+/// targets) so that they add up to the target's total.
+void ShareOut(std::vector<double>& shares, double total)
+{
+  double sum = 0.0;
+  for (double v : shares)
+  {
+    sum += v;
+  }
+  for (double& v : shares)
+  {
+    v *= total / sum;
+  }
+}
+} // namespace
+
+namespace
+{
 /// Fields of a temporal DriverField held at once, bytes; beyond it the ones
 /// farthest from the frame being computed are dropped and fetched again
 /// when needed (results do not change: each is a pure function of its time).
@@ -569,15 +587,7 @@ bool vtkBubbleFlowFilter::LoadFoamSurface(vtkPolyData* input, double totalTarget
     {
       volumes = bubbleflow::FoamVolumes(foam);
     }
-    double total = 0.0;
-    for (double v : volumes)
-    {
-      total += v;
-    }
-    for (double& v : volumes)
-    {
-      v *= totalTargetVolume / total;
-    }
+    ShareOut(volumes, totalTargetVolume);
   }
   return this->Internal->Simulation.SetFoamSurface(foam, volumes, error);
 }
@@ -650,15 +660,7 @@ bool vtkBubbleFlowFilter::ResetSurfaceSimulation(vtkPolyData* input, vtkImageDat
     // the seed's TargetVolume cell array (Bubble Seed's part volumes), else
     // to their own volumes (as loops share a 2D target's area).
     volumes = seedVolumes.empty() ? bubbleflow::ComponentVolumes(mesh) : seedVolumes;
-    double total = 0.0;
-    for (double v : volumes)
-    {
-      total += v;
-    }
-    for (double& v : volumes)
-    {
-      v *= field3D->TargetVolume / total;
-    }
+    ShareOut(volumes, field3D->TargetVolume);
   }
   ok = ok && this->LoadSurface(input, volumes, mesh, pointsKept, error) &&
     I.Simulation.SetStaticField3D(std::move(field3D), error);
@@ -730,15 +732,7 @@ bool vtkBubbleFlowFilter::LoadBubbles(
     }
     if (followField && staticField)
     {
-      double total = 0.0;
-      for (double a : net.TargetArea)
-      {
-        total += a;
-      }
-      for (double& a : net.TargetArea)
-      {
-        a *= staticField->TargetArea / total;
-      }
+      ShareOut(net.TargetArea, staticField->TargetArea);
     }
     return report(I.Simulation.SetNetwork(net, error));
   }

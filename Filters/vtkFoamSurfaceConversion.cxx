@@ -57,13 +57,23 @@ void AddFieldValues(vtkPolyData* output, const char* name, const std::vector<dou
 
 bool IsFoamSurfaceInput(vtkPolyData* input)
 {
-  return RegionsArray(input) != nullptr && input->GetNumberOfPolys() > 0;
+  return input && input->GetCellData()->GetArray("Regions") != nullptr && input->GetNumberOfPolys() > 0;
 }
 
 bool FoamSurfaceFromPolyData(vtkPolyData* input, FoamSurface& foam, std::string& error, std::vector<double>* targetVolumes)
 {
   foam = FoamSurface{};
   vtkDataArray* regions = RegionsArray(input);
+  vtkDataArray* named = input ? input->GetCellData()->GetArray("Regions") : nullptr;
+  if (!regions && named)
+  {
+    std::ostringstream os;
+    os << "The input's cell array 'Regions' has " << named->GetNumberOfComponents()
+       << " components; a 3D foam needs two per triangle (the bubble on each side, -1 outside). Fix the "
+          "array, or remove it (Pass Arrays) to run the surfaces as separate bubbles.";
+    error = os.str();
+    return false;
+  }
   if (!regions)
   {
     error = "The input has no two-component cell array 'Regions' (the bubbles on either side of each triangle); "

@@ -20,8 +20,8 @@ namespace bubbleflow
 {
 class FoamSurfaceSolver;
 
-/// True when a 3D input (polygons) is a foam: it has a cell array Regions
-/// with two components (on all cells or on the polygons).
+/// True when a 3D input (polygons) is meant as a foam: it has a cell array
+/// Regions (FoamSurfaceFromPolyData refuses one without two components).
 bool IsFoamSurfaceInput(vtkPolyData* input);
 
 /**

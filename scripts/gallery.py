@@ -6,7 +6,7 @@ Run through ./scripts/gallery (which installs, builds and starts this under
 pvpython and Xvfb). Usage:
   gallery.py [--out DIR] [--targets NAME ...] [--flow NAME]
              [--strip-frames N] [--gif-frames N] [--gif-size PX]
-             [--no-motion] [--no-morph] [--no-film3d]
+             [--no-motion] [--no-morph] [--no-film3d] [--no-foam3d]
 
 Writes into DIR (default Data/Gallery/, the pictures README shows):
   gallery.png  every target of Data/Targets (sorted by name) in a grid: the
@@ -30,6 +30,15 @@ Writes into DIR (default Data/Gallery/, the pictures README shows):
                colours appearing as it grows to the settled film, each
                labelled with t and the film's thickness range (skip with
                --no-film3d)
+  foam3d.png   a 3D foam: six unequal balls about a central one (FOAM3D_CENTERS,
+               FOAM3D_RADII) split by Foam Seed (Dimension 3) into bubbles
+               with flat walls, then relaxed by Bubble Flow (a free foam) for
+               FOAM3D_TIME time units; the look of
+               Data/Examples/bubbleflow_foam3d.py (translucent films tinted by
+               Regions' first component, the Plateau borders as gold tubes, a
+               dark background): the seed and the relaxed foam side by side in
+               FOAM3D_CELL px cells, labelled with t and the films' angles at
+               the borders (skip with --no-foam3d)
   morph.png    the keyframed targets of Data/Examples/bubbleflow_morph.png.series
                (circle, heart, star; TargetInterpolation Linear): the seed, then
                for each keyframe the end of its hold (settled) and, between
@@ -85,6 +94,23 @@ MORPH_FLOW = {"TargetInterpolation": "Linear", "NumberOfFrames": 140}
 # film3d.png: the 3D demo's target and frames (its times are whole time units).
 FILM3D_TARGET = os.path.join(bf.ROOT, "Data", "Targets3D", "jack.vti")
 FILM3D_TIMES = (5.0, 12.0, 20.0, 60.0)
+# foam3d.png: a flat cluster of six unequal bubbles, a central ball and five
+# about it (each overlapping the centre and its two neighbours in the ring,
+# none the ring's others: every corner is where three bubbles meet the
+# outside, none inside four bubbles), lifted a little off one plane so the
+# power diagram is generic. EdgeLength: the smallest radius / 8 (Foam Seed's
+# automatic 3D value, written out). The films meet at 120 degrees within the
+# mesh's resolution by t = 2; FOAM3D_TIME leaves the walls' curvature settled.
+FOAM3D_CENTERS = [(0.0, 0.0, 0.0), (1.20, 0.0, 0.05), (0.29, 1.10, -0.08), (-1.04, 0.73, 0.10),
+                  (-0.96, -0.67, -0.04), (0.42, -1.16, 0.07)]
+FOAM3D_RADII = [1.0, 0.85, 0.75, 0.95, 0.8, 0.9]
+FOAM3D_TIME = 4.0           # 40 steps of Bubble Flow's TimeStep 0.1
+FOAM3D_CELL = 400
+# From above the ring's plane, -y and +x: every wall and border in sight.
+FOAM3D_VIEW_DIRECTION = (0.4, -0.8, 1.5)
+FOAM3D_FIT = 0.75          # the distance: the seed's bounding sphere over 0.75 of the view's height
+FOAM3D_TUBE_RADIUS = 0.022  # the borders' tubes, world units (radii ~ 1)
+GOLD = (1.0, 0.78, 0.15)
 
 # Layout in pixels (the checker's contract, see the docstring).
 CELL = 300
@@ -551,6 +577,130 @@ def make_film3d(out, tmp):
     return dest, "%d x %d, %d frames" % (w, h, len(cells))
 
 
+def border_angles(poly):
+    """|angle - 120| in degrees of every pair of neighbouring films around
+    each Plateau border edge (an edge of three triangles), measured on the
+    first triangles (on a converged mesh a resolution figure of a few
+    degrees, docs/foams.md): (mean, number of border edges)."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    pts = vtk_to_numpy(poly.GetPoints().GetData())
+    tri = vtk_to_numpy(poly.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+    edges = {}
+    for a, b, c in tri:
+        for u, v, w in ((a, b, c), (b, c, a), (c, a, b)):
+            edges.setdefault((min(u, v), max(u, v)), []).append(w)
+    dev = []
+    for (u, v), ws in edges.items():
+        if len(ws) != 3:
+            continue
+        e = pts[v] - pts[u]
+        e /= np.linalg.norm(e)
+        x = None
+        ang = []
+        for w in ws:
+            d = pts[w] - pts[u]
+            d -= d.dot(e) * e
+            if x is None:
+                x, y = d, np.cross(e, d)
+            ang.append(math.degrees(math.atan2(d.dot(y), d.dot(x))) % 360.0)
+        ang.sort()
+        dev += [abs(g - 120.0) for g in (ang[1] - ang[0], ang[2] - ang[1], 360.0 - ang[2] + ang[0])]
+    return (float(np.mean(dev)) if dev else float("nan")), len(dev) // 3
+
+
+def foam_state(poly, bubbles):
+    """(volumes, target volumes) of a 3D foam's output, or None if it is not
+    one of `bubbles` bubbles (an empty output: the simulation stopped)."""
+    fd = poly.GetFieldData()
+    v, tv = fd.GetArray("Volume"), fd.GetArray("TargetVolume")
+    if (not poly.GetNumberOfCells() or v is None or tv is None or v.GetNumberOfTuples() != bubbles
+            or poly.GetCellData().GetArray("Regions") is None):
+        return None
+    return ([v.GetValue(k) for k in range(bubbles)], [tv.GetValue(k) for k in range(bubbles)])
+
+
+def make_foam3d(out, tmp):
+    """foam3d.png: FOAM3D_CENTERS/RADII through Foam Seed (Dimension 3) ->
+    Bubble Flow (Films, no DriverField: a free foam), drawn as
+    Data/Examples/bubbleflow_foam3d.py draws its triple bubble: the seed
+    (t = 0) beside the relaxed foam (t = FOAM3D_TIME)."""
+    start = time.time()
+    n = len(FOAM3D_RADII)
+    seed = simple.FoamSeed(Dimension=3, Centers=[c for p in FOAM3D_CENTERS for c in p],
+                           Radii=FOAM3D_RADII, EdgeLength=min(FOAM3D_RADII) / 8.0)
+    seed.UpdatePipeline()
+    if foam_state(bf.fetch(seed), n) is None:
+        raise RuntimeError("Foam Seed made no 3D foam of %d bubbles for foam3d.png (see the error "
+                           "above)" % n)
+    flow = simple.BubbleFlow(Input=seed, OutputMode="Films", StepsPerFrame=10)
+    flow.NumberOfFrames = int(round(FOAM3D_TIME / (flow.TimeStep * flow.StepsPerFrame)))
+    flow.UpdatePipelineInformation()
+    times = list(flow.TimestepValues)
+    borders = simple.FeatureEdges(Input=flow, BoundaryEdges=0, FeatureEdges=0, NonManifoldEdges=1,
+                                  ManifoldEdges=0)
+    tubes = simple.Tube(Input=borders, Radius=FOAM3D_TUBE_RADIUS, NumberofSides=12)
+
+    view = demo.bare_view([FOAM3D_CELL, FOAM3D_CELL], demo3d.BACKGROUND)
+    films = simple.Show(flow, view)
+    films.Representation = "Surface"
+    simple.ColorBy(films, ("CELLS", "Regions", "0"))
+    lut = simple.GetColorTransferFunction("Regions")
+    lut.ApplyPreset("Cool to Warm", True)
+    lut.AutomaticRescaleRangeMode = "Never"
+    lut.RescaleTransferFunction(0.0, float(n - 1))
+    films.SetScalarBarVisibility(view, False)
+    films.Opacity = 0.35
+    films.Specular = 0.8
+    films.SpecularPower = 60.0
+    gold = simple.Show(tubes, view)
+    simple.ColorBy(gold, None)
+    gold.AmbientColor = list(GOLD)
+    gold.DiffuseColor = list(GOLD)
+    gold.Specular = 0.4
+    # The camera of demo3d.camera_3d from FOAM3D_VIEW_DIRECTION, fitted to the
+    # seed; set after a first render (paraview.simple resets the camera on a
+    # process's first Render).
+    simple.Render(view)
+    b = seed.GetDataInformation().GetBounds()
+    c = [0.5 * (b[2 * i] + b[2 * i + 1]) for i in range(3)]
+    r = 0.5 * math.sqrt(sum((b[2 * i + 1] - b[2 * i]) ** 2 for i in range(3)))
+    norm = math.sqrt(sum(d * d for d in FOAM3D_VIEW_DIRECTION))
+    dist = FOAM3D_FIT * r / math.sin(math.radians(0.5 * demo3d.VIEW_ANGLE))
+    view.CameraFocalPoint = c
+    view.CameraPosition = [c[i] + dist * FOAM3D_VIEW_DIRECTION[i] / norm for i in range(3)]
+    view.CameraViewUp = [0.0, 0.0, 1.0]
+    view.CameraViewAngle = demo3d.VIEW_ANGLE
+    view.CameraParallelProjection = 0
+
+    cells, labels = [], []
+    for j, (t, what) in enumerate(((times[0], "the seed"), (times[-1], "relaxed"))):
+        flow.UpdatePipeline(t)
+        poly = bf.fetch(flow, t)
+        state = foam_state(poly, n)
+        if state is None:
+            raise RuntimeError("the 3D foam's simulation stopped before t = %g (see the error "
+                               "above)" % t)
+        drift = max(abs(v - tv) / tv for v, tv in zip(*state))
+        if drift > 1e-6:
+            raise RuntimeError("the 3D foam's bubbles lost their volumes by t = %g (relative "
+                               "error %.2g)" % (t, drift))
+        dev, nedges = border_angles(poly)
+        cells.append(shoot(view, t, os.path.join(tmp, "foam3d_%02d.png" % j), FOAM3D_CELL))
+        labels.append("t = %g   %s: films at 120\u00b0 \u00b1 %.1f\u00b0" % (t, what, dev))
+        bf.log("foam3d: t = %g  %d points, %d border edges, |angle - 120| %.2f deg on average, "
+               "volumes within %.1g" % (t, poly.GetNumberOfPoints(), nedges, dev, drift))
+    dest = os.path.join(out, "foam3d.png")
+    title = ("a 3D foam: %d unequal balls split by Foam Seed, relaxed to Plateau's laws; "
+             "borders in gold" % n)
+    w, h = compose(cells, labels, FOAM3D_CELL, title, dest, len(cells))
+    simple.Delete(view)
+    for proxy in (tubes, borders, flow, seed):
+        simple.Delete(proxy)
+    bf.log("foam3d: pair (%.1f s)" % (time.time() - start))
+    return dest, "%d x %d, %d frames" % (w, h, len(cells))
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description="Render README's pictures of BubbleFlow.")
     ap.add_argument("--out", default=DEFAULT_OUT, help="output folder (default Data/Gallery/)")
@@ -565,6 +715,7 @@ def main(argv):
     ap.add_argument("--no-motion", action="store_true", help="do not write motion.png")
     ap.add_argument("--no-morph", action="store_true", help="do not write morph.png")
     ap.add_argument("--no-film3d", action="store_true", help="do not write film3d.png")
+    ap.add_argument("--no-foam3d", action="store_true", help="do not write foam3d.png")
     args = ap.parse_args(argv)
     if args.strip_frames < 2:
         return fail("--strip-frames must be at least 2 (got %d)" % args.strip_frames)
@@ -619,6 +770,8 @@ def main(argv):
             report(make_morph(out, tmp))
         if not args.no_film3d:
             report(make_film3d(out, tmp))
+        if not args.no_foam3d:
+            report(make_foam3d(out, tmp))
     except (ValueError, RuntimeError) as e:
         return fail(str(e))
     finally:

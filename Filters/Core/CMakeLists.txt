@@ -18,9 +18,14 @@ add_library(BubbleFlowCore STATIC
   FoamRemesh.cxx
   FoamSolver.cxx
   FoamSurface.cxx
-  FoamSurfaceBuild.cxx
+  FoamSurfaceLabels.cxx
+  FoamSurfaceBalls.cxx
+  FoamSurfaceBallLabels.cxx
   FoamSurfaceContact.cxx
+  FoamSurfaceVoxels.cxx
+  FoamSurfaceFromSurfaces.cxx
   FoamSurfaceRemesh.cxx
+  FoamSurfaceRelax.cxx
   FoamSurfaceSolver.cxx
   FoamTopology.cxx
   FoamFill.cxx

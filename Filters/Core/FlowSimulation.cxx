@@ -1,6 +1,8 @@
 // BubbleFlow: a bubble simulation over frames with its time cache. See FlowSimulation.h.
 #include "FlowSimulation.h"
 
+#include "FoamSurfaceFromSurfaces.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -67,6 +69,31 @@ bool FlowSimulation::SetFoamSurface(
   }
   this->Solver_ = std::move(solver);
   this->Attach(this->Solver_);
+  return true;
+}
+
+bool FlowSimulation::FoamIfTouching(std::string& error)
+{
+  auto* surfaces = std::get_if<SurfaceSolver>(&this->Solver_);
+  if (!surfaces)
+  {
+    return true;
+  }
+  const SolverParameters& p = surfaces->GetParameters();
+  const double L = p.EdgeLength > 0.0 ? p.EdgeLength : surfaces->ResolvedEdgeLength();
+  if (!SurfacesTouch(surfaces->Surface(), kSurfaceContactGap * L))
+  {
+    return true;
+  }
+  FoamSurfaceSolver foam;
+  foam.SetParameters(p);
+  foam.SetDrive(this->Field3D ? &this->Drive3D : nullptr);
+  if (!foam.ContinueSurfaces(*surfaces, error))
+  {
+    error = "two 3D bubbles touched but could not become a foam: " + error;
+    return false;
+  }
+  this->Solver_ = std::move(foam);
   return true;
 }
 
@@ -217,12 +244,19 @@ FlowSimulation::Result FlowSimulation::AdvanceTo(int frame, const Callbacks& cal
     }
     for (int s = 0; s < this->Steps; ++s)
     {
-      const BubbleSolver::Status st = std::visit([](auto& solver) { return solver.Step(); }, this->Solver_);
+      BubbleSolver::Status st = std::visit([](auto& solver) { return solver.Step(); }, this->Solver_);
+      if (st == BubbleSolver::Status::Ok && !this->FoamIfTouching(result.Error))
+      {
+        st = BubbleSolver::Status::NonFinite;
+      }
       ++result.StepsTaken;
       if (st != BubbleSolver::Status::Ok)
       {
         result.Status = Result::State::Failed;
-        result.Error = std::visit([](const auto& solver) { return solver.LastError(); }, this->Solver_);
+        if (result.Error.empty())
+        {
+          result.Error = std::visit([](const auto& solver) { return solver.LastError(); }, this->Solver_);
+        }
         result.Step = std::visit(stepCountOf, this->Solver_);
         result.Time = std::visit(timeOf, this->Solver_);
         return result;

@@ -141,6 +141,10 @@ public:
 
 private:
   using AnySolver = std::variant<BubbleSolver, FoamSolver, SurfaceSolver, FoamSurfaceSolver>;
+  /// Separate 3D bubbles run as surfaces until two touch; then they become
+  /// a foam (FoamSurfaceFromSurfaces.h) and the run goes on as one. False
+  /// with `error` if the hand-over failed.
+  bool FoamIfTouching(std::string& error);
   /// Reattaches the field and target to the solver (after a snapshot copy).
   void Attach(AnySolver& solver) const;
   const SolverParameters& Parameters() const;

@@ -290,7 +290,7 @@ void BuildFoamConnectivity(const FoamSurface& foam, FoamConnectivity& c)
   }
 }
 
-bool ValidateFoam(const FoamSurface& foam, std::string& error)
+bool ValidateFoam(const FoamSurface& foam, std::string& error, bool checkCrossings)
 {
   std::ostringstream msg;
   const std::size_t nv = foam.X.size();
@@ -446,6 +446,21 @@ bool ValidateFoam(const FoamSurface& foam, std::string& error)
       }
       i = j;
     }
+  }
+  // Films that cross each other (two triangles sharing no corner, one's
+  // edge through the other): no bubble can be told from its neighbour there.
+  SurfaceMesh sheets;
+  sheets.X = foam.X;
+  sheets.Triangles = foam.Triangles;
+  sheets.Component.assign(nt, 0);
+  std::size_t first = 0, second = 0;
+  if (checkCrossings && SurfaceSelfIntersects(sheets, &first, &second))
+  {
+    msg << "triangles " << first << " and " << second
+        << " cross each other: films may meet only along shared edges (Plateau borders); move the bubbles "
+           "apart or remesh the input";
+    error = msg.str();
+    return false;
   }
   const std::vector<double> volumes = FoamVolumes(foam);
   for (int b = 0; b < n; ++b)

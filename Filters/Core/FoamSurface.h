@@ -104,11 +104,15 @@ void BuildFoamConnectivity(const FoamSurface& foam, FoamConnectivity& c);
  * triangle), no triangle with a repeated corner or zero area, no unused
  * vertex, every bubble's boundary closed and consistently oriented (at every
  * edge, for every region, the triangles facing out of it walk the edge as
- * often one way as the other), and every bubble's volume positive. False
+ * often one way as the other), no two triangles crossing each other (films
+ * meet only along shared edges: SurfaceSelfIntersects), and every bubble's
+ * volume positive (crossings are not looked for with checkCrossings
+ * false: contact merging relabels a foam whose films the last step folded
+ * through each other, and its voxels settle which bubble is where). False
  * with `error` saying what is wrong (with a triangle or edge index) and
  * what to do.
  */
-bool ValidateFoam(const FoamSurface& foam, std::string& error);
+bool ValidateFoam(const FoamSurface& foam, std::string& error, bool checkCrossings = true);
 
 /**
  * One foam from separate closed surfaces (SurfaceMesh components, outward):

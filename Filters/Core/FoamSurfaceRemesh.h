@@ -12,19 +12,19 @@
  *   1. splits: every edge longer than 1.5 L at its midpoint, splitting every
  *      triangle around it (a border edge gives a border vertex; Regions are
  *      inherited), longest first, in rounds until none is left;
- *   2. collapses: edges shorter than 0.5 L, and the shortest edge of a
- *      triangle with an angle under 3 degrees. Inside a film to the
- *      midpoint; a film vertex onto a border vertex or corner (that one
- *      stays); a border edge to its midpoint, or onto its end that is a
- *      corner; never an edge between two corners, nor a film edge between
- *      two border vertices (it would pinch the film). Each collapse needs
- *      the link condition (the vertices next to both ends are exactly the
- *      apexes of the edge's triangles; along the borders the two ends share
- *      no border neighbour), no surviving triangle turned over (its normal
- *      kept within 78 degrees) or pushed out of 3..177 degrees (further out,
- *      if it was already), no new edge above 1.5 L, no duplicate triangle,
- *      at most 12 triangles of one film at the merged vertex. A vertex
- *      takes part in one collapse per pass;
+ *   2. collapses: first the corner zips (below); then edges shorter than
+ *      0.5 L, and the shortest edge of a triangle with an angle under 3
+ *      degrees. Inside a film to the midpoint; a film vertex onto a border
+ *      vertex or corner (that one stays); a border edge to its midpoint, or
+ *      onto its end that is a corner; never an edge between two corners,
+ *      nor a film edge between two border vertices (it would pinch the
+ *      film). Each collapse needs the link condition (the vertices next to
+ *      both ends are exactly the apexes of the edge's triangles; along the
+ *      borders the two ends share no border neighbour), no surviving
+ *      triangle turned over (its normal kept within 78 degrees) or pushed
+ *      out of 3..177 degrees (further out, if it was already), no new edge
+ *      above 1.5 L, no duplicate triangle, at most 12 triangles of one film
+ *      at the merged vertex. A vertex takes part in one collapse per pass;
  *   3. flips: Delaunay flips (opposite angles summing past pi; they also
  *      remove angles above 177 degrees where the neighbour allows) of film
  *      edges with exactly two triangles of the same Regions, walked in
@@ -46,16 +46,29 @@
  * HGF's; on a polyhedral foam (cubes) they keep every face flat, so a pass
  * keeps every volume and area to rounding.
  *
+ * Corner zips: where the film between two borders leaving a corner is one
+ * triangle there, thinner than 20 degrees at the corner, the two borders
+ * have zipped together; when all the corner's borders but one have zipped
+ * so, their first vertices merge at their mean (the zipped border's
+ * triangles between them go) and become the corner, the old corner a
+ * vertex of the remaining border. The corner moves one edge along its
+ * borders, the foam's cells stay as they were (the same films, corners and
+ * borders between them; checked, else the zips of the pass are undone).
+ * Without it a corner that the films pull far stops while its borders run
+ * on side by side (FoamSurfaceRelax.cxx says why); no foam near rest zips
+ * (the least angle between borders at a corner is then 109.47 degrees).
+ *
  * What is kept: every triangle's Regions (new triangles inherit theirs),
  * ValidateFoam's closedness and orientation, the number of films, the
- * border curves' topology and every corner's position, bit for bit. The
- * enclosed volumes of curved films change slightly (the solver's volume
- * correction restores them). Velocities (V, if not empty) and `carried`
- * (one scalar per vertex, same size as X, else ignored) are carried alike:
- * a split vertex takes its edge's mean, a midpoint collapse the mean of the
- * two, a collapse onto a vertex that vertex's value; flips and relaxation
- * keep them. Vertices and triangles are renumbered (survivors in their
- * order, new ones appended).
+ * border curves' topology and every corner's position, bit for bit, but for
+ * a corner that zipped (it moves to the merged vertex). The enclosed
+ * volumes of curved films change slightly (the solver's volume correction
+ * restores them). Velocities (V, if not empty) and `carried` (one scalar
+ * per vertex, same size as X, else ignored) are carried alike: a split
+ * vertex takes its edge's mean, a midpoint collapse the mean of the two, a
+ * collapse onto a vertex that vertex's value, a zip the mean of the merged
+ * vertices; flips and relaxation keep them. Vertices and triangles are
+ * renumbered (survivors in their order, new ones appended).
  */
 #ifndef bubbleflow_FoamSurfaceRemesh_h
 #define bubbleflow_FoamSurfaceRemesh_h
@@ -74,6 +87,8 @@ struct FoamRemeshStats
   std::size_t Splits{ 0 };
   std::size_t Collapses{ 0 };
   std::size_t Flips{ 0 };
+  /// Corners moved along borders that had zipped together.
+  std::size_t Zips{ 0 };
 };
 
 /**

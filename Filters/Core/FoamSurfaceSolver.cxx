@@ -8,9 +8,11 @@
 
 #include <Eigen/Dense>
 #include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -27,10 +29,16 @@ constexpr double TensionTolerance = 1e-10;
 /// target (relative), at most VolumeIterationLimit steps.
 constexpr double VolumeTolerance = 1e-13;
 constexpr int VolumeIterationLimit = 12;
+/// Up to this many bubbles the Gram system is solved dense (LDLT, the
+/// small clusters of the tests), beyond it sparse (SimplicialLDLT).
+constexpr int DenseGramBubbles = 32;
 /// The same runaway guards as SurfaceSolver: a foam that wrinkles into this
 /// many times its vertices is unstable, not refined.
 constexpr std::size_t RunawayGrowthFactor = 64;
 constexpr std::size_t RunawayMinimumVertices = 2000000;
+/// Vertices under which the tension solve runs on one thread (as
+/// SurfaceSolver's per-vertex loops).
+constexpr std::size_t ParallelMinimumVertices = 20000;
 /// Two bubbles whose outer films come this close (times the edge length)
 /// away from any border they share are in contact: their films merge.
 constexpr double ContactGap = 0.5;
@@ -307,7 +315,14 @@ bool FoamSurfaceSolver::SolveTension()
   cg.setTolerance(TensionTolerance);
   cg.setMaxIterations(static_cast<int>(std::max<std::size_t>(200, nv)));
   cg.compute(A);
+  // Eigen parallelises the CG's products with OpenMP when it is on; below
+  // SurfaceSolver's threshold a parallel region costs more than it saves
+  // on a shared 2-core machine (a test of 4000 vertices ran 15x slower
+  // under load with two threads spinning), so small foams run on one.
+  const int eigenThreads = Eigen::nbThreads();
+  Eigen::setNbThreads(nv < ParallelMinimumVertices ? 1 : eigenThreads);
   const Eigen::MatrixX3d x = cg.solveWithGuess(rhs, guess);
+  Eigen::setNbThreads(eigenThreads);
   this->Iterations = static_cast<int>(cg.iterations());
   for (std::size_t v = 0; v < nv; ++v)
   {
@@ -351,19 +366,52 @@ bool FoamSurfaceSolver::CorrectVolumes()
       break;
     }
     VolumeGradients(trial, grad);
-    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, n);
-    for (std::size_t v = 0; v < nv; ++v)
+    Eigen::VectorXd lambda;
+    if (n > DenseGramBubbles)
     {
-      const double w = 1.0 / this->Mass[v];
-      for (const auto& a : grad[v])
+      // G is as sparse as the bubbles' adjacency (G_rs != 0 only where r
+      // and s share a vertex): a sparse Cholesky is O(n) for a foam, the
+      // dense LDLT O(n^3) (0.1 s a Newton step at 1000 bubbles).
+      std::vector<Eigen::Triplet<double>> entries;
+      entries.reserve(3 * nv);
+      for (std::size_t v = 0; v < nv; ++v)
       {
-        for (const auto& c : grad[v])
+        const double w = 1.0 / this->Mass[v];
+        for (const auto& a : grad[v])
         {
-          G(a.first, c.first) += w * Dot(a.second, c.second);
+          for (const auto& c : grad[v])
+          {
+            if (c.first <= a.first)
+            {
+              entries.emplace_back(a.first, c.first, w * Dot(a.second, c.second));
+            }
+          }
         }
       }
+      Eigen::SparseMatrix<double> G(n, n);
+      G.setFromTriplets(entries.begin(), entries.end());
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt(G);
+      if (ldlt.info() == Eigen::Success)
+      {
+        lambda = ldlt.solve(rhs);
+      }
     }
-    const Eigen::VectorXd lambda = G.ldlt().solve(rhs);
+    if (lambda.size() != n)
+    {
+      Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, n);
+      for (std::size_t v = 0; v < nv; ++v)
+      {
+        const double w = 1.0 / this->Mass[v];
+        for (const auto& a : grad[v])
+        {
+          for (const auto& c : grad[v])
+          {
+            G(a.first, c.first) += w * Dot(a.second, c.second);
+          }
+        }
+      }
+      lambda = G.ldlt().solve(rhs);
+    }
     if (!lambda.allFinite())
     {
       this->Error = "the volume correction failed (a bubble lost its boundary); lower TimeStep or DrivingStrength";
@@ -470,6 +518,10 @@ FoamSurfaceSolver::Status FoamSurfaceSolver::Step()
   const SolverParameters& p = this->Params;
   const double L = p.EdgeLength > 0.0 ? p.EdgeLength : this->EdgeLength;
   this->Remeshed = FoamRemeshStats{};
+  using Clock = std::chrono::steady_clock;
+  const auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  this->StageTimes = StageSeconds{};
+  const auto t0 = Clock::now();
   if (p.Remesh)
   {
     this->Remeshed = RemeshFoamSurface(this->State, L);
@@ -488,6 +540,8 @@ FoamSurfaceSolver::Status FoamSurfaceSolver::Step()
       "EdgeLength, or lower DrivingStrength or TimeStep";
     return Status::Runaway;
   }
+  const auto t1 = Clock::now();
+  this->StageTimes.Remesh = seconds(t0, t1);
   this->ComputeMassesAndNormals();
   this->ComputeDriveAcceleration();
   if (!this->SolveTension())
@@ -495,19 +549,26 @@ FoamSurfaceSolver::Status FoamSurfaceSolver::Step()
     this->Error = "the tension solve produced a NaN or infinite value; lower TimeStep or SurfaceTension";
     return Status::NonFinite;
   }
+  const auto t2 = Clock::now();
+  this->StageTimes.Tension = seconds(t1, t2);
   if (!this->CorrectVolumes())
   {
     return Status::NonFinite;
   }
+  const auto t3 = Clock::now();
+  this->StageTimes.Volumes = seconds(t2, t3);
   const Status st = this->Move();
   if (st != Status::Ok)
   {
     return st;
   }
+  const auto t4 = Clock::now();
+  this->StageTimes.Move = seconds(t3, t4);
   if (!this->MergeContacts(L))
   {
     return Status::NonFinite;
   }
+  this->StageTimes.Contact = seconds(t4, Clock::now());
   ++this->Steps;
   this->CurrentTime = static_cast<double>(this->Steps) * p.TimeStep;
   return Status::Ok;

@@ -72,6 +72,17 @@ public:
    */
   bool SetFoam(const FoamSurface& foam, const std::vector<double>& targetVolumes, std::string& error);
 
+  /**
+   * Takes over separate bubbles from a SurfaceSolver whose bubbles touched
+   * (FoamSurfaceFromSurfaces.cxx): its surfaces become bubbles {k, -1}
+   * with their velocities, each bubble keeps its start and target volume
+   * (the ramp goes on), the clock goes on from its time and step count,
+   * and the touching films merge at once into shared walls. The solver's
+   * parameters and drive must be set first. False with `error` (solver
+   * unchanged) if the surfaces cannot make a foam.
+   */
+  bool ContinueSurfaces(const SurfaceSolver& surfaces, std::string& error);
+
   /// Not owned; it must outlive the solver's use of it. nullptr: tension only.
   void SetDrive(const SurfaceDrive* drive) { this->DriveSource = drive; }
 
@@ -100,6 +111,17 @@ public:
   int LastVolumeIterations() const { return this->VolumeIterations; }
   /// Contacts the last step merged (0: none).
   std::size_t LastContacts() const { return this->Contacts; }
+  /// Wall-clock seconds of the last Step() per stage (a debug counter for
+  /// benchmarks; steady_clock, negligible cost).
+  struct StageSeconds
+  {
+    double Remesh{ 0.0 };  ///< step 0 and its connectivity
+    double Tension{ 0.0 }; ///< masses, normals, drive and the tension solve
+    double Volumes{ 0.0 }; ///< the volume correction
+    double Move{ 0.0 };
+    double Contact{ 0.0 }; ///< contact search (and merging, when there is one)
+  };
+  const StageSeconds& LastStepSeconds() const { return this->StageTimes; }
   const std::string& LastError() const { return this->Error; }
   double ResolvedEdgeLength() const { return this->EdgeLength; }
   /// Recomputes MeanCurvature and Drive at the current positions.
@@ -131,6 +153,7 @@ private:
   int Iterations{ 0 };
   int VolumeIterations{ 0 };
   std::size_t Contacts{ 0 };
+  StageSeconds StageTimes;
   FoamRemeshStats Remeshed;
   std::string Error;
 };

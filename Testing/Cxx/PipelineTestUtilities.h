@@ -12,8 +12,11 @@
 #include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
+#include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 #include "vtkUnsignedCharArray.h"
+#include "vtkXMLPolyDataReader.h"
+#include "vtkXMLPolyDataWriter.h"
 
 #include <cmath>
 #include <functional>
@@ -80,6 +83,28 @@ struct MessageCatcher
     return s;
   }
 };
+
+/// `pd` through VTK's XML writer (binary: Debian's expat mis-reads appended
+/// raw data) into BUBBLEFLOW_TEST_TEMP_DIR/<name>.vtp and back; <name> must
+/// be unique to the test (tests run in parallel).
+inline vtkSmartPointer<vtkPolyData> WriteAndRead(vtkPolyData* pd, const std::string& name)
+{
+  const std::string path = std::string(BUBBLEFLOW_TEST_TEMP_DIR) + "/" + name + ".vtp";
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetInputData(pd);
+  writer->SetFileName(path.c_str());
+  writer->SetDataModeToBinary();
+  if (writer->Write() != 1)
+  {
+    return nullptr;
+  }
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  out->DeepCopy(reader->GetOutput());
+  return out;
+}
 
 /// n x n image whose active scalars "TargetMask" (unsigned char) hold a disk
 /// of radius r about pixel (cx, cy).

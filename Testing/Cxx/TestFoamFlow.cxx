@@ -35,23 +35,8 @@
 namespace
 {
 using bubbleflow_test::MessageCatcher;
+using bubbleflow_test::WriteAndRead;
 constexpr double Pi = 3.14159265358979323846;
-
-vtkSmartPointer<vtkPolyData> WriteAndRead(vtkPolyData* pd, const std::string& name)
-{
-  const std::string path = std::string(BUBBLEFLOW_TEST_TEMP_DIR) + "/" + name + ".vtp";
-  vtkNew<vtkXMLPolyDataWriter> writer;
-  writer->SetInputData(pd);
-  writer->SetFileName(path.c_str());
-  writer->SetDataModeToBinary(); // Debian's expat mis-reads appended raw data
-  EXPECT_EQ(writer->Write(), 1);
-  vtkNew<vtkXMLPolyDataReader> reader;
-  reader->SetFileName(path.c_str());
-  reader->Update();
-  auto out = vtkSmartPointer<vtkPolyData>::New();
-  out->DeepCopy(reader->GetOutput());
-  return out;
-}
 
 /// Unit tangent at p0 of the circle through p0, p1, p2 (pointing toward
 /// p1): exact on a circular arc, so neither the edge length nor the arc's

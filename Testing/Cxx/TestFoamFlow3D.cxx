@@ -23,6 +23,9 @@
 #include "vtkUnsignedCharArray.h"
 #include "vtkXMLPolyDataReader.h"
 #include "vtkXMLPolyDataWriter.h"
+#include "vtkAppendPolyData.h"
+#include "vtkSphereSource.h"
+#include "vtkTriangleFilter.h"
 
 #include <gtest/gtest.h>
 
@@ -31,26 +34,11 @@
 #include <string>
 
 using bubbleflow_test::MessageCatcher;
+using bubbleflow_test::WriteAndRead;
 
 namespace
 {
 constexpr double Pi = 3.14159265358979323846;
-
-vtkSmartPointer<vtkPolyData> WriteAndRead(vtkPolyData* pd, const std::string& name)
-{
-  const std::string path = std::string(BUBBLEFLOW_TEST_TEMP_DIR) + "/FoamFlow3D_" + name + ".vtp";
-  vtkNew<vtkXMLPolyDataWriter> writer;
-  writer->SetInputData(pd);
-  writer->SetFileName(path.c_str());
-  writer->SetDataModeToBinary(); // Debian's expat mis-reads appended raw data
-  EXPECT_EQ(writer->Write(), 1);
-  vtkNew<vtkXMLPolyDataReader> reader;
-  reader->SetFileName(path.c_str());
-  reader->Update();
-  auto out = vtkSmartPointer<vtkPolyData>::New();
-  out->DeepCopy(reader->GetOutput());
-  return out;
-}
 
 std::vector<double> FieldValues(vtkDataObject* d, const char* name)
 {
@@ -201,7 +189,7 @@ TEST(FoamFlow3D, XmlRoundTripAndFilmsReadBackContinue)
   flow->SetOutputMode(vtkBubbleFlowFilter::FILMS);
   flow->UpdateTimeStep(1e9);
   vtkPolyData* films = flow->GetOutput();
-  auto back = WriteAndRead(films, "films");
+  auto back = WriteAndRead(films, "FoamFlow3D_films");
   EXPECT_EQ(back->GetNumberOfPoints(), films->GetNumberOfPoints());
   EXPECT_EQ(back->GetNumberOfPolys(), films->GetNumberOfPolys());
   ASSERT_NE(back->GetCellData()->GetArray("Regions"), nullptr);
@@ -210,7 +198,7 @@ TEST(FoamFlow3D, XmlRoundTripAndFilmsReadBackContinue)
 
   flow->SetOutputMode(vtkBubbleFlowFilter::BUBBLES);
   flow->UpdateTimeStep(1e9);
-  auto bubbles = WriteAndRead(flow->GetOutput(), "bubbles");
+  auto bubbles = WriteAndRead(flow->GetOutput(), "FoamFlow3D_bubbles");
   EXPECT_EQ(bubbles->GetNumberOfPolys(), flow->GetOutput()->GetNumberOfPolys());
   ASSERT_NE(bubbles->GetCellData()->GetArray("BubbleId"), nullptr);
 
@@ -263,6 +251,25 @@ TEST(FoamFlow3D, BadFoamsAndSeedsAreRefused)
     EXPECT_TRUE(messages.ErrorContains("not closed")) << messages.All();
   }
   {
+    // Regions of the wrong shape: one component.
+    vtkNew<vtkFoamSeedSource> seed;
+    UnequalDoubleBubble(seed);
+    seed->Update();
+    vtkNew<vtkPolyData> one;
+    one->DeepCopy(seed->GetOutput());
+    vtkNew<vtkIntArray> regions;
+    regions->SetName("Regions");
+    regions->SetNumberOfTuples(one->GetNumberOfCells());
+    regions->Fill(0);
+    one->GetCellData()->RemoveArray("Regions");
+    one->GetCellData()->AddArray(regions);
+    vtkNew<vtkBubbleFlowFilter> flow;
+    flow->SetInputData(one);
+    MessageCatcher messages(flow);
+    flow->Update();
+    EXPECT_TRUE(messages.ErrorContains("has 1 components; a 3D foam needs two")) << messages.All();
+  }
+  {
     vtkNew<vtkFoamSeedSource> seed;
     UnequalDoubleBubble(seed);
     seed->AddRadius(3.0);
@@ -294,4 +301,98 @@ TEST(FoamFlow3D, BadFoamsAndSeedsAreRefused)
     seed->Update();
     EXPECT_TRUE(messages.ErrorContains("not implemented yet")) << messages.All();
   }
+}
+
+// Two separate 3D bubbles (no Regions: today's isolated surfaces) grow
+// into a target of two overlapping balls: they run as surfaces until they
+// touch, then as a foam, their touching films merged into one wall; the
+// volumes reach the target's share exactly and nothing crosses.
+TEST(FoamFlow3D, SeparateBubblesThatTouchBecomeAFoam)
+{
+  const int n = 49;
+  const double h = 0.1;
+  const double c0[3] = { 1.6, 2.4, 2.4 }, c1[3] = { 3.2, 2.4, 2.4 };
+  vtkNew<vtkImageData> target;
+  target->SetDimensions(n, n, n);
+  target->SetSpacing(h, h, h);
+  vtkNew<vtkUnsignedCharArray> mask;
+  mask->SetName("TargetMask");
+  mask->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
+  vtkIdType id = 0;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+      {
+        auto in = [&](const double* c) {
+          const double dx = i * h - c[0], dy = j * h - c[1], dz = k * h - c[2];
+          return dx * dx + dy * dy + dz * dz < 1.0;
+        };
+        mask->SetValue(id++, in(c0) || in(c1) ? 1 : 0);
+      }
+  target->GetPointData()->AddArray(mask);
+  target->GetPointData()->SetActiveScalars("TargetMask");
+  vtkNew<vtkImageToDriverField> field;
+  field->SetInputData(target);
+
+  vtkNew<vtkAppendPolyData> both;
+  for (const double* c : { c0, c1 })
+  {
+    vtkNew<vtkSphereSource> sphere;
+    sphere->SetCenter(c[0], c[1], c[2]);
+    sphere->SetRadius(0.6);
+    sphere->SetThetaResolution(24);
+    sphere->SetPhiResolution(16);
+    vtkNew<vtkTriangleFilter> triangles;
+    triangles->SetInputConnection(sphere->GetOutputPort());
+    both->AddInputConnection(triangles->GetOutputPort());
+  }
+  vtkNew<vtkBubbleFlowFilter> flow;
+  flow->SetInputConnection(0, both->GetOutputPort());
+  flow->SetInputConnection(1, field->GetOutputPort());
+  flow->SetOutputMode(vtkBubbleFlowFilter::FILMS);
+  flow->SetNumberOfFrames(30);
+  MessageCatcher messages(flow);
+  flow->UpdateTimeStep(0.0);
+  ASSERT_TRUE(messages.Errors.empty()) << messages.All();
+  EXPECT_EQ(flow->GetOutput()->GetCellData()->GetArray("Regions"), nullptr) << "separate surfaces at first";
+  EXPECT_NE(flow->GetOutput()->GetCellData()->GetArray("BubbleId"), nullptr);
+  flow->UpdateTimeStep(1e9);
+  ASSERT_TRUE(messages.Errors.empty()) << messages.All();
+  vtkPolyData* out = flow->GetOutput();
+  vtkDataArray* regions = out->GetCellData()->GetArray("Regions");
+  ASSERT_NE(regions, nullptr) << "the bubbles touched and became a foam";
+  std::set<std::pair<int, int>> pairs;
+  for (vtkIdType c = 0; c < regions->GetNumberOfTuples(); ++c)
+  {
+    pairs.insert({ int(regions->GetComponent(c, 0)), int(regions->GetComponent(c, 1)) });
+  }
+  EXPECT_EQ(pairs, (std::set<std::pair<int, int>>{ { 0, -1 }, { 1, -1 }, { 0, 1 } }));
+  const std::vector<double> volume = FieldValues(out, "Volume");
+  const std::vector<double> goal = FieldValues(out, "TargetVolume");
+  ASSERT_EQ(volume.size(), 2u);
+  for (int b = 0; b < 2; ++b)
+  {
+    EXPECT_NEAR(volume[b], goal[b], 1e-9 * goal[b]);
+  }
+  // The two shares add up to the target's volume (the field's TargetVolume).
+  field->Update();
+  const std::vector<double> whole = FieldValues(field->GetOutput(), "TargetVolume");
+  ASSERT_EQ(whole.size(), 1u);
+  EXPECT_NEAR(goal[0] + goal[1], whole[0], 1e-9 * whole[0]);
+  // The wall sits between the two balls' centres, across the x axis.
+  double lo = 1e300, hi = -1e300;
+  for (vtkIdType c = 0; c < regions->GetNumberOfTuples(); ++c)
+  {
+    if (regions->GetComponent(c, 0) >= 0 && regions->GetComponent(c, 1) >= 0)
+    {
+      double b[6];
+      out->GetCellBounds(c, b);
+      lo = std::min(lo, b[0]);
+      hi = std::max(hi, b[1]);
+    }
+  }
+  EXPECT_GT(lo, c0[0]);
+  EXPECT_LT(hi, c1[0]);
+  std::printf("two bubbles became a foam: %lld points, wall between x = %.3f and %.3f\n",
+    static_cast<long long>(out->GetNumberOfPoints()), lo, hi);
 }

@@ -2,7 +2,9 @@
 # from a working directory outside the source tree with ctest's own
 # environment, then check_gallery.py looks at what it drew (sizes, the blue
 # bubble on the gray outline in every cell, the DriverField inset, the
-# strip's circle-to-star frames, the GIF's frames) and at a bad-input run.
+# strip's circle-to-star frames, the GIF's frames, the motion and morph
+# strips, the 3D film's colours, the 3D foam's gold borders and relaxation)
+# and at a bad-input run.
 # scripts/gallery starts its own Xvfb (xvfb-run -a -n 181), so the checker
 # needs no display; it needs numpy and matplotlib, hence pvpython.
 find_program(FFPROBE_EXECUTABLE ffprobe)
@@ -14,7 +16,8 @@ endif ()
 set(pictures_temp "${BUBBLEFLOW_TEST_TEMP_DIR}/pictures")
 file(MAKE_DIRECTORY "${pictures_temp}/cwd")
 # Three targets (a round one, one with corners, the star) and a 6-frame GIF
-# keep the test near 20 s; the full gallery is the same code per target.
+# keep the test near 20 s (plus about 15 s for the 3D foam of foam3d.png);
+# the full gallery is the same code per target.
 add_test(NAME Pictures.Gallery
   COMMAND ${PVPYTHON_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/check_gallery.py"
     --gallery "${PROJECT_SOURCE_DIR}/scripts/gallery"

@@ -1,9 +1,11 @@
 """Pictures.Gallery: runs ./scripts/gallery as a user types it (from the
 current working directory, with the environment ctest gives), then checks
 what a reader of README sees in the pictures it wrote (the gallery, the
-strip, the GIF, the moving-target strip motion.png and the morph strip
-morph.png); then checks that --no-motion and --no-morph skip those two, and
-that a missing target fails with a message naming it and writes nothing.
+strip, the GIF, the moving-target strip motion.png, the morph strip
+morph.png, the 3D film strip film3d.png and the 3D foam pair foam3d.png);
+then checks that --no-motion, --no-morph, --no-film3d and --no-foam3d skip
+those four, and that a missing target fails with a message naming it and
+writes nothing.
 
     pvpython check_gallery.py --gallery SOURCE/scripts/gallery --out DIR
         [--targets NAME...] [--flow NAME] [--gif-frames N] [--ffprobe PATH]
@@ -17,6 +19,7 @@ import argparse
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -28,6 +31,10 @@ CELL, COLUMNS, MARGIN, GAP, LABEL, TITLE = 300, 3, 12, 12, 28, 36
 INSET, INSET_PAD = 84, 4
 STRIP_CELL, STRIP_FRAMES = 220, 6
 FILM3D_FRAMES = 4  # film3d.png: the jack's soap film at t = 5, 12, 20, 60
+# foam3d.png: the 3D foam's seed and the relaxed foam, side by side in cells
+# of FOAM3D_CELL px on scripts/gallery.py's dark background (demo3d's).
+FOAM3D_CELL, FOAM3D_FRAMES = 400, 2
+FOAM3D_BACKGROUND = np.array([20, 23, 31])  # [0.08, 0.09, 0.12]
 GIF_SIZE = 256
 # motion.png: 6 frames over the motion of Data/Examples/bubbleflow_motion.py
 # (star.png 30 px left, 40 px up and turned 45 degrees counter-clockwise);
@@ -298,6 +305,58 @@ def check_film3d(path):
           "hold over 3 %% of its coloured pixels)" % hues)
 
 
+def gold_of(cell):
+    """The Plateau borders' gold tubes ([1.0, 0.78, 0.15], lit): bright,
+    orange-yellow pixels; neither the films' tints (blue, gray, tan and red
+    at opacity 0.35 on the dark background) nor the background qualify."""
+    r, g, b = cell[..., 0], cell[..., 1], cell[..., 2]
+    return (r >= 140) & (g >= 0.55 * r) & (g <= 0.9 * r) & (b <= 0.45 * r)
+
+
+def check_foam3d(path, text):
+    """foam3d.png: the seed and the relaxed foam, each a cluster of
+    translucent films tinted by several bubbles (bluish and reddish ones)
+    with gold borders, whole in its cell on the dark background; the
+    relaxed one differs from the seed, and the run's log (the labels' numbers)
+    has its films at 120 degrees within the mesh's resolution."""
+    img = read_rgb(path)
+    n = FOAM3D_FRAMES
+    w = 2 * MARGIN + n * FOAM3D_CELL + (n - 1) * GAP
+    h = TITLE + MARGIN + FOAM3D_CELL + LABEL + MARGIN
+    if not check(img.shape[:2] == (h, w), "foam3d.png is %d x %d for %d frames (got %d x %d)"
+                 % (w, h, n, img.shape[1], img.shape[0])):
+        return
+    cells = [cell_of(img, k, FOAM3D_CELL, n) for k in range(n)]
+    for k, cell in enumerate(cells):
+        what = ("the seed", "the relaxed foam")[k]
+        bg = np.abs(cell - FOAM3D_BACKGROUND).max(axis=2) <= 12
+        check(bg[:3].all() and bg[-3:].all() and bg[:, :3].all() and bg[:, -3:].all(),
+              "foam3d frame %d (%s): the dark background all round, the cluster whole in the "
+              "frame" % (k, what))
+        drawn = 1.0 - bg.mean()
+        check(0.15 < drawn < 0.8, "foam3d frame %d (%s): the cluster covers %.0f %% of the frame "
+              "(15-80 %%)" % (k, what, 100 * drawn))
+        gold = gold_of(cell)
+        check(gold.sum() > 800, "foam3d frame %d (%s): gold Plateau borders drawn (%d px)"
+              % (k, what, gold.sum()))
+        r, b = cell[..., 0], cell[..., 2]
+        bluish = ~bg & (b > r + 25)
+        reddish = ~bg & (r > b + 25) & ~gold
+        check(bluish.sum() > 5000 and reddish.sum() > 5000, "foam3d frame %d (%s): films tinted "
+              "by several bubbles (%d bluish, %d reddish px)" % (k, what, bluish.sum(),
+                                                                  reddish.sum()))
+    changed = (np.abs(cells[0] - cells[1]).max(axis=2) > 24).mean()
+    check(changed > 0.03, "foam3d: the relaxed foam differs from the seed (%.1f %% of the pixels)"
+          % (100 * changed))
+    # The labels' angle figures, as the gallery logs them per frame.
+    devs = [float(m) for m in re.findall(r"foam3d: t = \S+ .*?\|angle - 120\| ([0-9.]+) deg", text)]
+    if check(len(devs) == n, "foam3d: the run logged the films' angles of %d frames (got %d)"
+             % (n, len(devs))):
+        check(devs[0] > 5.0 and devs[-1] < 3.0, "foam3d: the seed's films meet far from 120 "
+              "degrees (%.1f on average), the relaxed foam's at 120 within the mesh's resolution "
+              "(%.2f < 3)" % (devs[0], devs[-1]))
+
+
 def check_morph(path, series):
     """The morph: the seed inside the first target, each keyframe's settled
     frame with the bubble on that target's outline, the frames between two
@@ -381,11 +440,11 @@ def main(argv):
     check(rc == 0, "scripts/gallery succeeded (exit status %s)" % rc)
     files = {f: os.path.join(out, f)
              for f in ("gallery.png", "strip.png", "flow.gif", "motion.png", "morph.png",
-                       "film3d.png")}
+                       "film3d.png", "foam3d.png")}
     for f, path in files.items():
         there = os.path.isfile(path) and os.path.getsize(path) > 0
         check(there and ("wrote " + path) in text, "%s written and reported" % f)
-    for f in ("gallery.png", "strip.png", "motion.png", "morph.png", "film3d.png"):
+    for f in ("gallery.png", "strip.png", "motion.png", "morph.png", "film3d.png", "foam3d.png"):
         if os.path.isfile(files[f]):
             check(os.path.getsize(files[f]) < 1024 * 1024, "%s is %d KB (< 1 MB)"
                   % (f, os.path.getsize(files[f]) // 1024))
@@ -401,17 +460,20 @@ def main(argv):
         check_morph(files["morph.png"], args.morph_series)
     if os.path.isfile(files["film3d.png"]):
         check_film3d(files["film3d.png"])
+    if os.path.isfile(files["foam3d.png"]):
+        check_foam3d(files["foam3d.png"], text)
 
-    # --no-motion --no-morph: the other pictures only (one small target).
+    # --no-motion --no-morph --no-film3d --no-foam3d: the other pictures only
+    # (one small target).
     skip_out = out + "-skip"
     shutil.rmtree(skip_out, ignore_errors=True)
     rc, text = run([args.gallery, "--out", skip_out, "--targets", "circle", "--flow", "circle",
-                    "--gif-frames", "2", "--no-motion", "--no-morph", "--no-film3d"], 120)
+                    "--gif-frames", "2", "--no-motion", "--no-morph", "--no-film3d",
+                    "--no-foam3d"], 120)
     written = sorted(os.listdir(skip_out)) if os.path.isdir(skip_out) else []
     check(rc == 0 and written == ["flow.gif", "gallery.png", "strip.png"],
-          "--no-motion --no-morph --no-film3d write gallery.png, strip.png and flow.gif only "
-          "(exit status %s, "
-          "wrote %s)" % (rc, written))
+          "--no-motion --no-morph --no-film3d --no-foam3d write gallery.png, strip.png and "
+          "flow.gif only (exit status %s, wrote %s)" % (rc, written))
 
     # Bad input: a clear message, a failing exit status, nothing written.
     bad_out = out + "-bad"

@@ -4,7 +4,7 @@
 
 set(BUBBLEFLOW_BASELINE_DIR "${PROJECT_SOURCE_DIR}/Data/Baselines")
 
-set(rendering_programs RenderDriverField RenderBubbleOnTarget RenderBubble3D RenderBubbleFilm)
+set(rendering_programs RenderDriverField RenderBubbleOnTarget RenderBubble3D RenderBubbleFilm RenderFoam3D)
 foreach (prog IN LISTS rendering_programs)
   add_executable(${prog} "${prog}.cxx" RegressionCompare.h)
   target_link_libraries(${prog} PRIVATE
@@ -23,10 +23,11 @@ foreach (prog IN LISTS rendering_programs)
 endforeach ()
 
 # One test per image: name -> program and arguments.
-set(rendering_tests Rendering.DriverField Rendering.Bubble3D Rendering.BubbleFilm)
+set(rendering_tests Rendering.DriverField Rendering.Bubble3D Rendering.BubbleFilm Rendering.Foam3D)
 set(Rendering.DriverField_command $<TARGET_FILE:RenderDriverField>)
 set(Rendering.Bubble3D_command $<TARGET_FILE:RenderBubble3D>)
 set(Rendering.BubbleFilm_command $<TARGET_FILE:RenderBubbleFilm>)
+set(Rendering.Foam3D_command $<TARGET_FILE:RenderFoam3D>)
 file(GLOB target_pngs CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/Data/Targets/*.png")
 list(SORT target_pngs)
 foreach (png IN LISTS target_pngs)

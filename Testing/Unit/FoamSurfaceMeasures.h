@@ -179,6 +179,21 @@ inline std::vector<double> PairAngles(const std::vector<Vec3>& u)
   return a;
 }
 
+/// Each vertex's neighbours along border edges (two on a border).
+inline std::vector<std::vector<std::size_t>> BorderNeighbours(const FoamSurface& foam, const FoamConnectivity& c)
+{
+  std::vector<std::vector<std::size_t>> nb(foam.X.size());
+  for (std::size_t e = 0; e < c.Edges.size(); ++e)
+  {
+    if (c.BorderEdge[e])
+    {
+      nb[c.Edges[e][0]].push_back(c.Edges[e][1]);
+      nb[c.Edges[e][1]].push_back(c.Edges[e][0]);
+    }
+  }
+  return nb;
+}
+
 /// Border angle errors, degrees: for every border edge with three
 /// triangles, |angle - 120| of each pair of its triangles' conormals (the
 /// first-triangle measure). Mean and max.
@@ -228,15 +243,7 @@ inline AngleStats FirstTriangleBorderAngles(const FoamSurface& foam, const FoamC
 inline AngleStats FittedBorderAngles(const FoamSurface& foam, const FoamConnectivity& c, const FilmFits& fits)
 {
   AngleStats s;
-  std::vector<std::vector<std::size_t>> borderNeighbours(foam.X.size());
-  for (std::size_t e = 0; e < c.Edges.size(); ++e)
-  {
-    if (c.BorderEdge[e])
-    {
-      borderNeighbours[c.Edges[e][0]].push_back(c.Edges[e][1]);
-      borderNeighbours[c.Edges[e][1]].push_back(c.Edges[e][0]);
-    }
-  }
+  const std::vector<std::vector<std::size_t>> borderNeighbours = BorderNeighbours(foam, c);
   for (std::size_t v = 0; v < foam.X.size(); ++v)
   {
     if (c.BorderDegree[v] != 2 || c.JunctionDegree[v] != 3)
@@ -291,15 +298,7 @@ inline AngleStats FittedBorderAngles(const FoamSurface& foam, const FoamConnecti
 inline std::vector<double> BorderAnglesAtCorner(
   const FoamSurface& foam, const FoamConnectivity& c, std::size_t v, int reach)
 {
-  std::vector<std::vector<std::size_t>> nb(foam.X.size());
-  for (std::size_t e = 0; e < c.Edges.size(); ++e)
-  {
-    if (c.BorderEdge[e])
-    {
-      nb[c.Edges[e][0]].push_back(c.Edges[e][1]);
-      nb[c.Edges[e][1]].push_back(c.Edges[e][0]);
-    }
-  }
+  const std::vector<std::vector<std::size_t>> nb = BorderNeighbours(foam, c);
   std::vector<Vec3> dirs;
   for (std::size_t start : nb[v])
   {

@@ -207,6 +207,23 @@ TEST(FoamSurface, ValidateRefusesEachKindOfBadFoam)
         f.Regions[f.Regions.size() - 2] = { 1, 0 };
       },
       "not closed or not consistently oriented" },
+    { "FilmsCross",
+      [](FoamSurface& f) {
+        // A closed tetrahedron as a third bubble, one edge through cube 0's
+        // x = 0 face.
+        const std::size_t base = f.X.size();
+        f.X.push_back({ -0.5, 0.5, 0.5 });
+        f.X.push_back({ 0.4, 0.45, 0.55 });
+        f.X.push_back({ -0.5, 0.8, 0.6 });
+        f.X.push_back({ -0.6, 0.5, 0.9 });
+        const std::size_t a = base, b = base + 1, c = base + 2, d = base + 3;
+        for (Triangle t : { Triangle{ a, c, b }, Triangle{ a, b, d }, Triangle{ a, d, c }, Triangle{ b, c, d } })
+        {
+          f.Triangles.push_back(t);
+          f.Regions.push_back({ 2, -1 });
+        }
+      },
+      "cross each other" },
     { "InsideOut",
       [](FoamSurface& f) {
         for (RegionPair& r : f.Regions)

@@ -145,6 +145,39 @@ TEST(FoamSurfaceSolver, UnequalDoubleBubbleMeetsTheCurvatureLaw)
   EXPECT_NEAR(solver.Pressures()[1], 2.0 * sigma / small.Radius, 0.02 * 2.0 * sigma / small.Radius);
 }
 
+// A 2:1 volume ratio, reached from two equal balls by the volume ramp:
+// the same laws (Hutchings et al.'s standard double bubble for any ratio),
+// the volumes at exactly 2:1.
+TEST(FoamSurfaceSolver, TwoToOneVolumeRatioMeetsTheCurvatureLaw)
+{
+  FoamSurface foam;
+  std::string error;
+  ASSERT_TRUE(MakeBallFoam({ { -0.6, 0, 0 }, { 0.6, 0, 0 } }, { 1.0, 1.0 }, 0.1, foam, error)) << error;
+  const std::vector<double> start = FoamVolumes(foam);
+  const double total = start[0] + start[1];
+  FoamSurfaceSolver solver;
+  SolverParameters p = FoamParameters(0.1);
+  p.AreaRampTime = 5.0;
+  solver.SetParameters(p);
+  ASSERT_TRUE(solver.SetFoam(foam, { 2.0 * total / 3.0, total / 3.0 }, error)) << error;
+  EXPECT_LT(Relax(solver, 250), 1e-9);
+  const std::vector<double> v = solver.Volumes();
+  EXPECT_NEAR(v[0] / v[1], 2.0, 2e-9);
+  const FoamConnectivity& c = solver.Connectivity();
+  const FilmFits fits = FitFilms(solver.Foam(), c, 1e-4);
+  const Fit& large = fits.Fits[FilmOf(fits, 0, -1)];
+  const Fit& small = fits.Fits[FilmOf(fits, 1, -1)];
+  const Fit& wall = fits.Fits[FilmOf(fits, 0, 1)];
+  ASSERT_FALSE(wall.Plane);
+  const double law = 1.0 / small.Radius - 1.0 / large.Radius;
+  EXPECT_NEAR(1.0 / wall.Radius, law, 0.01 / wall.Radius)
+    << "r_large " << large.Radius << " r_small " << small.Radius << " r_wall " << wall.Radius;
+  const AngleStats fitted = FittedBorderAngles(solver.Foam(), c, fits);
+  EXPECT_LT(fitted.Mean, 0.1) << "max " << fitted.Max;
+  std::printf("2:1 double bubble: r %.4f / %.4f / wall %.4f (law %.4f), fitted border error %.3f deg\n",
+    large.Radius, small.Radius, wall.Radius, 1.0 / law, fitted.Mean);
+}
+
 // The first-triangle measure at the border is a resolution figure: on an
 // exact cap mesh it is about L / (2 r) radians. It falls with EdgeLength.
 TEST(FoamSurfaceSolver, FirstTriangleBorderErrorFallsWithEdgeLength)
