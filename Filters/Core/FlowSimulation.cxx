@@ -1,6 +1,7 @@
 // BubbleFlow: a bubble simulation over frames with its time cache. See FlowSimulation.h.
 #include "FlowSimulation.h"
 
+#include "FoamSurfaceContact.h"
 #include "FoamSurfaceFromSurfaces.h"
 
 #include <algorithm>
@@ -81,7 +82,7 @@ bool FlowSimulation::FoamIfTouching(std::string& error)
   }
   const SolverParameters& p = surfaces->GetParameters();
   const double L = p.EdgeLength > 0.0 ? p.EdgeLength : surfaces->ResolvedEdgeLength();
-  if (!SurfacesTouch(surfaces->Surface(), kSurfaceContactGap * L))
+  if (!SurfacesTouch(surfaces->Surface(), kContactGap * L))
   {
     return true;
   }

@@ -32,6 +32,10 @@ namespace bubbleflow
 /// Topological distance (edges) from a shared border within which
 /// FindFoamContacts ignores a vertex.
 constexpr int kContactBorderRings = 1;
+/// Two bubbles whose outer films come this close (times the edge length),
+/// facing, away from any border they share, are in contact: the foam
+/// solver merges them, and separate surfaces that close become a foam.
+constexpr double kContactGap = 0.5;
 /// Films count as in contact only where they face each other: their
 /// outward normals' cosine below this (more than 120 degrees apart).
 constexpr double kContactFacingCosine = -0.5;

@@ -21,10 +21,6 @@ namespace bubbleflow
  */
 bool SurfacesTouch(const SurfaceMesh& mesh, double gap);
 
-/// The gap, in edge lengths, at which separate surfaces count as touching
-/// (the foam solver's own contact gap).
-constexpr double kSurfaceContactGap = 0.5;
-
 } // namespace bubbleflow
 
 #endif

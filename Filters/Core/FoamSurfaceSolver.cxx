@@ -39,9 +39,6 @@ constexpr std::size_t RunawayMinimumVertices = 2000000;
 /// Vertices under which the tension solve runs on one thread (as
 /// SurfaceSolver's per-vertex loops).
 constexpr std::size_t ParallelMinimumVertices = 20000;
-/// Two bubbles whose outer films come this close (times the edge length)
-/// away from any border they share are in contact: their films merge.
-constexpr double ContactGap = 0.5;
 
 Vec3 Normalized(Vec3 v)
 {
@@ -473,13 +470,13 @@ FoamSurfaceSolver::Status FoamSurfaceSolver::Move()
 bool FoamSurfaceSolver::MergeContacts(double L)
 {
   this->Contacts = 0;
-  const std::vector<FoamContact> contacts = FindFoamContacts(this->State, this->Links, ContactGap * L);
+  const std::vector<FoamContact> contacts = FindFoamContacts(this->State, this->Links, kContactGap * L);
   if (contacts.empty())
   {
     return true;
   }
   std::string err;
-  if (!MergeFoamContacts(this->State, L, ContactGap * L, err))
+  if (!MergeFoamContacts(this->State, L, kContactGap * L, err))
   {
     this->Error = "two bubbles touched but their films could not be merged: " + err;
     return false;
