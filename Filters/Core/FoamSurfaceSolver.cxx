@@ -165,7 +165,6 @@ void FoamSurfaceSolver::ComputeMassesAndNormals()
   this->Mass.assign(nv, 0.0);
   this->OuterNormal.assign(nv, Vec3{});
   this->Outer.assign(nv, 0);
-  std::vector<Vec3> normal(nv);
   for (std::size_t t = 0; t < f.Triangles.size(); ++t)
   {
     const Triangle& tri = f.Triangles[t];
@@ -177,7 +176,6 @@ void FoamSurfaceSolver::ComputeMassesAndNormals()
     for (std::size_t v : tri)
     {
       this->Mass[v] += a;
-      normal[v] += n;
       if (outer)
       {
         this->Outer[v] = 1;
@@ -185,15 +183,33 @@ void FoamSurfaceSolver::ComputeMassesAndNormals()
       }
     }
   }
-  // Mean curvature for the output: the area gradient along the vertex normal.
+  for (std::size_t v = 0; v < nv; ++v)
+  {
+    this->OuterNormal[v] = Normalized(this->OuterNormal[v]);
+  }
+}
+
+void FoamSurfaceSolver::ComputeCurvature()
+{
+  // For the output only (the step needs none of it): the area gradient
+  // along the vertex normal, the normals from Regions[0] into Regions[1].
+  const FoamSurface& f = this->State;
+  const std::size_t nv = f.X.size();
+  std::vector<Vec3> normal(nv);
+  for (const Triangle& tri : f.Triangles)
+  {
+    const Vec3 n = Cross(f.X[tri[1]] - f.X[tri[0]], f.X[tri[2]] - f.X[tri[0]]);
+    for (std::size_t v : tri)
+    {
+      normal[v] += n;
+    }
+  }
   const std::vector<Vec3> g = FoamAreaGradient(f);
   this->Curvature.assign(nv, 0.0);
   for (std::size_t v = 0; v < nv; ++v)
   {
-    this->OuterNormal[v] = Normalized(this->OuterNormal[v]);
-    const Vec3 n = Normalized(normal[v]);
     const double h = Norm(g[v]);
-    this->Curvature[v] = Dot(g[v], n) >= 0.0 ? h : -h;
+    this->Curvature[v] = Dot(g[v], Normalized(normal[v])) >= 0.0 ? h : -h;
   }
 }
 
@@ -242,6 +258,7 @@ void FoamSurfaceSolver::UpdateDiagnostics()
   }
   this->ComputeMassesAndNormals();
   this->ComputeDriveAcceleration();
+  this->ComputeCurvature();
 }
 
 bool FoamSurfaceSolver::SolveTension()

@@ -101,7 +101,8 @@ public:
   /// Pressure of each bubble (the outside is 0), accumulated over the steps.
   const std::vector<double>& Pressures() const { return this->Pressure; }
   /// Mean curvature per vertex: |dArea/dx| / m signed by the vertex normal
-  /// (normals from Regions[0] into Regions[1]): 2/R on a bubble of radius R.
+  /// (normals from Regions[0] into Regions[1]): 2/R on a bubble of radius R;
+  /// computed by UpdateDiagnostics (SetFoam and the output call it).
   const std::vector<double>& MeanCurvature() const { return this->Curvature; }
   /// Driving acceleration per vertex of the last step (zero off the outer films).
   const std::vector<Vec3>& Drive() const { return this->DriveAcceleration; }
@@ -129,6 +130,8 @@ public:
 
 private:
   void ComputeMassesAndNormals();
+  /// MeanCurvature (UpdateDiagnostics only: the step does not use it).
+  void ComputeCurvature();
   void ComputeDriveAcceleration();
   bool SolveTension();
   bool CorrectVolumes();
