@@ -21,6 +21,8 @@ add_library(BubbleFlowCore STATIC
   FoamSurfaceLabels.cxx
   FoamSurfaceBalls.cxx
   FoamSurfaceBallLabels.cxx
+  FoamSurfaceLabelRepair.cxx
+  FoamSurfaceFill.cxx
   FoamSurfaceContact.cxx
   FoamSurfaceVoxels.cxx
   FoamSurfaceFromSurfaces.cxx

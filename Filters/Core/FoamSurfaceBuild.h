@@ -134,6 +134,58 @@ struct BallFoamReport
 bool MakeBallFoam(const std::vector<Vec3>& centers, const std::vector<double>& radii, double edgeLength,
   FoamSurface& out, std::string& error, BallFoamReport* report = nullptr);
 
+/// What FillVolumeWithFoam is asked for.
+struct VolumeFoamOptions
+{
+  /// Bubbles filling the target (at least one per 26-connected part, at
+  /// most one per inside voxel).
+  int NumberOfBubbles{ 12 };
+  /// Wanted edge length, world units: the labels are resampled on a grid
+  /// of the nearest whole number of voxels (0: one voxel).
+  double EdgeLength{ 0.0 };
+  /// At most this many Lloyd iterations (fewer once no site moves 1e-3 voxel).
+  int LloydIterations{ 50 };
+  /// The filled foam shrunk about the mask's centroid by this factor, in
+  /// (0, 1]; the target volumes stay the full cells' volumes.
+  double SeedScale{ 1.0 };
+};
+
+/// What FillVolumeWithFoam did (for tests and diagnostics).
+struct VolumeFoamReport
+{
+  std::vector<Vec3> Sites;            ///< final Lloyd sites, world units
+  int Iterations{ 0 };                ///< Lloyd iterations run (the most of any part)
+  double MaskVolume{ 0.0 };           ///< inside voxels x voxel volume
+  double UsedEdgeLength{ 0.0 };       ///< the foam's grid spacing times SeedScale
+  std::size_t Parts{ 0 };             ///< 26-connected parts of the mask
+  std::size_t RelabelledVoxels{ 0 };  ///< voxels the topology repair relabelled
+  std::size_t UnresolvedBlocks{ 0 };  ///< 2 x 2 x 2 blocks it left in violation
+};
+
+/**
+ * A 3D target filled with bubbles: a centroidal Voronoi tessellation of the
+ * mask's inside voxels (mask != 0, Grid3D order; Lloyd's iterations from a
+ * deterministic Halton choice of voxels, each part of the mask with its
+ * own sites in proportion to its volume, a cell that a concave outline cuts
+ * apart merged into the neighbour its pieces touch most), each bubble's
+ * target volume its voxels' volume (so they add up to the mask's), then the
+ * labels resampled at the edge length, bubbles of different parts kept
+ * apart, the block topology repaired as for MakeBallFoam, and the films
+ * extracted by ExtractLabelSurface (ten smoothing passes). The foam's
+ * outer films follow the voxel surface within a voxel; Bubble Flow's
+ * driver field pulls them onto the target.
+ *
+ * False with `error` (what to change) for: a mask of the wrong size, a
+ * volume above kDefaultMaximumVoxels, voxels that are not cubes, a bad
+ * spacing or origin, NumberOfBubbles < 1 or above the inside voxels, fewer
+ * bubbles than parts, no inside voxel, a negative or non-finite edge length,
+ * negative LloydIterations, SeedScale outside (0, 1], a bubble that vanishes
+ * at the edge length, and a bubble whose boundary is not a sphere (it would
+ * go around a hole of the target: ask for more bubbles).
+ */
+bool FillVolumeWithFoam(const Grid3D& grid, const std::vector<unsigned char>& mask, const VolumeFoamOptions& options,
+  FoamSurface& out, std::vector<double>& targetVolumes, std::string& error, VolumeFoamReport* report = nullptr);
+
 } // namespace bubbleflow
 
 #endif

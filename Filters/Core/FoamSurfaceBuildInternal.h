@@ -18,6 +18,7 @@
 #include "FoamSurfaceBuild.h"
 
 #include <array>
+#include <limits>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -89,10 +90,54 @@ void Triangulate(const QuadMesh& m, FoamSurface& out);
 bool SelfCheck(const FoamSurface& out, const char* who, std::string& error);
 
 // ---------------------------------------------------------------------------
+// Labels sampled from a geometry: separation and topology repair
+// (FoamSurfaceLabelRepair.cxx)
+
+/// What the repair needs of the regions a label grid samples (-1 is the
+/// outside, always a region).
+class RegionGeometry
+{
+public:
+  virtual ~RegionGeometry() = default;
+  /// Distance from x, sampled in region `from`, to the boundary with region
+  /// `to` (how far a voxel centre there would have to move to change sides;
+  /// infinite where there is no such boundary).
+  virtual double Crossing(int from, int to, Vec3 x) const = 0;
+  /// Whether regions a and b (both >= 0) may share a film.
+  virtual bool MayTouch(int a, int b) const = 0;
+  /// How deep x lies inside region k (>= 0), comparable between regions.
+  virtual double Depth(int k, Vec3 x) const = 0;
+};
+
+/// Where voxels of two regions that may not touch meet (across a face, an
+/// edge or a corner), the shallower voxel becomes outside. One pass settles
+/// every pair: each touching pair is seen while both are still labelled,
+/// and this never adds a label.
+void SeparateRegions(const RegionGeometry& geometry, const Grid3D& g, std::vector<int>& labels);
+
+/**
+ * Relabels voxels until every 2 x 2 x 2 block is one region, a film, a
+ * border or a tetrahedral corner (sampling leaves checkerboard edges,
+ * pinched sheets and split corners where a border runs obliquely to the
+ * grid): cheapest change first, each crossing at most maximumCost (world
+ * units), no label vanishing, no region put next to one it may not touch.
+ * `regions` is the number of labels >= 0. Returns the blocks still in
+ * violation; `changed` counts the voxels relabelled.
+ */
+std::size_t RepairLabelTopology(const RegionGeometry& geometry, const Grid3D& g, std::vector<int>& labels,
+  std::size_t regions, double maximumCost, std::size_t& changed);
+
+// ---------------------------------------------------------------------------
 // Balls
 
-struct Balls
+struct Balls : RegionGeometry
 {
+  Balls(const std::vector<Vec3>& c, const std::vector<double>& r)
+    : C(c)
+    , R(r)
+  {
+  }
+
   const std::vector<Vec3>& C;
   const std::vector<double>& R;
 
@@ -107,6 +152,15 @@ struct Balls
   }
   Vec3 PowerGradient(int k, Vec3 x) const { return k < 0 ? Vec3{} : 2.0 * (x - C[std::size_t(k)]); }
   bool Overlap(std::size_t a, std::size_t b) const { return Norm(C[a] - C[b]) < R[a] + R[b]; }
+
+  double Crossing(int from, int to, Vec3 x) const override
+  {
+    const double gradient = Norm(this->PowerGradient(to, x) - this->PowerGradient(from, x));
+    return gradient > 0.0 ? (this->Power(to, x) - this->Power(from, x)) / gradient
+                          : std::numeric_limits<double>::infinity();
+  }
+  bool MayTouch(int a, int b) const override { return this->Overlap(std::size_t(a), std::size_t(b)); }
+  double Depth(int k, Vec3 x) const override { return -this->Power(k, x) / this->R[std::size_t(k)]; }
 };
 
 /// What LabelBallGrid did (for BallFoamReport).
