@@ -255,11 +255,13 @@
         TargetMask (unsigned char, 1 inside, the active scalars) and Intensity
         (float, 1 - coverage: TargetMask is exactly Intensity below 0.5); field
         data TargetArea (inside pixels times PixelSize squared), ComponentCount
-        (connected parts of the mask; "Hi" has 3), FilledHoleCount and Word
-        (the word shown). The image is the text's ink plus Padding pixels on
-        every side. Letters with holes (A, B, O, ...) cannot be taken by one
-        bubble: their holes are filled (and counted in TargetArea) and a
-        warning names them. Several words separated by | ("S|O|N") are shown
+        (connected parts of the mask; "Hi" has 3), HoleCount (holes the mask
+        has), FilledHoleCount (holes filled) and Word (the word shown). The
+        image is the text's ink plus Padding pixels on every side. The
+        counters of A, B, O, ... stay open by default (FillHoles off): fill
+        the word with Foam Seed On Target (SeedScale 0.9) to keep them; one
+        bubble per letter (Bubble Seed On Target) cannot keep a hole, so turn
+        FillHoles on for it. Several words separated by | ("S|O|N") are shown
         one after another, each for WordDuration time units: time steps 0,
         WordDuration, 2 x WordDuration, ..., every word centred in the same
         image so Bubble Flow can blend them. Every rank of a parallel run makes
@@ -288,6 +290,10 @@
         <DoubleRangeDomain name="range" min="1e-9"/>
         <Documentation>Time units each word is shown when Text holds several words separated by |: word k is shown from k x WordDuration on (a request at time t shows the word at or before t; before 0 the first, after the end the last). Must be greater than 0 then; ignored for a single word. Default 30 (a bubble takes a letter in about 20 time units with Bubble Flow's defaults).</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="FillHoles" command="SetFillHoles" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Fill the counters of letters with holes (A, B, D, O, P, Q, R, a, b, d, e, g, o, p, q, ...): they become inside (TargetArea counts them) and a warning names the letters. Turn it on for one bubble per letter (Bubble Seed On Target), which cannot keep a hole open and would cover it. Off (default): the glyphs as drawn, counters open, as a picture of the text read by Target Image Reader; a foam (Foam Seed On Target, SeedScale 0.9) keeps them open.</Documentation>
+      </IntVectorProperty>
       <IdTypeVectorProperty name="MaximumPixels" command="SetMaximumPixels" number_of_elements="1" default_values="67108864" panel_visibility="advanced">
         <IntRangeDomain name="range" min="1"/>
         <Documentation>Largest accepted image, in pixels (width times height), at least 1; default 67108864 (64 Mpixel), as Target Image Reader. A text that would make a larger image is refused before anything is rendered; lower FontSize or Padding, or raise this if the machine has the memory.</Documentation>
@@ -400,6 +406,14 @@
         array JunctionDegree, field data TargetArea. Output Bubbles: one
         closed polyline per bubble with BubbleId, Area and TargetArea. For
         disks placed by hand, use Sources &gt; BubbleFlow &gt; Foam Seed.
+        A 3D target (a volume with TargetMask, Surface To Target Volume or
+        its driver field) is filled in 3D the same way: NumberOfBubbles
+        Voronoi cells of the inside voxels, each part of the target with at
+        least one bubble and a ring with bubbles going around it, each
+        bubble's TargetVolume its voxels' volume; the output is a 3D foam
+        (triangles, Regions, JunctionDegree, TargetVolume) that Bubble Flow
+        runs with its outer films steered by the 3D field. Voxels must be
+        cubes.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -409,11 +423,11 @@
         <DataTypeDomain name="input_type">
           <DataType value="vtkImageData"/>
         </DataTypeDomain>
-        <Documentation>The target: an image with a TargetMask point array (&gt; 0.5 inside); a target that changes in time is read at its first time. In pvpython the active source becomes the Input unless Input= says otherwise.</Documentation>
+        <Documentation>The target: an image or a 3D volume with a TargetMask point array (&gt; 0.5 inside); a target that changes in time is read at its first time. In pvpython the active source becomes the Input unless Input= says otherwise.</Documentation>
       </InputProperty>
       <IntVectorProperty name="NumberOfBubbles" command="SetNumberOfBubbles" number_of_elements="1" default_values="12">
         <IntRangeDomain name="range" min="1" max="100000"/>
-        <Documentation>Number of bubbles filling the Target, at least 1, at least one per separate part of the target (a word needs one per letter) and at most one per inside pixel; other values are an error. More bubbles take thin and branching shapes better. Default 12.</Documentation>
+        <Documentation>Number of bubbles filling the Target, at least 1, at least one per separate part of the target (a word needs one per letter) and at most one per inside pixel; other values are an error. A part with holes (a ring, the counters of B, O, a, ...) gets at least 3 bubbles per hole, as one bubble cannot keep a hole open: where the holes need more than asked the foam has that many (a ring asked for 1 gets 3; the word BUBBLE asked for 12 gets 21). The rest go to the parts in proportion to their areas. More bubbles take thin and branching shapes better. Default 12.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="LloydIterations" command="SetLloydIterations" number_of_elements="1" default_values="50">
         <IntRangeDomain name="range" min="0" max="10000"/>

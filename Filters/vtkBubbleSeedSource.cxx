@@ -5,6 +5,7 @@
 #include "SeedPlacement.h"
 #include "SeedPlacement3D.h"
 #include "SurfaceMesh.h"
+#include "TextMask.h"
 #include "vtkBubbleFlowPipelineHelpers.h"
 
 #include "vtkCellArray.h"
@@ -169,7 +170,38 @@ bool vtkBubbleSeedSource::PlaceOnTargetImage(
       return false;
     }
   }
+  this->WarnAboutHoles(parts);
   return true;
+}
+
+void vtkBubbleSeedSource::WarnAboutHoles(const std::vector<bubbleflow::MaskComponent>& parts)
+{
+  // A warning, not an error: the bubble is still a valid seed that takes
+  // the part with its holes covered (what a filled target would give), and
+  // pipelines that accept that (words in time, a user's rough shape) keep
+  // working; the message names the way to keep the holes open.
+  int holes = 0, holed = 0;
+  double at[2] = { 0.0, 0.0 };
+  for (const bubbleflow::MaskComponent& part : parts)
+  {
+    cv::Mat mask(part.Grid.ny, part.Grid.nx, CV_8UC1, const_cast<std::uint8_t*>(part.Mask.data()));
+    const int h = bubbleflow::CountHoles(mask);
+    if (h > 0 && holed++ == 0)
+    {
+      at[0] = part.Grid.origin[0];
+      at[1] = part.Grid.origin[1];
+    }
+    holes += h;
+  }
+  if (holes > 0)
+  {
+    vtkWarningMacro(<< "Bubble Seed: " << holed << " part(s) of the target have holes (" << holes
+                    << " in all; the first part's corner at (" << at[0] << ", " << at[1]
+                    << ")). One bubble cannot keep a hole open: it will cover them. To keep "
+                       "them open, fill the target with a foam instead: Foam Seed On Target with "
+                       "SeedScale 0.9 (bubbles around every hole); to take it with one bubble per "
+                       "part, fill the holes (Text Target's FillHoles).");
+  }
 }
 
 bool vtkBubbleSeedSource::SeedOnPart(const bubbleflow::MaskComponent& part, double pixel, SeedLoop& seed)
@@ -194,12 +226,6 @@ bool vtkBubbleSeedSource::SeedOnPart(const bubbleflow::MaskComponent& part, doub
   {
     vtkErrorMacro(<< "Cannot place the bubble: " << error << ".");
     return false;
-  }
-  if (inset.Holes > 0)
-  {
-    vtkWarningMacro(<< "The target part at (" << part.Grid.origin[0] << ", " << part.Grid.origin[1]
-                    << ") has " << inset.Holes << " hole(s); one bubble is a loop without holes, "
-                    << "so it covers them (fill them, or split the part).");
   }
   for (const bubbleflow::Vec2& p : inset.Loop)
   {

@@ -27,7 +27,10 @@
  * largest are specks and are skipped, with a warning); off, one loop for the
  * largest part gets the whole target's area. A Target that changes in time
  * (a moving target, a series) is read at its first time, where the
- * animation starts; the seed itself publishes no time.
+ * animation starts; the seed itself publishes no time. A part with holes
+ * (a ring, an O with its counter open) cannot be one bubble: the loop
+ * covers the holes and a warning says so and names the way to keep them,
+ * Foam Seed On Target with SeedScale 0.9 (METHOD.md section 9).
  *
  * Resolution 0 (default) picks one point per 0.75 pixel of the target along
  * each loop (per 0.75 world units without a target), at least 32; a
@@ -170,6 +173,8 @@ protected:
   bool PlaceOnTargetImage(vtkImageData* target, vtkInformationVector** inputVector, std::vector<SeedLoop>& seeds);
   /// The bubble of one connected part (`pixel`: the target's pixel size).
   bool SeedOnPart(const bubbleflow::MaskComponent& part, double pixel, SeedLoop& seed);
+  /// One warning when parts have holes: a bubble cannot keep them open.
+  void WarnAboutHoles(const std::vector<bubbleflow::MaskComponent>& parts);
 
   /// The Dimension 3 seed: an icosphere; false after reporting an error.
   bool MakeSphere(vtkImageData* target, vtkInformationVector** inputVector, vtkPolyData* output);

@@ -5,10 +5,12 @@
 
 #include "ShapeMetrics.h"
 #include "ShapeMetrics3D.h"
+#include "vtkFoamSurfaceConversion.h"
 #include "vtkSurfaceConversion.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
+#include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
@@ -26,6 +28,8 @@
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTable.h"
 
+#include <algorithm>
+#include <cmath>
 #include <exception>
 #include <string>
 #include <vector>
@@ -96,15 +100,101 @@ void AddSimulationTime(vtkPolyData* poly, vtkTable* table)
   }
 }
 
-/// The 3D row: a closed surface against a volume mask (ShapeMetrics3D.h).
+/// The polygons' triangles as they are (points not merged).
+bubbleflow::SurfaceMesh RawTriangles(vtkPolyData* poly)
+{
+  bubbleflow::SurfaceMesh m;
+  for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    poly->GetPoint(i, x);
+    m.X.push_back({ x[0], x[1], x[2] });
+  }
+  auto it = vtk::TakeSmartPointer(poly->GetPolys()->NewIterator());
+  for (it->GoToFirstCell(); !it->IsDoneWithTraversal(); it->GoToNextCell())
+  {
+    vtkIdType n = 0;
+    const vtkIdType* ids = nullptr;
+    it->GetCurrentCell(n, ids);
+    for (vtkIdType k = 1; k + 1 < n; ++k)
+    {
+      m.Triangles.push_back({ std::size_t(ids[0]), std::size_t(ids[k]), std::size_t(ids[k + 1]) });
+    }
+  }
+  return m;
+}
+
+/// Whether the polydata holds several bubbles by a BubbleId cell array.
+bool HasSeveralBubbles(vtkPolyData* poly)
+{
+  vtkDataArray* ids = poly->GetCellData()->GetArray("BubbleId");
+  if (!ids || ids->GetNumberOfTuples() == 0)
+  {
+    return false;
+  }
+  double range[2];
+  ids->GetRange(range, 0);
+  return range[1] > range[0];
+}
+
+/// The surface a 3D row judges: a closed bubble as it is; a foam (Bubble
+/// Flow's Films output with Regions, or its Bubbles output repeating the
+/// shared walls) by the union of its bubbles, its outer films.
+bool JudgedSurface(vtkPolyData* poly, bubbleflow::SurfaceMesh& surface, std::string& error)
+{
+  if (bubbleflow::IsFoamSurfaceInput(poly))
+  {
+    bubbleflow::FoamSurface foam;
+    if (!bubbleflow::FoamSurfaceFromPolyData(poly, foam, error))
+    {
+      error = "The foam cannot be judged: " + error;
+      return false;
+    }
+    surface = bubbleflow::FoamUnionSurface(foam);
+    return true;
+  }
+  std::vector<std::string> warnings;
+  if (bubbleflow::SurfaceFromPolyData(poly, surface, error, warnings))
+  {
+    return true;
+  }
+  if (HasSeveralBubbles(poly))
+  {
+    surface = bubbleflow::UnionOfTouchingSurfaces(RawTriangles(poly));
+    error.clear();
+    return true;
+  }
+  error = "The bubble is not a closed surface: " + error;
+  return false;
+}
+
+/// The worst relative volume error of a foam's bubbles against their
+/// targets (field data Volume and TargetVolume), or -1 without them.
+double WorstBubbleVolumeError(vtkPolyData* poly)
+{
+  vtkDataArray* v = poly->GetFieldData()->GetArray("Volume");
+  vtkDataArray* t = poly->GetFieldData()->GetArray("TargetVolume");
+  if (!v || !t || v->GetNumberOfTuples() != t->GetNumberOfTuples() || v->GetNumberOfTuples() == 0)
+  {
+    return -1.0;
+  }
+  double worst = 0.0;
+  for (vtkIdType b = 0; b < v->GetNumberOfTuples(); ++b)
+  {
+    const double target = t->GetComponent(b, 0);
+    worst = std::max(worst, std::abs(v->GetComponent(b, 0) - target) / std::abs(target));
+  }
+  return worst;
+}
+
+/// The 3D row: a closed surface (or a foam's union) against a volume mask
+/// (ShapeMetrics3D.h).
 bool Metrics3D(vtkPolyData* poly, vtkImageData* image, const std::vector<std::uint8_t>& mask, vtkTable* table,
   std::string& error)
 {
   bubbleflow::SurfaceMesh surface;
-  std::vector<std::string> warnings;
-  if (!bubbleflow::SurfaceFromPolyData(poly, surface, error, warnings))
+  if (!JudgedSurface(poly, surface, error))
   {
-    error = "The bubble is not a closed surface: " + error;
     return false;
   }
   const bubbleflow::Grid3D grid = bubbleflow::VolumeGrid(image);
@@ -123,6 +213,11 @@ bool Metrics3D(vtkPolyData* poly, vtkImageData* image, const std::vector<std::ui
   corners->SetName("CornerCount");
   corners->InsertNextValue(static_cast<int>(r.CornerVoxels));
   table->AddColumn(corners);
+  const double worst = WorstBubbleVolumeError(poly);
+  if (worst >= 0.0)
+  {
+    AddColumn(table, "WorstBubbleVolumeError", worst);
+  }
   return true;
 }
 } // namespace

@@ -38,6 +38,12 @@
  * <-> the mask's boundary faces), `VolumeError` (relative, in place of
  * AreaError), `MaxCornerGap` (largest distance from a convex corner or edge
  * voxel's outer corner to the surface) and `CornerCount` (those voxels).
+ * A 3D foam (Bubble Flow's Films output with Regions, or its Bubbles
+ * output, each bubble's closed surface repeating the shared walls) is
+ * judged by the union of its bubbles, its outer films; with field data
+ * Volume and TargetVolume per bubble the row adds
+ * `WorstBubbleVolumeError`, the largest relative error of one bubble's
+ * volume against its target.
  *
  * Errors (vtkErrorMacro, RequestData returns 0, empty table): a missing
  * input, a missing or multi-component mask array, a polydata without any

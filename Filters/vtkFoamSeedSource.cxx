@@ -103,6 +103,35 @@ bool FillTarget(vtkImageData* target, vtkDataArray* maskArray, int bubbles, doub
   return true;
 }
 
+/// Fills a 3D Target's mask with a 3D foam (FillVolumeWithFoam); false with `error`.
+bool FillTarget3D(vtkImageData* target, vtkDataArray* maskArray, int bubbles, double edgeLength,
+  int iterations, double scale, bubbleflow::FoamSurface& foam, std::vector<double>& targets, std::string& error)
+{
+  if (!maskArray)
+  {
+    error = "the Target input has no mask point array (default 'TargetMask'); connect a target volume "
+            "(.vti with TargetMask, Surface To Target Volume) or its Image To Driver Field output";
+    return false;
+  }
+  const bubbleflow::Grid3D grid = bubbleflow::VolumeGrid(target);
+  std::vector<unsigned char> mask(grid.Size());
+  for (std::size_t k = 0; k < mask.size(); ++k)
+  {
+    mask[k] = maskArray->GetComponent(static_cast<vtkIdType>(k), 0) > 0.5 ? 1 : 0;
+  }
+  bubbleflow::VolumeFoamOptions options;
+  options.NumberOfBubbles = bubbles;
+  options.EdgeLength = edgeLength;
+  options.LloydIterations = iterations;
+  options.SeedScale = scale;
+  if (!bubbleflow::FillVolumeWithFoam(grid, mask, options, foam, targets, error))
+  {
+    error = "cannot fill the Target: " + error;
+    return false;
+  }
+  return true;
+}
+
 /// The power diagram of the disks; false with `error`.
 bool FromDisks(const std::vector<double>& xy, const std::vector<double>& radii,
   const std::vector<double>& targetAreas, double edgeLength, bubbleflow::FoamNetwork& net, double& used,
@@ -292,19 +321,35 @@ int vtkFoamSeedSource::RequestData(
   bubbleflow::FoamNetwork net;
   std::string error;
   const bool withTarget = target && target->GetNumberOfPoints() > 0;
-  if (this->Dimension == DIMENSION_3D)
+  int dims[3] = { 1, 1, 1 };
+  if (withTarget)
   {
-    if (withTarget)
-    {
-      vtkErrorMacro(<< "Foam Seed: Dimension is 3 with a Target; filling a target with a 3D foam is not "
-                       "implemented yet. Use Foam Seed (by hand: Centers, Radii) for a 3D foam, or Bubble Seed "
-                       "On Target (Dimension 3) for one bubble per part of a 3D target.");
-      return 0;
-    }
+    target->GetDimensions(dims);
+  }
+  const bool volumeTarget = withTarget && dims[2] > 1;
+  if (withTarget && volumeTarget && this->Dimension == DIMENSION_2D)
+  {
+    vtkErrorMacro(<< "Foam Seed: the Target is a 3D volume (" << dims[0] << " x " << dims[1] << " x " << dims[2]
+                  << " voxels) but Dimension is 2; set Dimension to Automatic or 3 to fill it with a 3D foam, "
+                     "or give a 2D target image.");
+    return 0;
+  }
+  if (withTarget && !volumeTarget && this->Dimension == DIMENSION_3D)
+  {
+    vtkErrorMacro(<< "Foam Seed: the Target is a 2D image but Dimension is 3; set Dimension to Automatic or 2 "
+                     "to fill it with a 2D foam, or give a 3D target volume (a .vti with TargetMask, or Surface "
+                     "To Target Volume on a mesh).");
+    return 0;
+  }
+  if (volumeTarget || this->Dimension == DIMENSION_3D)
+  {
     bubbleflow::FoamSurface foam;
     bubbleflow::FoamSurfaceArrays arrays;
-    if (!FromBalls(this->Centers, this->Radii, this->TargetAreas, this->EdgeLength, foam, arrays.TargetVolume,
-          error))
+    const bool built = volumeTarget
+      ? FillTarget3D(target, this->GetInputArrayToProcess(0, inputVector), this->NumberOfBubbles, this->EdgeLength,
+          this->LloydIterations, this->SeedScale, foam, arrays.TargetVolume, error)
+      : FromBalls(this->Centers, this->Radii, this->TargetAreas, this->EdgeLength, foam, arrays.TargetVolume, error);
+    if (!built)
     {
       vtkErrorMacro(<< "Foam Seed: " << error << ".");
       return 0;

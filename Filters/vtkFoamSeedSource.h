@@ -11,7 +11,8 @@
  *
  * Optional input (port 0, "Target"): a vtkImageData with a mask point array
  * (default TargetMask, > 0.5 inside: Target Image Reader, Text Target or
- * Image To Driver Field output). With it the source fills the mask with
+ * Image To Driver Field output; or a 3D volume: a .vti target, Surface To
+ * Target Volume or its driver field). With it the source fills the mask with
  * NumberOfBubbles bubbles of a centroidal Voronoi tessellation (at most
  * LloydIterations of Lloyd's method), each with its pixels' area, so the
  * targets add up to the mask's area; Centers and Radii are then ignored. A
@@ -20,6 +21,15 @@
  * TargetArea values stay the full cells' areas: Bubble Flow's area ramp
  * then grows the foam back into the target, the driver field steering its
  * outer films.
+ *
+ * A 3D Target is filled the same way in 3D (FillVolumeWithFoam,
+ * FoamSurfaceBuild.h): the Voronoi cells of the inside voxels, each part of
+ * the target (26-connected) with at least one bubble, a part with a hole (a
+ * torus, a chain link) going around it with several, each bubble's
+ * TargetVolume its voxels' volume; the labels resampled at EdgeLength (0:
+ * one voxel), their voxel topology repaired and extracted as films with a
+ * shared sheet between two bubbles; SeedScale shrinks it about the mask's
+ * centroid. Output as for balls (below). Voxels must be cubes.
  *
  * TargetAreas (optional, one per disk; 0 = keep) override the bubbles'
  * target areas, which are otherwise their initial areas (disks only).
@@ -68,8 +78,9 @@ public:
   /// (each once, cell Regions: the normal points from the first region into
   /// the second) or Bubbles (one closed surface per bubble, cell BubbleId),
   /// point JunctionDegree, field TargetVolume and Volume per bubble; what
-  /// Bubble Flow runs as a 3D foam. A Target with Dimension 3 is an error
-  /// (filling a 3D target with a foam is not implemented yet).
+  /// Bubble Flow runs as a 3D foam. A 3D Target (a volume with more than
+  /// one slice) is filled by a 3D foam with Automatic or 3; a 3D Target
+  /// with 2, or a 2D Target with 3, is an error.
   enum DimensionType
   {
     DIMENSION_AUTOMATIC = 0,

@@ -520,7 +520,8 @@ int vtkImageToDriverField::Execute3D(
                     << topology.Genus
                     << ", e.g. a torus); a bubble that starts as a sphere cannot take it: the "
                        "flow keeps the sphere's topology, so each hole stays covered by a film. "
-                       "Fill the holes, or cut each ring open, for a target a bubble can take");
+                       "Fill it with connected bubbles instead (Foam Seed On Target: a foam goes around "
+                       "every hole), or fill the holes for a target one bubble can take");
   }
   this->UpdateProgress(0.8);
 

@@ -48,6 +48,10 @@ constexpr int kDefaultFontSize = 200;
 constexpr double kDefaultPixelSize = 1.0;
 constexpr int kDefaultPadding = 24;
 constexpr double kDefaultWordDuration = 30.0;
+/// Counters open by default: the target is the text as drawn (a picture of
+/// it read by Target Image Reader keeps them too), what a foam takes; one
+/// bubble per letter asks for FillHoles and gets the warning naming them.
+constexpr bool kDefaultFillHoles = false;
 /// The same cap as vtkTargetImageReader's default (a test checks they agree).
 constexpr vtkIdType kDefaultMaximumPixels = vtkIdType(64) * 1024 * 1024;
 /// FreeType sizes are points; at 72 dots per inch a point is a pixel, so
@@ -81,7 +85,7 @@ std::string Quoted(const std::string& s)
 }
 
 /// The output's field data: TargetArea (world units squared), ComponentCount,
-/// FilledHoleCount and the Word shown.
+/// FilledHoleCount, HoleCount and the Word shown.
 void AddFieldData(vtkFieldData* fd, const bubbleflow::WordMask& word, double area,
   const std::string& text)
 {
@@ -97,12 +101,17 @@ void AddFieldData(vtkFieldData* fd, const bubbleflow::WordMask& word, double are
   holes->SetName("FilledHoleCount");
   holes->SetNumberOfTuples(1);
   holes->SetValue(0, word.HolesFilled);
+  vtkNew<vtkIntArray> open;
+  open->SetName("HoleCount");
+  open->SetNumberOfTuples(1);
+  open->SetValue(0, word.Holes);
   vtkNew<vtkStringArray> shown;
   shown->SetName("Word");
   shown->InsertNextValue(text);
   fd->AddArray(targetArea);
   fd->AddArray(components);
   fd->AddArray(holes);
+  fd->AddArray(open);
   fd->AddArray(shown);
 }
 } // namespace
@@ -115,6 +124,7 @@ struct vtkTextTargetSource::Internals
   std::string Text;
   std::string FontFile;
   int FontSize = 0;
+  bool FillHoles = false;
 
   std::vector<std::string> Words;
   std::vector<bubbleflow::WordMask> Masks;
@@ -127,7 +137,7 @@ struct vtkTextTargetSource::Internals
   /// Masks of every word at the current Property, after refusing an image
   /// over `maximumPixels` from the line boxes.
   bool RenderWords(const std::vector<std::string>& words, int padding, vtkIdType maximumPixels,
-    std::string& error);
+    bool fillHoles, std::string& error);
   /// The warning naming the letters whose holes were filled ("" if none).
   std::string HoleWarning(const std::vector<std::string>& words);
 
@@ -213,6 +223,7 @@ vtkTextTargetSource::vtkTextTargetSource()
   , PixelSize(kDefaultPixelSize)
   , Padding(kDefaultPadding)
   , WordDuration(kDefaultWordDuration)
+  , FillHoles(kDefaultFillHoles)
   , MaximumPixels(kDefaultMaximumPixels)
   , Internal(new Internals)
 {
@@ -239,6 +250,7 @@ void vtkTextTargetSource::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "PixelSize: " << this->PixelSize << "\n";
   os << indent << "Padding: " << this->Padding << "\n";
   os << indent << "WordDuration: " << this->WordDuration << "\n";
+  os << indent << "FillHoles: " << (this->FillHoles ? "on" : "off") << "\n";
   os << indent << "MaximumPixels: " << this->MaximumPixels << "\n";
 }
 
@@ -344,7 +356,7 @@ bool vtkTextTargetSource::Internals::CheckFontFile(const std::string& fontFile, 
 
 //------------------------------------------------------------------------------
 bool vtkTextTargetSource::Internals::RenderWords(const std::vector<std::string>& words,
-  int padding, vtkIdType maximumPixels, std::string& error)
+  int padding, vtkIdType maximumPixels, bool fillHoles, std::string& error)
 {
   // Refuse an oversized image before rendering anything: the line box of
   // each word bounds its ink.
@@ -381,7 +393,7 @@ bool vtkTextTargetSource::Internals::RenderWords(const std::vector<std::string>&
     {
       return false;
     }
-    if (!bubbleflow::MakeWordMask(coverage, mask, error))
+    if (!bubbleflow::MakeWordMask(coverage, mask, error, fillHoles))
     {
       error = "word " + Quoted(word) + ": " + error;
       return false;
@@ -436,8 +448,9 @@ bool vtkTextTargetSource::Prepare(std::string& error)
     return false;
   }
   const std::string fontFile = this->FontFile ? this->FontFile : "";
-  const bool cached =
-    in.Valid && in.Text == text && in.FontFile == fontFile && in.FontSize == this->FontSize;
+  const bool fillHoles = this->FillHoles != 0;
+  const bool cached = in.Valid && in.Text == text && in.FontFile == fontFile &&
+    in.FontSize == this->FontSize && in.FillHoles == fillHoles;
   if (!cached)
   {
     in.Valid = false;
@@ -446,7 +459,7 @@ bool vtkTextTargetSource::Prepare(std::string& error)
       return false;
     }
     in.SetUpProperty(fontFile, this->FontSize);
-    if (!in.RenderWords(words, this->Padding, this->MaximumPixels, error))
+    if (!in.RenderWords(words, this->Padding, this->MaximumPixels, fillHoles, error))
     {
       return false;
     }
@@ -455,6 +468,7 @@ bool vtkTextTargetSource::Prepare(std::string& error)
     in.Text = text;
     in.FontFile = fontFile;
     in.FontSize = this->FontSize;
+    in.FillHoles = fillHoles;
     in.Valid = true;
     if (!warning.empty())
     {

@@ -22,17 +22,23 @@
  *   printed black on white paper and read by the reader: TargetMask is
  *   exactly Intensity < 0.5. Filled holes (below) have Intensity 0.
  * Field data:
- * - `TargetArea` (vtkDoubleArray): inside pixels (holes filled) times
- *   PixelSize^2, world units squared;
+ * - `TargetArea` (vtkDoubleArray): inside pixels (filled holes included)
+ *   times PixelSize^2, world units squared;
  * - `ComponentCount` (vtkIntArray): connected parts of the mask (8-connected;
  *   "Hi" has 3);
- * - `FilledHoleCount` (vtkIntArray): holes filled in the word shown;
+ * - `FilledHoleCount` (vtkIntArray): holes filled in the word shown (0
+ *   with FillHoles off);
+ * - `HoleCount` (vtkIntArray): holes the mask shown has (the counters kept
+ *   open; 0 with FillHoles on);
  * - `Word` (vtkStringArray): the word shown.
  *
- * Holes: a letter with holes (A, B, O, ...) cannot be taken by one bubble,
- * so every part of the background that does not reach the border becomes
- * inside (TargetArea counts it), and a warning names the letters that had
- * holes. Several bubbles per letter come with foams.
+ * Holes: with FillHoles off (default) the glyphs are the target as drawn,
+ * counters open, as Target Image Reader gives a picture of the same text:
+ * a foam (Foam Seed On Target) keeps them open, one bubble per letter
+ * (Bubble Seed On Target) cannot and says so. With FillHoles on every part
+ * of the background that does not reach the border becomes inside
+ * (TargetArea counts it) and a warning names the letters that had holes:
+ * the target one bubble per letter can take exactly.
  *
  * Time: Text may hold several words separated by '|' ("S|O|N"; white space
  * around each word is dropped). The source then publishes TIME_STEPS 0, d,
@@ -127,6 +133,16 @@ public:
   ///@}
 
   ///@{
+  /// Fill the counters of letters with holes (A, B, O, ...) so that one
+  /// bubble per letter can take the word (with a warning naming them).
+  /// Default off: the glyphs as drawn, counters open, for a foam; a single
+  /// bubble covers a counter (Bubble Seed On Target warns).
+  vtkSetMacro(FillHoles, vtkTypeBool);
+  vtkGetMacro(FillHoles, vtkTypeBool);
+  vtkBooleanMacro(FillHoles, vtkTypeBool);
+  ///@}
+
+  ///@{
   /// Images with more pixels than this are refused before rendering.
   /// Default 64 Mpixel, as Target Image Reader; at least 1.
   vtkSetClampMacro(MaximumPixels, vtkIdType, 1, VTK_ID_MAX);
@@ -151,6 +167,7 @@ protected:
   double PixelSize;
   int Padding;
   double WordDuration;
+  vtkTypeBool FillHoles;
   vtkIdType MaximumPixels;
 
 private:
@@ -160,7 +177,7 @@ private:
   /// Checks FontSize, PixelSize and (for several words) WordDuration.
   bool CheckProperties(std::size_t words, std::string& error) const;
   /// Checks the properties and renders the words (cached while Text,
-  /// FontFile and FontSize do not change); false with `error` set.
+  /// FontFile, FontSize and FillHoles do not change); false with `error` set.
   bool Prepare(std::string& error);
   /// Empties the output and reports the message.
   void Fail(vtkInformationVector* outputVector, const std::string& message);

@@ -18,8 +18,9 @@ Usage (through ./scripts/bench-quality, which builds first):
 --foam 6,12 adds foam rows: each of the --foam-targets (default: FOAM_TARGETS)
 filled with N bubbles by Foam Seed, started at the demo's SeedScale
 (bubbleflow_pipeline.FOAM_SEED_SCALE; --foam-scale S for another) and grown back. --text Hi,BUBBLE adds
-word rows: the word drawn by Text Target at its defaults, one bubble per
-letter (the pipelines of ./scripts/demo --foam / --text). Both use the
+word rows: the word drawn by Text Target at its defaults, counters open, one
+bubble per letter without holes and three around each counter (the
+pipelines of ./scripts/demo --foam / --text). Both use the
 default preset; Bubble Shape Metrics judges such a row by the union of its
 bubbles (the outer films), the jitter is the union's centroid, and two more
 columns give the bubble count and the worst bubble's own area error
@@ -56,7 +57,11 @@ time and the flow's wall time to IoU 0.95; the final vertex count. A
 target whose TargetGenus is above 0 (a torus) is reported "not takeable"
 and not judged. --unseen runs shapes not in the repository instead, made in
 OUT/unseen3d (write_unseen_targets). Writes quality3d[_unseen].{json,md} and
-quality3d[_unseen]_iou.png.
+quality3d[_unseen]_iou.png. --3d --foam 12 instead fills every target with
+12 connected bubbles (bubbleflow_pipeline.build_foam_pipeline_3d, as
+./scripts/demo --3d --foam: SeedScale FOAM_SEED_SCALE_3D unless --foam-scale)
+for each preset, judged by the union of the bubbles (the torus is takeable
+then), with the worst bubble's volume error: quality3d_foam.{json,md}.
 """
 import argparse
 import glob
@@ -119,7 +124,9 @@ def run_foam(path, bubbles, seed_scale=bf.FOAM_SEED_SCALE, overrides=None, field
 
 
 def run_text(word, overrides=None, field_overrides=None):
-    """One word row: Text Target at its defaults, one bubble per letter."""
+    """One word row: Text Target at its defaults (counters open), one bubble
+    per letter without holes and three around each counter, judged against
+    the glyph mask with its counters (the pipeline of ./scripts/demo --text)."""
     start = time.time()
     p = bf.build_text_pipeline(word, flow_overrides=overrides, field_overrides=field_overrides)
     info = {"target": "text %s" % word, "preset": "default", "kind": "text", "word": word}
@@ -229,7 +236,7 @@ def markdown(rows):
 def seed_label(r):
     kind = r.get("kind", "single")
     if kind == "text":
-        return "Bubble Seed On Target, one per letter"
+        return "Foam Seed On Target: 1 per letter, 3 per counter, x%g" % bf.FOAM_SEED_SCALE
     if kind.startswith("foam"):
         return "Foam Seed On Target x%g" % r.get("seed_scale", bf.FOAM_SEED_SCALE)
     return r.get("seed", "Bubble Seed")
@@ -439,7 +446,7 @@ PRESET_VARIANTS_3D = {"paper+ramp": ("paper", {"AreaRampTime": 20.0})}
 
 
 def meets_3d(row):
-    if row.get("genus"):
+    if row.get("genus") and row.get("kind") != "3d-foam":
         return ["not takeable: genus %d" % row["genus"]]
     fails = []
     for key, (op, limit) in GOALS_3D.items():
@@ -503,6 +510,34 @@ def run_target_3d(path, preset, end_time, overrides=None, field_overrides=None,
             simple.Delete(proxy)
 
 
+def run_foam_3d(path, bubbles, preset, end_time, seed_scale=bf.FOAM_SEED_SCALE_3D, overrides=None,
+                field_overrides=None):
+    """One 3D foam row: `bubbles` connected bubbles filling the target
+    (bubbleflow_pipeline.build_foam_pipeline_3d, as ./scripts/demo --3d
+    --foam), judged by the union of the bubbles at the last frame."""
+    start = time.time()
+    p = bf.build_foam_pipeline_3d(path, bubbles, seed_scale, preset,
+                                  dict({"NumberOfFrames": 1}, **(overrides or {})), field_overrides)
+    p.flow.NumberOfFrames = int(math.ceil(end_time / bf.frame_interval(p.flow) - 1e-9))
+    p.flow.UpdatePipelineInformation()
+    info = {"target": os.path.splitext(os.path.basename(path))[0], "preset": preset, "kind": "3d-foam",
+            "seed": "foam %d" % bubbles, "seed_scale": seed_scale}
+    metrics = simple.BubbleShapeMetrics(Input=p.flow, Target=p.field)
+    try:
+        p.seed.UpdatePipeline()
+        if p.seed.GetDataInformation().GetNumberOfPoints() == 0:
+            raise RuntimeError("the foam seed is empty (see the error above)")
+        row = dict(info, **play_3d(p, metrics, start))
+        row["bubbles"] = bubbles
+        return row
+    except RuntimeError as e:
+        e.info = info
+        raise
+    finally:
+        for proxy in (metrics, p.flow, p.seed, p.field, p.reader):
+            simple.Delete(proxy)
+
+
 def play_3d(p, metrics, start, fraction=0.2, stride=5):
     """Plays a 3D pipeline. Bubble Shape Metrics runs at every frame until
     IoU 0.95 and then every `stride` frames and at the last (it costs more
@@ -554,6 +589,7 @@ def play_3d(p, metrics, start, fraction=0.2, stride=5):
         "hausdorff_vox": last.get("HausdorffDistance"),
         "mean_distance_vox": last.get("MeanDistance"),
         "volume_error": last.get("VolumeError"),
+        "worst_bubble_volume_error": last.get("WorstBubbleVolumeError"),
         "max_corner_gap_vox": last.get("MaxCornerGap") if last.get("CornerCount", 0) > 0 else 0.0,
         "corners": int(last.get("CornerCount", 0)),
         "jitter_vox_per_time": bf.jitter(centroids, times, fraction) / spacing,
@@ -585,16 +621,17 @@ def markdown_3d(rows):
              "flow wall s | goals |", "|" + "---|" * 14]
     for r in rows:
         fails = meets_3d(r)
-        if r.get("failed") and not r.get("genus"):
+        single = r.get("kind") != "3d-foam"
+        if r.get("failed") and not (r.get("genus") and single):
             verdict = "failed: " + r["failed"]
-        elif r.get("genus"):
+        elif r.get("genus") and single:
             verdict = fails[0] + " (not judged)"
             if r.get("failed"):
                 verdict += "; " + r["failed"]
         else:
             verdict = "met" if not fails else "missed: " + ", ".join(fails)
         lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
-            r["target"], r["preset"], fmt(r["iou"], "%.4f"), fmt(r["hausdorff_vox"], "%.2f"),
+            r["target"] + (" (%s)" % r["seed"] if r.get("seed") else ""), r["preset"], fmt(r["iou"], "%.4f"), fmt(r["hausdorff_vox"], "%.2f"),
             fmt(r["mean_distance_vox"], "%.3f"), fmt(r["volume_error"], "%.1e"),
             fmt(r["max_corner_gap_vox"], "%.2f") if r["corners"] else "-",
             fmt(r["jitter_vox_per_time"], "%.1e"),
@@ -704,7 +741,46 @@ def write_star_prism_stl(path, tips=5, outer=30.0, inner=13.0, height=24.0):
     return path
 
 
-def main_3d(args, overrides, field_overrides, seed_overrides, presets):
+def run_foam_rows_3d(args, targets, foams, presets, overrides, field_overrides):
+    """--3d --foam N[,N...]: every target filled with N connected bubbles."""
+    rows = []
+    for path in targets:
+        for n in foams:
+            for preset in presets:
+                info = {"target": os.path.splitext(os.path.basename(path))[0], "preset": preset,
+                        "kind": "3d-foam", "seed": "foam %d" % n}
+                try:
+                    r = run_foam_3d(path, n, preset, args.end_time, args.foam_scale_3d, overrides,
+                                    field_overrides)
+                except RuntimeError as e:
+                    r = failed_row_3d(dict(getattr(e, "info", info)), e)
+                    bf.log("%-12s foam %d %-8s FAILED: %s" % (info["target"], n, preset, e))
+                else:
+                    bf.log("%-12s foam %d %-8s IoU %.4f  H %.2f vox  worst bubble volume %.1e  %d vertices "
+                           "(%.1f s)" % (r["target"], n, preset, r["iou"], r["hausdorff_vox"],
+                                         r["worst_bubble_volume_error"] or float("nan"), r["vertices"],
+                                         r["wall_time_s"]))
+                rows.append(r)
+                bf.write_json(os.path.join(args.out, "quality3d.partial.json"), rows)
+    return rows
+
+
+def finish_3d(args, rows, name="quality3d_foam"):
+    """Writes a 3D table's json, markdown and IoU plot."""
+    bf.write_json(os.path.join(args.out, name + ".json"), rows)
+    md = markdown_3d(rows)
+    with open(os.path.join(args.out, name + ".md"), "w") as f:
+        f.write(md)
+    sys.stdout.write("\n" + md)
+    plot_iou(rows, [os.path.join(args.out, name + "_iou.png")], goal=GOALS_3D["iou"][1])
+    met = [r for r in rows if not meets_3d(r)]
+    bf.log("%d of %d foam rows meet every 3D goal" % (len(met), len(rows)))
+    if os.path.exists(os.path.join(args.out, "quality3d.partial.json")):
+        os.remove(os.path.join(args.out, "quality3d.partial.json"))
+    return 0
+
+
+def main_3d(args, overrides, field_overrides, seed_overrides, presets, foams=()):
     targets = args.targets or sorted(glob.glob(os.path.join(bf.ROOT, "Data", "Targets3D", "*.vti")))
     if args.unseen:
         targets = list(args.targets) + write_unseen_targets(os.path.join(args.out, "unseen3d"))
@@ -714,6 +790,8 @@ def main_3d(args, overrides, field_overrides, seed_overrides, presets):
             sys.stderr.write("bench-quality: %s\n" % problem)
             return 2
     rows = []
+    if foams:
+        return finish_3d(args, run_foam_rows_3d(args, targets, foams, presets, overrides, field_overrides))
     for path in targets:
         for preset in presets:
             info = {"target": os.path.splitext(os.path.basename(path))[0], "preset": preset, "kind": "3d"}
@@ -799,6 +877,7 @@ def main(argv):
     ap.add_argument("--end-time", type=float, default=END_TIME_3D, metavar="T",
                     help="with --3d: simulated end time (default %(default)g)")
     args = ap.parse_args(argv)
+    args.foam_scale_given = any(a == "--foam-scale" or a.startswith("--foam-scale=") for a in argv)
     if args.three_d:
         presets = [q for q in (args.presets or "default,paper,paper+ramp").split(",") if q and q != "none"]
         for q in presets:
@@ -807,10 +886,17 @@ def main(argv):
                     q, ", ".join(sorted(list(bf.PRESETS) + list(PRESET_VARIANTS_3D)))))
         if args.end_time <= 0:
             ap.error("--end-time must be positive, got %g" % args.end_time)
+        try:
+            foams = [int(n) for n in args.foam.split(",") if n] if args.foam else []
+        except ValueError:
+            ap.error("--foam takes bubble counts separated by commas (--foam 12), got '%s'" % args.foam)
+        if any(n < 1 for n in foams):
+            ap.error("--foam needs bubble counts of at least 1, got '%s'" % args.foam)
+        args.foam_scale_3d = args.foam_scale if args.foam_scale_given else bf.FOAM_SEED_SCALE_3D
         os.makedirs(args.out, exist_ok=True)
         bf.load_plugin()
         return main_3d(args, parse_overrides(args.set), parse_overrides(args.field_set),
-                       parse_overrides(args.seed_set), presets)
+                       parse_overrides(args.seed_set), presets, foams)
     if args.tracking:
         os.makedirs(args.out, exist_ok=True)
         bf.load_plugin()

@@ -210,10 +210,34 @@ def build_pipeline_3d(path, preset="default", flow_overrides=None, field_overrid
     return Pipeline(target, field, seed, flow)
 
 
+# Connected 3D bubbles (issue 19): the 3D foam starts at this fraction of
+# the target's size about its centroid and grows back with the volume ramp.
+# Measured with the defaults on Data/Targets3D (12 bubbles): 0.9 grows back
+# into every target (union IoU >= 0.99); from the full size (1.0) nothing
+# moves, so the demo shows the growth.
+FOAM_SEED_SCALE_3D = 0.9
+
+
+def build_foam_pipeline_3d(path, bubbles, seed_scale=FOAM_SEED_SCALE_3D, preset="default",
+                           flow_overrides=None, field_overrides=None, seed_overrides=None,
+                           volume_overrides=None):
+    """`bubbles` connected 3D bubbles filling a 3D target (Foam Seed On
+    Target's Voronoi foam of the inside voxels, started at `seed_scale` of
+    its size) and steered onto it; Bubble Flow in Bubbles mode (BubbleId)."""
+    target = target_volume(path, volume_overrides)
+    field = driver_field(target, preset, field_overrides)
+    seed = simple.FoamSeedOnTarget(Input=field, NumberOfBubbles=int(bubbles), SeedScale=seed_scale)
+    for k, v in (seed_overrides or {}).items():
+        setattr(seed, k, v)
+    flow = bubble_flow(seed, field, preset, dict({"OutputMode": "Bubbles"}, **(flow_overrides or {})))
+    return Pipeline(target, field, seed, flow)
+
+
 # --- Many bubbles: a foam filling a target, a word of bubbles ----------------
 #
 #   foam: TargetImageReader -> ImageToDriverField -> FoamSeedOnTarget (SeedScale) -> BubbleFlow
-#   text: TextTarget -> ImageToDriverField -> BubbleSeedOnTarget (one per letter) -> BubbleFlow
+#   text: TextTarget -> ImageToDriverField -> FoamSeedOnTarget (one bubble per part, three per
+#         hole) -> each letter shrunk about its centroid (text_foam.py) -> BubbleFlow
 #
 # Bubble Flow's output is in Bubbles mode (BubbleId per loop); Bubble Shape
 # Metrics judges the union of the bubbles.
@@ -224,9 +248,6 @@ def build_pipeline_3d(path, preset="default", flow_overrides=None, field_overrid
 # 10 bubbles; from 0.85 (10 bubbles) or 0.6 (8-12 bubbles on the star, heart
 # and comb) the growing foam wrinkles and the flow stops (issue 11).
 FOAM_SEED_SCALE = 0.9
-# The word demo's seeds: each letter's outline pulled this many pixels in,
-# so the first frames show the letters' bubbles growing onto their outlines.
-TEXT_INSET_DEPTH = 6.0
 
 # Saturated colours, one per bubble (cycled): none is gray, white or the
 # single-bubble blue, so pictures tell bubbles from the target and the
@@ -253,20 +274,32 @@ def build_foam_pipeline(image_path, bubbles, seed_scale=FOAM_SEED_SCALE, preset=
 
 
 def build_text_pipeline(word, preset="default", text_overrides=None, flow_overrides=None,
-                        field_overrides=None, seed_overrides=None):
-    """A word rendered by Text Target, one bubble per letter (Bubble Seed On Target's
-    one bubble per connected part, each with its letter's area). p.reader is
-    the Text Target (its TargetMask and PixelSize as a reader's)."""
+                        field_overrides=None, seed_overrides=None, seed_scale=FOAM_SEED_SCALE):
+    """A word rendered by Text Target with its counters open (FillHoles off,
+    the default): one bubble for a letter without holes, a small foam (three
+    bubbles per hole) around a letter with holes, all from one Foam Seed On
+    Target asked for one bubble per part and each letter shrunk to
+    `seed_scale` about its own centroid (text_foam.py says why). p.reader is
+    the Text Target (its TargetMask and PixelSize as a reader's), p.seed the
+    shrunk foam the flow starts from, p.foam_seed the Foam Seed."""
+    import text_foam
     load_plugin()
     text = simple.TextTarget(Text=word)
     for k, v in (text_overrides or {}).items():
         setattr(text, k, v)
     field = driver_field(text, preset, field_overrides)
-    seed = simple.BubbleSeedOnTarget(Input=field, OneBubblePerComponent=1, InsetDepth=TEXT_INSET_DEPTH)
+    counts = servermanager.Fetch(text).GetFieldData().GetArray("ComponentCount")
+    parts = int(counts.GetValue(0)) if counts is not None else 1  # none: Text Target failed
+    foam = simple.FoamSeedOnTarget(Input=field, NumberOfBubbles=max(1, parts), SeedScale=1.0)
     for k, v in (seed_overrides or {}).items():
-        setattr(seed, k, v)
+        setattr(foam, k, v)
+    foam.UpdatePipeline()
+    seed = simple.PVTrivialProducer()
+    seed.GetClientSideObject().SetOutput(text_foam.shrink_parts(servermanager.Fetch(foam), seed_scale))
     flow = bubble_flow(seed, field, preset, dict({"OutputMode": "Bubbles"}, **(flow_overrides or {})))
-    return Pipeline(text, field, seed, flow)
+    p = Pipeline(text, field, seed, flow)
+    p.foam_seed = foam
+    return p
 
 
 def colour_by_bubble(display, count, array="BubbleId"):

@@ -7,9 +7,11 @@ pvpython and Xvfb). Usage:
     demo.py --morph A.png,B.png[,C.png...] [--hold T] [--blend T] [--interpolation hold|linear]
     demo.py --motion [TARGET_IMAGE] [--interpolation smooth|linear]
     demo.py --3d [TARGET.vti|.stl|.obj|.ply]
+    demo.py --3d --foam N [TARGET.vti|.stl|.obj|.ply]
 
 --3d: a 3D bubble taking a 3D target (default Data/Targets3D/jack.vti), drawn
-over the target's translucent surface; see scripts/demo3d.py.
+over the target's translucent surface; with --foam N, N connected 3D bubbles
+(a 3D foam filling the target) taking it; see scripts/demo3d.py.
 
 --morph: the bubble morphs through keyframed targets (each held for --hold
 time units, blended into the next over --blend; a NAME.png.series file in the
@@ -112,9 +114,13 @@ def parse_args(argv):
                          % bf.MORPH_BLEND)
     ap.add_argument("--foam", type=int, default=None, metavar="N",
                     help="N bubbles (a foam, Foam Seed) taking TARGET (default %s), started at "
-                         "%g of its size" % (os.path.basename(bf.DEFAULT_TARGET), bf.FOAM_SEED_SCALE))
+                         "%g of its size; with --3d, N connected 3D bubbles taking the 3D target "
+                         "(started at %g)" % (os.path.basename(bf.DEFAULT_TARGET), bf.FOAM_SEED_SCALE,
+                                             bf.FOAM_SEED_SCALE_3D))
     ap.add_argument("--text", default=None, metavar="WORD",
-                    help="WORD drawn by Text Target, one bubble per letter (Bubble Seed On Target)")
+                    help="WORD drawn by Text Target with its counters open: one bubble per letter "
+                         "without holes, a small foam around each letter with holes (Foam Seed On "
+                         "Target)")
     ap.add_argument("--3d", dest="three_d", nargs="?", const="", default=None, metavar="TARGET",
                     help="a 3D bubble taking a 3D TARGET: a voxel volume (.vti with a TargetMask "
                          "point array) or a closed surface mesh (.stl, .obj, .ply); default %s"
@@ -124,8 +130,10 @@ def parse_args(argv):
                          "(default smooth)")
     args = ap.parse_args(argv)
 
+    # --3d --foam N is one demo: N connected 3D bubbles (demo3d.py).
+    foam_2d = args.foam if args.three_d is None else None
     modes = [name for name, value in (("--morph", args.morph), ("--motion", args.motion),
-                                      ("--foam", args.foam), ("--text", args.text),
+                                      ("--foam", foam_2d), ("--text", args.text),
                                       ("--3d", args.three_d))
              if value is not None]
     if len(modes) > 1:
@@ -161,6 +169,8 @@ def parse_args(argv):
             ap.error("give the --3d target once (--3d TARGET), got '%s' and '%s'"
                      % (args.three_d, args.target))
         args.target = args.three_d or args.target or bf.DEFAULT_TARGET_3D
+        if args.foam is not None and args.foam < 1:
+            ap.error("--3d --foam needs a number of bubbles of at least 1 (--foam 12), got %d" % args.foam)
     elif args.motion is not None:
         if args.motion and args.target is not None and args.motion != args.target:
             ap.error("give the --motion target once (--motion TARGET), got '%s' and '%s'"
@@ -581,13 +591,13 @@ def main(argv):
         return run_morph(args)
     if args.motion is not None:
         return run_motion(args)
+    if args.three_d is not None:  # with --foam N: connected 3D bubbles
+        import demo3d
+        return demo3d.run_3d(args)
     if args.foam is not None:
         return run_foam(args)
     if args.text is not None:
         return run_text(args)
-    if args.three_d is not None:
-        import demo3d
-        return demo3d.run_3d(args)
     return run_single(args)
 
 
@@ -620,20 +630,38 @@ def run_foam(args):
 
 
 def run_text(args):
-    """--text WORD: the word drawn by Text Target, one bubble per letter."""
+    """--text WORD: the word drawn by Text Target with its counters open, one
+    bubble per letter without holes and a small foam around each letter with
+    holes; judged by the union against the glyph mask, and each counter open."""
+    import text_foam
     p = bf.build_text_pipeline(args.text, preset=args.preset)
-    p.seed.UpdatePipeline()
-    letters = p.seed.GetDataInformation().GetNumberOfCells()
-    return run_still(args, p, "the word '%s' (%d bubbles)" % (args.text, letters),
+    p.foam_seed.UpdatePipeline()
+    areas = bf.fetch(p.foam_seed).GetFieldData().GetArray("TargetArea")
+    bubbles = areas.GetNumberOfTuples() if areas is not None else 0
+
+    def judge_holes(metrics, loops):
+        holes = text_foam.hole_cover(bf.fetch(p.reader), loops)
+        metrics["holes"] = holes
+        metrics["max_hole_covered_fraction"] = max([h["covered_fraction"] for h in holes] or [0.0])
+        metrics["goals"]["hole_covered_fraction_max"] = text_foam.HOLE_COVER_MAX
+        metrics["goals_met"]["holes_open"] = bool(
+            metrics["max_hole_covered_fraction"] <= text_foam.HOLE_COVER_MAX)
+        metrics["all_goals_met"] = all(metrics["goals_met"].values())
+        bf.log("%d counters, the worst covered by bubbles on %.2f %% of its pixels"
+               % (len(holes), 100.0 * metrics["max_hole_covered_fraction"]))
+
+    return run_still(args, p, "the word '%s' (%d bubbles)" % (args.text, bubbles),
                      "Text Target could not draw '%s'" % args.text,
-                     {"mode": "text", "word": args.text}, bubbles=max(1, letters))
+                     {"mode": "text", "word": args.text}, bubbles=max(1, bubbles),
+                     judge=judge_holes)
 
 
-def run_still(args, p, what, unreadable, info, bubbles=0):
+def run_still(args, p, what, unreadable, info, bubbles=0, judge=None):
     """One still target: the default demo, --foam and --text. `p` is the built
     pipeline, `unreadable` the message when its target is empty, `info` goes
     into metrics.json; `bubbles` > 0 colours each bubble and reports the
-    bubbles' areas."""
+    bubbles' areas; `judge(metrics, loops)` adds judgements of the last
+    frame's loops."""
     out = prepare_out(os.path.abspath(args.out))
     start = time.time()
     for proxy, problem in ((p.reader, unreadable), (p.field, "no driver field for %s" % what),
@@ -690,6 +718,8 @@ def run_still(args, p, what, unreadable, info, bubbles=0):
                         "hausdorff_px_max": bf.KEYFRAME_GOALS["hausdorff_px"]}
     metrics["goals_met"] = result["goals_met"]
     metrics["all_goals_met"] = result["met"]
+    if judge is not None:
+        judge(metrics, loops)
     bf.write_json(os.path.join(out, "metrics.json"), metrics)
     bf.log("done in %.1f s: IoU %.4f, Hausdorff %.2f px, area error %.2e, jitter %.2e px/time, "
            "%s -> %s" % (metrics["wall_time_s"], metrics["iou"], metrics["hausdorff_px"],

@@ -1,5 +1,6 @@
 """@file demo3d.py
-@brief ./scripts/demo --3d [TARGET]: a 3D bubble taking a 3D target.
+@brief ./scripts/demo --3d [TARGET]: a 3D bubble taking a 3D target;
+./scripts/demo --3d --foam N [TARGET]: N connected 3D bubbles taking it.
 
 The target is a voxel volume (.vti with a TargetMask point array, such as
 Data/Targets3D/*.vti) or a closed surface mesh (.stl, .obj, .ply, read by
@@ -17,6 +18,13 @@ as the bubble grows and spreading along it (FILM_* below), coloured by its
 interference colour FilmColor; for renderers, mesh/bubble_NNNN.ply per
 frame (colour and thickness per vertex) and final.gltf (the last frame
 with its colours), see film_export.py and docs/export.md.
+
+With --foam N the seed is Foam Seed On Target (N bubbles filling the
+target, started at bf.FOAM_SEED_SCALE_3D of its size) and Bubble Flow runs
+it as a 3D foam in Bubbles mode: the frames show the bubbles translucent,
+each in its own colour (BubbleId), the exports carry the geometry only (the
+soap film is not simulated on foams), and metrics.json judges the union of
+the bubbles and lists every bubble's volume against its target.
 """
 import math
 import os
@@ -62,6 +70,9 @@ FILM_DIFFUSION_PER_RADIUS2 = 0.01
 FILM_OPACITY = 0.45
 FILM_SPECULAR = 1.0
 FILM_SPECULAR_POWER = 100.0
+# Connected bubbles: opaque enough for each bubble's colour, clear enough
+# for the walls inside.
+FOAM_OPACITY = 0.5
 
 
 def film_lut(target_volume):
@@ -90,8 +101,9 @@ def camera_3d(view, bounds):
     view.CenterOfRotation = c
 
 
-def make_view_3d(p, size, target_volume):
-    """The bubble (the preset's look) inside the target's surface (its
+def make_view_3d(p, size, target_volume, foam_bubbles=0):
+    """The bubble (the preset's look; with foam_bubbles > 0 the foam's
+    bubbles in their BubbleId colours) inside the target's surface (its
     TargetMask contour at 0.5, light gray, translucent) on a dark background."""
     view = demo.bare_view(size, BACKGROUND)
 
@@ -106,7 +118,13 @@ def make_view_3d(p, size, target_volume):
 
     bubble = simple.Show(p.flow, view)
     bubble.Representation = "Surface"
-    if p.flow.SimulateFilm:
+    if foam_bubbles:
+        # Connected bubbles: one colour each, translucent so the inner walls show.
+        bf.colour_by_bubble(bubble, foam_bubbles)
+        bubble.Opacity = FOAM_OPACITY
+        bubble.Specular = FILM_SPECULAR
+        bubble.SpecularPower = FILM_SPECULAR_POWER
+    elif p.flow.SimulateFilm:
         simple.ColorBy(bubble, ("POINTS", "FilmColor"))
         bubble.MapScalars = 0  # the RGB as it is: the interference colour
         bubble.Opacity = FILM_OPACITY
@@ -175,6 +193,21 @@ def surface_state(poly):
         c, volume = bf.surface_centroid(poly)
         centroid = c if volume != 0 else centroid
     return n, value("Volume"), value("TargetVolume"), centroid
+
+
+def bubble_volumes(poly):
+    """[(volume, target volume)] per bubble of a Bubble Flow output (its
+    field data Volume and TargetVolume)."""
+    fd = poly.GetFieldData()
+    v, t = fd.GetArray("Volume"), fd.GetArray("TargetVolume")
+    if v is None or t is None:
+        return []
+    return [(v.GetValue(b), t.GetValue(b)) for b in range(min(v.GetNumberOfTuples(), t.GetNumberOfTuples()))]
+
+
+def worst_volume_error(pairs):
+    """The largest relative volume error over the bubbles."""
+    return max(abs(v - t) / abs(t) for v, t in pairs) if pairs else float("nan")
 
 
 def field_geometry(field):
@@ -252,6 +285,8 @@ def build(args):
             return None, ("this build of the plugin has no Surface To Target Volume, needed for "
                           "the mesh '%s': rebuild it (./scripts/test)" % args.target)
     try:
+        if getattr(args, "foam", None):
+            return bf.build_foam_pipeline_3d(args.target, args.foam, preset=args.preset), None
         return bf.build_pipeline_3d(args.target, preset=args.preset), None
     except RuntimeError as e:
         return None, str(e)
@@ -289,7 +324,9 @@ def check_mesh(path):
 
 
 def run_3d(args):
-    """--3d [TARGET]: one 3D bubble seeded inside a 3D target."""
+    """--3d [TARGET]: one 3D bubble seeded inside a 3D target; with --foam N,
+    N connected bubbles filling it."""
+    foam = getattr(args, "foam", None)
     problem = bf.check_target_3d(args.target)
     if problem:
         return fail(problem)
@@ -313,8 +350,13 @@ def run_3d(args):
            % (os.path.basename(args.target), dims[0], dims[1], dims[2], voxel, len(times), times[-1]))
     simple.SaveData(os.path.join(out, "field.vti"), proxy=p.field, **bf.XML_WRITE_OPTIONS)
 
-    soap_film(p, target_volume)
-    view = make_view_3d(p, [args.size, args.size], target_volume)
+    bubbles = len(bubble_volumes(bf.fetch(p.seed))) if foam else 0
+    if foam:
+        bf.log("%d connected bubbles (Foam Seed On Target, asked for %d), started at %g of the size"
+               % (bubbles, foam, bf.FOAM_SEED_SCALE_3D))
+    else:
+        soap_film(p, target_volume)
+    view = make_view_3d(p, [args.size, args.size], target_volume, bubbles)
     track = {"time": [], "vertices": [], "volume_error": []}
     pvd = []
     centroids = []
@@ -328,6 +370,7 @@ def run_3d(args):
                               ImageResolution=[args.size, args.size])
         poly = bf.fetch(p.flow, t)
         n, volume, target_volume, centroid = surface_state(poly)
+        pairs = bubble_volumes(poly) if foam else [(volume, target_volume)]
         if n == 0:
             sys.stderr.write("demo: the simulation stopped at t = %g (see the error above)\n" % t)
             return 1
@@ -338,14 +381,15 @@ def run_3d(args):
         last = poly
         track["time"].append(t)
         track["vertices"].append(n)
-        track["volume_error"].append(abs(volume - target_volume) / target_volume)
+        track["volume_error"].append(worst_volume_error(pairs))
         centroids.append(centroid)
         if k % every == 0 or k == len(times) - 1:
             bf.log("frame %d/%d  t = %.2f  %d vertices  volume error %.1e  %.1f s"
                    % (k, len(times) - 1, t, n, track["volume_error"][-1], time.time() - start))
     write_pvd(os.path.join(out, "bubble.pvd"), pvd)
     film_export.write_gltf(last, os.path.join(out, "final.gltf"))
-    thickness = last.GetPointData().GetArray("FilmThickness").GetRange()
+    film = last.GetPointData().GetArray("FilmThickness")
+    thickness = film.GetRange() if film is not None else None
     movie = write_outputs(view, out, args.size, len(times))
 
     probe = simple.BubbleShapeMetrics(Input=p.flow, Target=p.field)
@@ -355,7 +399,7 @@ def run_3d(args):
     result, met = shape_result(row)
     simple.Delete(probe)
     metrics = {
-        "mode": "3d",
+        "mode": "3d-foam" if foam else "3d",
         "target": os.path.abspath(args.target),
         "preset": args.preset,
         "voxels": list(dims),
@@ -372,16 +416,29 @@ def run_3d(args):
         "track": track,
         "wall_time_s": time.time() - start,
         "animation": movie,
-        "film": {"initial_thickness_nm": p.flow.InitialThickness, "diffusion": p.flow.FilmDiffusion,
-                 "thickness_nm_min": thickness[0],
-                 "thickness_nm_max": thickness[1],
-                 "liquid_relative_change_max": max(abs(v / liquid[0] - 1.0) for v in liquid),
-                 "ply_frames": len(liquid), "gltf": "final.gltf"},
     }
+    if foam:
+        pairs = bubble_volumes(last)
+        metrics.update({
+            "requested_bubbles": foam, "bubble_count": len(pairs), "seed_scale": bf.FOAM_SEED_SCALE_3D,
+            "worst_bubble_volume_error": worst_volume_error(pairs),
+            "bubbles": [{"id": b, "volume": v, "target_volume": t, "volume_error": abs(v - t) / abs(t)}
+                        for b, (v, t) in enumerate(pairs)],
+            "exports": {"ply_frames": len(times), "gltf": "final.gltf", "film": False}})
+    else:
+        metrics["film"] = {"initial_thickness_nm": p.flow.InitialThickness, "diffusion": p.flow.FilmDiffusion,
+                           "thickness_nm_min": thickness[0],
+                           "thickness_nm_max": thickness[1],
+                           "liquid_relative_change_max": max(abs(v / liquid[0] - 1.0) for v in liquid),
+                           "ply_frames": len(liquid), "gltf": "final.gltf"}
     metrics.update(result)
     bf.write_json(os.path.join(out, "metrics.json"), metrics)
-    bf.log("film %.0f to %.0f nm, liquid kept to %.1e; wrote final.gltf and mesh/bubble_NNNN.ply"
-           % (thickness[0], thickness[1], metrics["film"]["liquid_relative_change_max"]))
+    if foam:
+        bf.log("%d bubbles, worst bubble volume error %.1e; wrote final.gltf and mesh/bubble_NNNN.ply"
+               % (len(pairs), metrics["worst_bubble_volume_error"]))
+    else:
+        bf.log("film %.0f to %.0f nm, liquid kept to %.1e; wrote final.gltf and mesh/bubble_NNNN.ply"
+               % (thickness[0], thickness[1], metrics["film"]["liquid_relative_change_max"]))
     bf.log("done in %.1f s: IoU %.4f, Hausdorff %.2f vox, mean distance %.2f vox, volume error "
            "%.1e, %d vertices: %s -> %s"
            % (metrics["wall_time_s"], result["iou"], result["hausdorff_vox"],

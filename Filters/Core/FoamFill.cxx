@@ -14,7 +14,10 @@
  * are drawn twice), and still need clipping to a concave outline; exactness
  * was preferred for a seed made once on Apply. Each 8-connected part of the
  * mask gets its own sites (in proportion to its area, at least one), so no
- * bubble spans two parts of a word. The label image becomes the network in
+ * bubble spans two parts of a word; a part with holes gets at least
+ * BubblesPerHole per hole first, because the area share alone gave a
+ * letter of a word one or two sites, one of whose cells then enclosed a
+ * counter (BUBBLE with 12 bubbles failed so, at a B). The label image becomes the network in
  * FoamLabels.cxx.
  */
 #include "FoamSeed.h"
@@ -244,9 +247,81 @@ bool CheckMaskInputs(const Grid2D& g, const std::vector<unsigned char>& mask, in
   return true;
 }
 
-/// The mask's 8-connected parts with the number of sites each gets
-/// (largest remainder of the area share, at least one each).
-bool SplitParts(const Grid2D& g, const std::vector<unsigned char>& mask, int bubbles,
+/// Holes of each 8-connected part: the 4-connected background components
+/// that do not reach the image border, each counted for the part whose
+/// pixel borders it (the 8/4 pair puts every hole inside exactly one part).
+std::vector<int> HolesPerPart(const cv::Mat& parts, const cv::Mat& inside, int n)
+{
+  cv::Mat background(inside.rows + 2, inside.cols + 2, CV_8U, cv::Scalar(1)), holes;
+  background(cv::Rect(1, 1, inside.cols, inside.rows)).setTo(0, inside != 0);
+  const int m = cv::connectedComponents(background, holes, 4, CV_32S);
+  std::vector<int> owner(static_cast<std::size_t>(m), -1), count(static_cast<std::size_t>(n), 0);
+  const int outside = holes.at<int>(0, 0);
+  for (int j = 0; j < inside.rows; ++j)
+  {
+    for (int i = 1; i < inside.cols; ++i)
+    {
+      const int h = holes.at<int>(j + 1, i + 1);
+      const int left = parts.at<int>(j, i - 1) - 1;
+      if (h > 0 && h != outside && owner[h] < 0 && left >= 0)
+      {
+        owner[h] = left;
+        ++count[left];
+      }
+    }
+  }
+  return count;
+}
+
+/// Sites per part: the minimum of each (one, or BubblesPerHole per hole)
+/// first, then the rest of `bubbles` (raised to the minimums' sum if below)
+/// by largest remainder of the area share, never more than a part's pixels.
+std::vector<int> ShareSites(const std::vector<Part>& parts, const std::vector<int>& holes, int& bubbles,
+  std::size_t inside)
+{
+  const int n = static_cast<int>(parts.size());
+  std::vector<int> share(static_cast<std::size_t>(n), 1);
+  int needed = 0;
+  for (int c = 0; c < n; ++c)
+  {
+    const std::size_t most = parts[c].Pixels.size();
+    share[c] = static_cast<int>(std::min<std::size_t>(most, std::max(1, BubblesPerHole * holes[c])));
+    needed += share[c];
+  }
+  bubbles = std::max(bubbles, needed);
+  std::vector<std::pair<double, int>> rest;
+  int left = bubbles - needed;
+  for (int c = 0; c < n; ++c)
+  {
+    const double want = static_cast<double>(bubbles) * parts[c].Pixels.size() / inside - share[c];
+    const int whole = std::max(0, std::min(left, static_cast<int>(std::floor(want))));
+    share[c] += whole;
+    left -= whole;
+    rest.push_back({ -(want - std::floor(want)), c });
+  }
+  std::sort(rest.begin(), rest.end());
+  for (std::size_t k = 0, stuck = 0; left > 0 && stuck < rest.size(); k = (k + 1) % rest.size())
+  {
+    const int c = rest[k].second;
+    if (static_cast<std::size_t>(share[c]) < parts[c].Pixels.size())
+    {
+      ++share[c];
+      --left;
+      stuck = 0;
+    }
+    else
+    {
+      ++stuck;
+    }
+  }
+  return share;
+}
+
+/// The mask's 8-connected parts with the number of sites each gets: every
+/// part at least one, a part with holes at least BubblesPerHole per hole
+/// (one bubble cannot keep a hole open), then the rest of `bubbles` by
+/// largest remainder of the area share. `bubbles` becomes the total used.
+bool SplitParts(const Grid2D& g, const std::vector<unsigned char>& mask, int& bubbles,
   std::size_t inside, std::vector<Part>& parts, std::string& error)
 {
   cv::Mat m(g.ny, g.nx, CV_8U), comp;
@@ -277,28 +352,7 @@ bool SplitParts(const Grid2D& g, const std::vector<unsigned char>& mask, int bub
       part.Pixels.push_back(p);
     }
   }
-  // One site each, then the rest by largest remainder of the area share.
-  std::vector<int> share(static_cast<std::size_t>(n), 1);
-  std::vector<std::pair<double, int>> rest;
-  int left = bubbles - n;
-  for (int c = 0; c < n; ++c)
-  {
-    const double want = static_cast<double>(bubbles) * parts[c].Pixels.size() / inside - 1.0;
-    const int whole = std::max(0, std::min(left, static_cast<int>(std::floor(want))));
-    share[c] += whole;
-    left -= whole;
-    rest.push_back({ -(want - std::floor(want)), c });
-  }
-  std::sort(rest.begin(), rest.end());
-  for (std::size_t k = 0; left > 0; k = (k + 1) % rest.size())
-  {
-    const int c = rest[k].second;
-    if (static_cast<std::size_t>(share[c]) < parts[c].Pixels.size())
-    {
-      ++share[c];
-      --left;
-    }
-  }
+  const std::vector<int> share = ShareSites(parts, HolesPerPart(comp, m, n), bubbles, inside);
   int next = 0;
   for (int c = 0; c < n; ++c)
   {
@@ -307,6 +361,7 @@ bool SplitParts(const Grid2D& g, const std::vector<unsigned char>& mask, int bub
       parts[c].Sites.push_back(next++);
     }
   }
+  bubbles = next;
   return true;
 }
 
@@ -356,11 +411,11 @@ bool FoamFillingMask(const Grid2D& grid, const std::vector<unsigned char>& mask,
     return false;
   }
   std::vector<Part> parts;
-  if (!SplitParts(grid, mask, numberOfBubbles, inside, parts, error))
+  int n = numberOfBubbles;
+  if (!SplitParts(grid, mask, n, inside, parts, error))
   {
     return false;
   }
-  const int n = numberOfBubbles;
   std::vector<Vec2> sites(static_cast<std::size_t>(n));
   std::vector<int> label(grid.Size(), NoLabel);
   int ran = 0;
@@ -405,6 +460,7 @@ bool FoamFillingMask(const Grid2D& grid, const std::vector<unsigned char>& mask,
     report->Iterations = ran;
     report->LastShift = shift * std::min(std::abs(grid.spacing[0]), std::abs(grid.spacing[1]));
     report->MaskArea = static_cast<double>(inside) * pixelArea;
+    report->Bubbles = n;
     report->RepairedPixels = repair.MovedPixels;
   }
   return true;

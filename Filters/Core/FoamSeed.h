@@ -59,6 +59,12 @@ bool FoamFromDisks(const std::vector<Vec2>& centers, const std::vector<double>& 
   const std::vector<double>& targetAreas, double edgeLength, FoamNetwork& out,
   std::string& error);
 
+/// Bubbles FoamFillingMask gives at least to a part of the mask per hole of
+/// it: one bubble cannot keep a hole open (its cell would enclose it), and
+/// with three the Voronoi cells around a hole meet across it (a ring, a
+/// figure eight, the counters of B, a, g are cut into arcs).
+constexpr int BubblesPerHole = 3;
+
 /// What FoamFillingMask measured, for tests and diagnostics.
 struct FoamFillReport
 {
@@ -68,6 +74,7 @@ struct FoamFillReport
   double LastShift{ 0.0 };     ///< largest site move of the last iteration, world units
   double MaskArea{ 0.0 };      ///< inside pixels x pixel area
   std::size_t RepairedPixels{ 0 }; ///< pixels relabelled so every bubble is one 4-connected piece
+  int Bubbles{ 0 };            ///< bubbles made: numberOfBubbles, or more where holes need them
 };
 
 /**
@@ -76,7 +83,11 @@ struct FoamFillReport
  * centres (Lloyd's iterations: assign every pixel to its nearest site, move
  * each site to its pixels' centroid; at most `iterations`, fewer once no site
  * moves more than 1e-3 pixel), started from a deterministic quasi-random
- * choice of inside pixels. A Voronoi cell cut by a concave outline can fall
+ * choice of inside pixels. Every 8-connected part of the mask gets its own
+ * sites: at least one, at least BubblesPerHole per hole of the part, the
+ * rest of numberOfBubbles in proportion to the parts' areas; when the holes
+ * need more than numberOfBubbles the fill makes as many as they need (the
+ * network then has more bubbles than asked: a ring asked for 1 gets 3). A Voronoi cell cut by a concave outline can fall
  * apart: every piece but the largest goes to the neighbour it touches most.
  * The network is made from the label image by FoamFromLabels (FoamLabels.h):
  * the films are the pixel-edge boundaries between labels (and between a
@@ -88,9 +99,10 @@ struct FoamFillReport
  * corner: those corners are filled so no region pinches to a point).
  *
  * False with `error` for: a grid or mask of the wrong size, an empty mask,
- * numberOfBubbles < 1 or above the number of inside pixels, iterations < 0,
- * an edge length that is not positive, and a bubble that would enclose a
- * hole of the mask (use more bubbles, or fill the hole).
+ * numberOfBubbles < 1, below the number of separate parts or above the
+ * number of inside pixels, iterations < 0, an edge length that is not
+ * positive, and a bubble that would still enclose a hole of the mask (a
+ * hole much smaller than the bubbles: use more bubbles, or fill the hole).
  */
 bool FoamFillingMask(const Grid2D& grid, const std::vector<unsigned char>& mask,
   int numberOfBubbles, double edgeLength, int iterations, FoamNetwork& out, std::string& error,

@@ -8,8 +8,11 @@
 #include "DriverField.h" // kSquarePixelTolerance
 #include "SurfaceVoxels.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 
 namespace bubbleflow
@@ -422,6 +425,80 @@ bool ComputeShapeMetrics3D(const Grid3D& g, const std::uint8_t* mask, const Surf
     result.CornerGap = std::max(result.CornerGap, locator.Distance(c) / g.spacing[0]);
   }
   return true;
+}
+
+SurfaceMesh FoamUnionSurface(const FoamSurface& foam)
+{
+  SurfaceMesh m;
+  std::vector<std::size_t> index(foam.X.size(), foam.X.size());
+  auto point = [&](std::size_t v) {
+    if (index[v] == foam.X.size())
+    {
+      index[v] = m.X.size();
+      m.X.push_back(foam.X[v]);
+    }
+    return index[v];
+  };
+  for (std::size_t t = 0; t < foam.Triangles.size() && t < foam.Regions.size(); ++t)
+  {
+    const Triangle& tri = foam.Triangles[t];
+    const RegionPair& r = foam.Regions[t];
+    if (r[1] < 0 && r[0] >= 0)
+      m.Triangles.push_back({ point(tri[0]), point(tri[1]), point(tri[2]) });
+    else if (r[0] < 0 && r[1] >= 0)
+      m.Triangles.push_back({ point(tri[0]), point(tri[2]), point(tri[1]) });
+  }
+  m.Component.assign(m.Triangles.size(), 0);
+  return m;
+}
+
+SurfaceMesh UnionOfTouchingSurfaces(const SurfaceMesh& surfaces)
+{
+  std::map<std::array<double, 3>, std::size_t> merged;
+  std::vector<std::size_t> id(surfaces.X.size());
+  SurfaceMesh joined;
+  for (std::size_t v = 0; v < surfaces.X.size(); ++v)
+  {
+    const Vec3 x = surfaces.X[v];
+    const auto it = merged.emplace(std::array<double, 3>{ x.x, x.y, x.z }, joined.X.size()).first;
+    if (it->second == joined.X.size())
+      joined.X.push_back(x);
+    id[v] = it->second;
+  }
+  std::map<std::array<std::size_t, 3>, int> seen;
+  std::vector<Triangle> triangles;
+  for (const Triangle& t : surfaces.Triangles)
+  {
+    const Triangle u{ id[t[0]], id[t[1]], id[t[2]] };
+    std::array<std::size_t, 3> key{ u[0], u[1], u[2] };
+    std::sort(key.begin(), key.end());
+    ++seen[key];
+    triangles.push_back(u);
+  }
+  // Only the kept triangles' points (a wall's points would count as the
+  // surface's in the distances).
+  SurfaceMesh out;
+  std::vector<std::size_t> index(joined.X.size(), joined.X.size());
+  for (const Triangle& u : triangles)
+  {
+    std::array<std::size_t, 3> key{ u[0], u[1], u[2] };
+    std::sort(key.begin(), key.end());
+    if (seen[key] != 1)
+      continue;
+    Triangle kept{};
+    for (int k = 0; k < 3; ++k)
+    {
+      if (index[u[k]] == joined.X.size())
+      {
+        index[u[k]] = out.X.size();
+        out.X.push_back(joined.X[u[k]]);
+      }
+      kept[k] = index[u[k]];
+    }
+    out.Triangles.push_back(kept);
+  }
+  out.Component.assign(out.Triangles.size(), 0);
+  return out;
 }
 
 } // namespace bubbleflow

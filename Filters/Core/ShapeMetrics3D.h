@@ -38,6 +38,7 @@
 #define bubbleflow_ShapeMetrics3D_h
 
 #include "DriverField3D.h"
+#include "FoamSurface.h"
 #include "SurfaceMesh.h"
 
 #include <algorithm>
@@ -126,6 +127,19 @@ std::vector<Vec3> ConvexCornerPoints(
  */
 bool ComputeShapeMetrics3D(const Grid3D& grid, const std::uint8_t* mask, const SurfaceMesh& surface,
   ShapeMetrics3DResult& result, std::string& error, const ShapeMetrics3DParameters& params = {});
+
+/// The union of a foam's bubbles as one closed surface, what a foam is
+/// judged by against a target: its outer films (one side -1), each facing
+/// out, with only their own points (the distances are measured from every
+/// point of the mesh).
+SurfaceMesh FoamUnionSurface(const FoamSurface& foam);
+
+/// The same union from separate closed surfaces that repeat their shared
+/// walls (Bubble Flow's Bubbles output of a foam): exactly coincident
+/// points merged, and every pair of triangles on the same three points (a
+/// wall seen from both bubbles) dropped. Separate bubbles come out as they
+/// are.
+SurfaceMesh UnionOfTouchingSurfaces(const SurfaceMesh& surfaces);
 
 } // namespace bubbleflow
 

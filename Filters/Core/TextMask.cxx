@@ -204,7 +204,7 @@ int CountComponents(const cv::Mat& mask)
 }
 
 //------------------------------------------------------------------------------
-bool MakeWordMask(const cv::Mat& coverage, WordMask& word, std::string& error)
+bool MakeWordMask(const cv::Mat& coverage, WordMask& word, std::string& error, bool fillHoles)
 {
   word = WordMask();
   if (coverage.empty() || coverage.type() != CV_32FC1)
@@ -227,9 +227,16 @@ bool MakeWordMask(const cv::Mat& coverage, WordMask& word, std::string& error)
             "pixel); raise FontSize";
     return false;
   }
-  cv::Mat filled;
-  word.HolesFilled = FillHoles(word.Mask, &filled);
-  word.Coverage.setTo(1.0f, filled);
+  if (fillHoles)
+  {
+    cv::Mat filled;
+    word.HolesFilled = FillHoles(word.Mask, &filled);
+    word.Coverage.setTo(1.0f, filled);
+  }
+  else
+  {
+    word.Holes = CountHoles(word.Mask);
+  }
   word.Components = CountComponents(word.Mask);
   word.InsideCount = static_cast<std::size_t>(cv::countNonZero(word.Mask));
   return true;
@@ -277,8 +284,8 @@ std::string HoleWarning(const std::vector<std::string>& letters, int letterHoles
     const bool one = letters.size() == 1 && letterHoles <= 1;
     os << (letters.size() == 1 ? (one ? " has a hole; it is" : " has holes; they are")
                                : " have holes; they are");
-    os << " filled because one bubble cannot take a shape with holes (several bubbles per "
-          "letter come with foams)";
+    os << " filled because FillHoles is on (one bubble per letter cannot keep a hole; turn "
+          "FillHoles off and fill the word with Foam Seed On Target to keep the counters open)";
   }
   if (extraHoles > 0)
   {

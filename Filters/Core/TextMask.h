@@ -8,9 +8,10 @@
  * bubble can take:
  * - inside is coverage > CoverageThreshold (0.5), the same rule as Target
  *   Image Reader's (intensity = 1 - coverage < 0.5 is inside);
- * - holes are filled: one bubble (a closed curve) cannot take a shape with
- *   holes, so every connected part of the background that does not reach the
- *   image border becomes inside;
+ * - holes (the counters of A, B, O, ...: every connected part of the
+ *   background that does not reach the image border) are kept as drawn, or
+ *   filled on request (one bubble, a closed curve, cannot keep a hole, so a
+ *   word for one bubble per letter is filled; a foam keeps them open);
  * - the connected parts of the (filled) mask are counted ("Hi" has three:
  *   the H, the stem and the dot of the i), for one bubble per part later.
  *
@@ -80,21 +81,22 @@ int CountComponents(const cv::Mat& mask);
 /// One rendered word, cropped to its ink.
 struct WordMask
 {
-  cv::Mat Mask;     ///< CV_8UC1, 1 inside (holes filled), 0 outside
+  cv::Mat Mask;     ///< CV_8UC1, 1 inside (holes filled if asked), 0 outside
   cv::Mat Coverage; ///< CV_32FC1 in [0,1], the anti-aliased ink; 1 on filled holes
-  int HolesFilled{ 0 };
+  int HolesFilled{ 0 }; ///< holes made inside (0 when they are kept)
+  int Holes{ 0 };       ///< holes Mask still has (0 when they were filled)
   int Components{ 0 };
-  std::size_t InsideCount{ 0 }; ///< inside pixels of Mask (holes included)
+  std::size_t InsideCount{ 0 }; ///< inside pixels of Mask (filled holes included)
 };
 
 /**
  * Crops a word's coverage (CV_32FC1 in [0,1]) to the box of its ink (every
  * pixel with coverage > 0, so the anti-aliased fringe is kept), thresholds
- * it, fills the holes and counts the parts. Returns false with `error` set
- * when nothing is inside (a blank word, or strokes too thin to cover half a
- * pixel).
+ * it, fills the holes when `fillHoles` (else counts them) and counts the
+ * parts. Returns false with `error` set when nothing is inside (a blank
+ * word, or strokes too thin to cover half a pixel).
  */
-bool MakeWordMask(const cv::Mat& coverage, WordMask& word, std::string& error);
+bool MakeWordMask(const cv::Mat& coverage, WordMask& word, std::string& error, bool fillHoles = true);
 
 /// Size of the image that holds any of `words` with `padding` pixels of
 /// background on every side: the largest width and height, plus 2 padding.
@@ -109,7 +111,8 @@ bool PlaceCentered(const WordMask& word, cv::Size canvas, cv::Mat& mask, cv::Mat
 
 /**
  * The warning for letters whose holes were filled, naming them:
- * "the letters 'A', 'B' have holes; they are filled because ..." (or "the
+ * "the letters 'A', 'B' have holes; they are filled because FillHoles is
+ * on ..." (or "the
  * letter 'O' has a hole; it is filled ..."). `letterHoles` is the number of
  * holes of the named letters together (it picks "a hole" or "holes" for a
  * single letter); `extraHoles` counts holes that no single letter has

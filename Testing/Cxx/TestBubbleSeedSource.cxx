@@ -285,3 +285,45 @@ TEST(BubbleSeedSource, FlowKeepsEachPartsArea)
 }
 
 } // namespace
+
+// One bubble cannot keep a hole: on a part with holes Bubble Seed warns,
+// with either seed shape, says the holes get covered and names Foam Seed
+// On Target with SeedScale 0.9; on the same letter with its counter filled
+// (Text Target's FillHoles) it does not.
+TEST(BubbleSeedSource, PartsWithHolesAreWarnedAboutAndFoamSeedNamed)
+{
+  auto ring = TargetImage(160, [](double i, double j) {
+    const double r = std::hypot(i - 80.0, j - 80.0);
+    return r >= 30.0 && r <= 60.0;
+  });
+  for (int shape : { vtkBubbleSeedSource::TARGET_INSET, vtkBubbleSeedSource::CIRCLE })
+  {
+    vtkNew<vtkBubbleSeedSource> seed;
+    seed->SetInputData(ring);
+    seed->SetSeedShape(shape);
+    MessageCatcher log(seed);
+    seed->Update();
+    EXPECT_TRUE(log.Errors.empty()) << log.All();
+    EXPECT_EQ(LoopsOf(seed->GetOutput()).size(), 1u) << "still a valid seed";
+    ASSERT_EQ(log.Warnings.size(), 1u) << "seed shape " << shape;
+    const std::string& w = log.Warnings[0];
+    EXPECT_NE(w.find("1 part(s) of the target have holes (1 in all"), std::string::npos) << w;
+    EXPECT_NE(w.find("One bubble cannot keep a hole open"), std::string::npos) << w;
+    EXPECT_NE(w.find("Foam Seed On Target with SeedScale 0.9"), std::string::npos) << w;
+  }
+
+  vtkNew<vtkTextTargetSource> text;
+  text->SetText("BO");
+  text->SetFontSize(100);
+  vtkNew<vtkBubbleSeedSource> seed;
+  seed->SetInputConnection(text->GetOutputPort());
+  MessageCatcher log(seed);
+  seed->Update();
+  ASSERT_EQ(log.Warnings.size(), 1u);
+  EXPECT_NE(log.Warnings[0].find("2 part(s) of the target have holes (3 in all"), std::string::npos)
+    << log.Warnings[0];
+  text->FillHolesOn();
+  seed->Update();
+  EXPECT_EQ(log.Warnings.size(), 1u) << "no warning once the counters are filled";
+  EXPECT_EQ(LoopsOf(seed->GetOutput()).size(), 2u);
+}

@@ -285,22 +285,6 @@ TEST(FoamFlow3D, BadFoamsAndSeedsAreRefused)
     seed->Update();
     EXPECT_TRUE(messages.ErrorContains("target volumes")) << messages.All();
   }
-  {
-    // Dimension 3 with a Target is not implemented: said, not ignored.
-    vtkNew<vtkImageData> image;
-    image->SetDimensions(8, 8, 8);
-    vtkNew<vtkUnsignedCharArray> mask;
-    mask->SetName("TargetMask");
-    mask->SetNumberOfTuples(512);
-    mask->Fill(1);
-    image->GetPointData()->AddArray(mask);
-    vtkNew<vtkFoamSeedSource> seed;
-    seed->SetDimension(vtkFoamSeedSource::DIMENSION_3D);
-    seed->SetInputData(image);
-    MessageCatcher messages(seed);
-    seed->Update();
-    EXPECT_TRUE(messages.ErrorContains("not implemented yet")) << messages.All();
-  }
 }
 
 // Two separate 3D bubbles (no Regions: today's isolated surfaces) grow

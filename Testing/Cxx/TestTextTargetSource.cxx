@@ -305,9 +305,50 @@ TEST(TextTargetSource, ComponentCount)
   EXPECT_TRUE(catcher.Warnings.empty()) << Joined(catcher.Warnings);
 }
 
+TEST(TextTargetSource, CountersStayOpenByDefault)
+{
+  // FillHoles off (the default): the O as drawn, its counter outside, no
+  // warning; FillHoles on: the counter inside, counted and warned about.
+  vtkNew<vtkTextTargetSource> src;
+  MessageCatcher catcher(src);
+  EXPECT_FALSE(src->GetFillHoles());
+  vtkImageData* o = Make(src, "O");
+  const vtkIdType centre = static_cast<vtkIdType>(Dim(o, 1) / 2) * Dim(o, 0) + Dim(o, 0) / 2;
+  const long counter = EnclosedBackground(o);
+  const long ink = InsideCount(o);
+  EXPECT_GT(counter, ink / 4) << "the O's counter is open (a hole of the mask)";
+  EXPECT_EQ(Mask(o)->GetTuple1(centre), 0.0);
+  EXPECT_EQ(o->GetPointData()->GetArray("Intensity")->GetTuple1(centre), 1.0);
+  EXPECT_EQ(FieldValue(o, "FilledHoleCount"), 0);
+  EXPECT_EQ(FieldValue(o, "HoleCount"), 1);
+  EXPECT_DOUBLE_EQ(FieldValue(o, "TargetArea"), static_cast<double>(ink));
+  EXPECT_TRUE(catcher.Warnings.empty()) << Joined(catcher.Warnings);
+
+  src->FillHolesOn();
+  src->Update();
+  o = src->GetOutput();
+  EXPECT_EQ(EnclosedBackground(o), 0) << "FillHoles on: no hole left";
+  EXPECT_EQ(Mask(o)->GetTuple1(centre), 1.0);
+  EXPECT_EQ(InsideCount(o), ink + counter) << "exactly the counter was filled";
+  EXPECT_EQ(FieldValue(o, "FilledHoleCount"), 1);
+  EXPECT_EQ(FieldValue(o, "HoleCount"), 0);
+  EXPECT_EQ(catcher.Warnings.size(), 1u) << Joined(catcher.Warnings);
+
+  // Back off: the same open counter again (the cache knows FillHoles).
+  src->FillHolesOff();
+  src->Update();
+  EXPECT_EQ(EnclosedBackground(src->GetOutput()), counter);
+  vtkImageData* boat = Make(src, "BOAT");
+  EXPECT_EQ(FieldValue(boat, "HoleCount"), 4); // B 2, O 1, A 1
+  EXPECT_EQ(FieldValue(boat, "FilledHoleCount"), 0);
+  EXPECT_EQ(catcher.Warnings.size(), 1u) << "no warning with the counters open";
+  EXPECT_TRUE(catcher.Errors.empty()) << catcher.All();
+}
+
 TEST(TextTargetSource, HolesAreFilledAndTheLettersNamed)
 {
   vtkNew<vtkTextTargetSource> src;
+  src->FillHolesOn();
   MessageCatcher catcher(src);
   vtkImageData* o = Make(src, "O");
   EXPECT_EQ(FieldValue(o, "FilledHoleCount"), 1);
@@ -320,7 +361,7 @@ TEST(TextTargetSource, HolesAreFilledAndTheLettersNamed)
   EXPECT_DOUBLE_EQ(FieldValue(o, "TargetArea"), static_cast<double>(InsideCount(o)));
   ASSERT_EQ(catcher.Warnings.size(), 1u) << Joined(catcher.Warnings);
   EXPECT_NE(catcher.Warnings[0].find("Text Target: the letter 'O' has a hole; it is filled because "
-                                     "one bubble cannot take a shape with holes"),
+                                     "FillHoles is on"),
     std::string::npos)
     << catcher.Warnings[0];
 
@@ -430,7 +471,7 @@ TEST(TextTargetSource, WordsFollowTheRequestedTime)
   auto at = [&](double t) {
     EXPECT_TRUE(src->UpdateTimeStep(t)) << "t = " << t;
     vtkImageData* img = src->GetOutput();
-    Seen s{ Word(img), FieldValue(img, "FilledHoleCount"), FieldValue(img, "ComponentCount"),
+    Seen s{ Word(img), FieldValue(img, "HoleCount"), FieldValue(img, "ComponentCount"),
       FieldValue(img, "TargetArea"),
       img->GetInformation()->Get(vtkDataObject::DATA_TIME_STEP()), {} };
     img->GetExtent(s.Extent);
@@ -442,7 +483,7 @@ TEST(TextTargetSource, WordsFollowTheRequestedTime)
   };
   const Seen o = at(15.0);
   EXPECT_EQ(o.Word, "O");
-  EXPECT_EQ(o.Holes, 1.0); // the O's signature: its counter was filled
+  EXPECT_EQ(o.Holes, 1.0); // the O's signature: its counter, open
   EXPECT_EQ(o.Components, 1.0);
   EXPECT_EQ(o.DataTime, 10.0);
   const Seen s = at(0.0);
@@ -471,8 +512,15 @@ TEST(TextTargetSource, WordsFollowTheRequestedTime)
   EXPECT_EQ(again.Area, o.Area);
   EXPECT_EQ(again.Word, "O");
   EXPECT_TRUE(catcher.Errors.empty()) << catcher.All();
+  EXPECT_TRUE(catcher.Warnings.empty()) << "counters open: nothing to warn about; "
+                                        << Joined(catcher.Warnings);
+  // Filled, the O's counter is named once for the whole sequence.
+  src->FillHolesOn();
+  EXPECT_EQ(at(15.0).Holes, 0.0);
   ASSERT_EQ(catcher.Warnings.size(), 1u) << Joined(catcher.Warnings);
   EXPECT_NE(catcher.Warnings[0].find("'O'"), std::string::npos);
+  at(25.0);
+  EXPECT_EQ(catcher.Warnings.size(), 1u) << Joined(catcher.Warnings);
 }
 
 TEST(TextTargetSource, ASingleWordPublishesNoTime)
@@ -513,7 +561,8 @@ TEST(TextTargetSource, PrintSelfShowsEveryParameter)
   std::ostringstream os;
   src->Print(os);
   for (const char* p : { "Text: S", "FontFile: /usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf",
-         "FontSize: 200", "PixelSize: 1", "Padding: 24", "WordDuration: 30", "MaximumPixels: 67108864" })
+         "FontSize: 200", "PixelSize: 1", "Padding: 24", "WordDuration: 30", "FillHoles: off",
+         "MaximumPixels: 67108864" })
   {
     EXPECT_NE(os.str().find(p), std::string::npos) << p;
   }

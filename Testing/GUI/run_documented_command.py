@@ -26,14 +26,17 @@ it declares in a line "# GUI check: KIND" (default outline):
   surface-target  a coloured 3D bubble growing inside a translucent gray 3D
            target until it fills the target's projection;
   foam3d   a translucent 3D foam with its Plateau borders as gold tubes,
-           its walls growing as the films turn to 120 degrees.
+           its walls growing as the films turn to 120 degrees;
+  foam3d-target  connected 3D bubbles, each in its own colour, growing
+           inside a translucent gray 3D target until they fill it.
 
 It passes only if
   - the first frame shows the bubble (outline: a curve inside the target,
     the seed, not yet on the outline; foam: films not yet covering the
     outline; surface: a silhouette that is not round; surface-target: a
     bubble filling less than half of the target's projection; foam3d: the
-    films and their borders);
+    films and their borders; foam3d-target: the target and bubbles of at
+    least six colours, not yet filling its projection);
   - Play changes the picture several times and ends on the same picture as
     Last Frame (the animation ran to the last time step);
   - on the last frame the bubble has taken the shape (outline: the curve
@@ -42,7 +45,9 @@ It passes only if
     surface: the silhouette is round, xgui.silhouette; surface-target: the
     bubble fills the target's projection and stays inside the projection
     seen at the first frame, xgui.bubble_in_target; foam3d: the borders
-    longer on screen than at the first frame, xgui.foam3d) and the render view
+    longer on screen than at the first frame, xgui.foam3d; foam3d-target:
+    the bubbles grew, fill the target's projection and stay inside the
+    projection seen at the first frame, xgui.bubble_in_target) and the render view
     matches the baseline (vtkTesting, explicit threshold, PASSED);
   - ParaView quits with status 0 (no crash, no hang).
 Pictures of every stage are left in DIR.
@@ -194,6 +199,42 @@ def last_foam3d(view):
     check(m["px"] > 20000, "last frame: the films are drawn (%d px)" % m["px"])
 
 
+# Connected 3D bubbles in a target: they start at 0.9 of its size (most of
+# its projection already) and grow until they fill it. A bubble pixel is
+# one whose channels spread by more than FOAM3D_SATURATION (the gray target
+# and the dark background spread by a few; measured on the torus state, the
+# bubbles' shaded and highlighted pixels by 25 or more: 77 % of the
+# projection at the first frame, 96.5 % at the last).
+FOAM3D_SATURATION = 25
+
+
+def first_foam3d_target(view):
+    m = xgui.bubble_in_target(view, saturation=FOAM3D_SATURATION)
+    _first_projection["shape"] = m.pop("shape")
+    _first_projection["bubble_px"] = m["bubble_px"]
+    print("first frame:", m, "colours", xgui.colour_count(view))
+    check(m["shape_px"] > 20000, "first frame: the target is drawn (%d px)" % m["shape_px"])
+    check(m["bubble_px"] > 2000 and m["fill"] < 0.93, "first frame: the bubbles are drawn (%d px) and "
+          "do not fill the target's projection yet (%.1f %%)" % (m["bubble_px"], 100 * m["fill"]))
+    check(xgui.colour_count(view) >= 6, "first frame: the bubbles show in at least six colours (%d)"
+          % xgui.colour_count(view))
+
+
+def last_foam3d_target(view):
+    m = xgui.bubble_in_target(view, saturation=FOAM3D_SATURATION)
+    shape, first = m.pop("shape"), _first_projection.get("shape")
+    same = first is not None and first.shape == shape.shape
+    overlap = float((first & shape).sum()) / max(1, int((first | shape).sum())) if same else 0.0
+    grown = _first_projection.get("bubble_px", 0)
+    print("last frame:", m, "projection IoU with the first frame %.4f" % overlap)
+    check(m["bubble_px"] > 1.03 * grown, "last frame: the bubbles grew (%d px, %d at the first frame)"
+          % (m["bubble_px"], grown))
+    check(m["fill"] > 0.93, "last frame: the bubbles fill the target's projection (%.1f %%)"
+          % (100 * m["fill"]))
+    check(overlap > 0.97, "last frame: the picture's shape is still the target's projection "
+          "(IoU %.4f with the first frame's: no bubble spills over)" % overlap)
+
+
 # kind -> (the bubble is in view, first-frame checks, last-frame checks)
 JUDGES = {
     "outline": (seen_outline, first_outline, last_outline),
@@ -201,6 +242,7 @@ JUDGES = {
     "surface": (seen_surface, first_surface, last_surface),
     "surface-target": (seen_surface_target, first_surface_target, last_surface_target),
     "foam3d": (seen_foam3d, first_foam3d, last_foam3d),
+    "foam3d-target": (seen_surface_target, first_foam3d_target, last_foam3d_target),
 }
 
 

@@ -330,6 +330,19 @@ def bubble_in_target(view, tol=12, saturation=16):
             "fill": float(bubble.sum()) / n if n else 0.0, "shape": shape}
 
 
+def colour_count(view, saturation=60, step=32):
+    """Distinct saturated colours in a picture (RGB quantised by `step`,
+    each kept if it covers at least 200 pixels): how many bubbles of their
+    own colour show."""
+    rgb = view[4:-4, 4:-4].astype(np.int16)
+    sat = (rgb.max(axis=2) - rgb.min(axis=2)) > saturation
+    q = (rgb[sat] // step).reshape(-1, 3)
+    if len(q) == 0:
+        return 0
+    _, counts = np.unique(q, axis=0, return_counts=True)
+    return int((counts >= 200).sum())
+
+
 def compare_with_baseline(rgb, baseline, tempdir, threshold, name):
     """vtkTesting on the picture (written to tempdir/name.png) against a
     baseline PNG; True only on PASSED. A missing baseline leaves the

@@ -25,6 +25,7 @@ bubbleflow_add_python_test(BadMesh test_bad_mesh.py)
 bubbleflow_add_python_test(Bubble3D test_bubble3d.py)
 bubbleflow_add_python_test(SeedScripts test_seed_scripts.py)
 bubbleflow_add_python_test(Foam3D test_foam3d.py)
+bubbleflow_add_python_test(DemoFoam3D test_demo_foam3d.py)
 
 if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
   set(mpi_dir "${BUBBLEFLOW_TEST_TEMP_DIR}/mpi")

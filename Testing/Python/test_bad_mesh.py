@@ -22,6 +22,8 @@ import struct
 import subprocess
 import sys
 
+from demo_run import user_environment  # the user's environment (shared with the other demo tests)
+
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DEMO = os.path.join(SOURCE, "scripts", "demo")
 WORK = os.path.join(os.environ.get("BUBBLEFLOW_TEST_TEMP_DIR", "/tmp"), "bad_mesh")
@@ -35,22 +37,6 @@ def check(cond, what):
     if not cond:
         failures.append(what)
     return cond
-
-
-def user_environment():
-    """ctest's environment without what this test's registration adds."""
-    env = dict(os.environ)
-    plugin = env.pop("BUBBLEFLOW_PLUGIN", None)
-    for name in ("BUBBLEFLOW_TEST_TEMP_DIR", "PYTHONPATH", "BUBBLEFLOW_BUILD"):
-        env.pop(name, None)
-    if plugin:
-        # BUILD/lib/paraview-5.11/plugins/BubbleFlow/BubbleFlow.so
-        build = plugin
-        for _ in range(5):
-            build = os.path.dirname(build)
-        if os.path.realpath(build) != os.path.realpath(os.path.join(SOURCE, "build")):
-            env["BF_BUILD"] = build
-    return env
 
 
 def run_demo(cwd, args, out):

@@ -6,7 +6,7 @@ build):
     <source>/scripts/demo --morph circle.png,star.png,heart.png --out DIR
     <source>/scripts/demo --motion --out DIR
     <source>/scripts/demo --foam 6 --out DIR
-    <source>/scripts/demo --text Hi --out DIR
+    <source>/scripts/demo --text Hello --out DIR
     <source>/scripts/demo --3d --out DIR          (Data/Targets3D/jack.vti)
     <source>/scripts/demo --3d egg.stl --out DIR  (an STL written here by ParaView)
 
@@ -20,7 +20,8 @@ the frames show the temporal target with the blue bubble (in the morph the
 picture at the end of each hold overlaps that keyframe's image best; in the
 motion the gray area follows the offsets). The foam and the word: the union
 of the bubbles meets the same goals, every bubble keeps its target area,
-the frames show each bubble in a saturated colour of its own, and argument
+the frames show each bubble in a saturated colour of its own, the word's
+counters (e, o) stay open (bubbles cover at most 2 % of each), and argument
 errors (--foam 0, an empty --text, --foam with --morph) end with status 2
 and a message saying what is wrong. The 3D runs: the outputs, the goals of
 issue 13 (IoU >= 0.95, Hausdorff <= 2 voxels, volume error <= 0.1 %), the
@@ -41,6 +42,8 @@ import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkIOImage import vtkPNGReader
 
+from demo_run import user_environment  # the user's environment (shared with the other demo tests)
+
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DEMO = os.path.join(SOURCE, "scripts", "demo")
 TARGETS = os.path.join(SOURCE, "Data", "Targets")
@@ -55,22 +58,6 @@ def check(cond, what):
     if not cond:
         failures.append(what)
     return cond
-
-
-def user_environment():
-    """ctest's environment without what this test's registration adds."""
-    env = dict(os.environ)
-    plugin = env.pop("BUBBLEFLOW_PLUGIN", None)
-    for name in ("BUBBLEFLOW_TEST_TEMP_DIR", "PYTHONPATH", "BUBBLEFLOW_BUILD"):
-        env.pop(name, None)
-    if plugin:
-        # BUILD/lib/paraview-5.11/plugins/BubbleFlow/BubbleFlow.so
-        build = plugin
-        for _ in range(5):
-            build = os.path.dirname(build)
-        if os.path.realpath(build) != os.path.realpath(os.path.join(SOURCE, "build")):
-            env["BF_BUILD"] = build
-    return env
 
 
 def run_demo(args, out, out_arg=None):
@@ -376,14 +363,64 @@ if m:
         check(spread[0] < 0.97 * spread[1], "--foam 6: the foam grows (films span %d px wide in "
               "the first frame, %d in the last)" % tuple(spread))
 
+def counter_cover(out, frame):
+    """The counters of the word's glyph mask (field.vti's TargetMask, counters
+    open) and the fraction of each covered by the bubbles of bubble/ at
+    `frame` (pixel centres, matplotlib's point-in-path: not the demo's own
+    code)."""
+    sys.path.insert(0, os.path.join(SOURCE, "scripts"))
+    import text_foam
+    from matplotlib.path import Path
+    from vtkmodules.vtkCommonCore import vtkIdList
+    from vtkmodules.vtkIOXML import vtkXMLImageDataReader, vtkXMLPolyDataReader
+    r = vtkXMLImageDataReader()
+    r.SetFileName(os.path.join(out, "field.vti"))
+    r.Update()
+    img = r.GetOutput()
+    nx, ny, _ = img.GetDimensions()
+    mask = vtk_to_numpy(img.GetPointData().GetArray("TargetMask")).reshape(ny, nx) > 0.5
+    p = vtkXMLPolyDataReader()
+    p.SetFileName(os.path.join(out, "bubble", "bubble_0_%d.vtp" % frame))
+    p.Update()
+    poly = p.GetOutput()
+    pts = vtk_to_numpy(poly.GetPoints().GetData())[:, :2]
+    paths = []
+    lines = poly.GetLines()
+    lines.InitTraversal()
+    ids = vtkIdList()
+    while lines.GetNextCell(ids):
+        paths.append(Path(pts[[ids.GetId(i) for i in range(ids.GetNumberOfIds())]]))
+    o, h = img.GetOrigin(), img.GetSpacing()
+    cover = []
+    for hole in text_foam.holes_of(mask):
+        j, i = np.nonzero(hole)
+        xy = np.column_stack([o[0] + i * h[0], o[1] + j * h[1]])
+        inside = np.zeros(len(xy), dtype=bool)
+        for path in paths:
+            inside |= path.contains_points(xy)
+        cover.append(inside.mean())
+    return cover
+
+
+# A word with counters (e and o) and letters without (H, l, l): one bubble
+# for each of those, three around each counter, the counters left open.
 out = os.path.join(WORK, "text")
-rc, text, walls["text"] = run_demo(["--text", "Hi"], out)
-check(rc == 0, "--text Hi: exit status 0 (got %d)" % rc)
-m = load_metrics("--text Hi", out)
+rc, text, walls["text"] = run_demo(["--text", "Hello"], out)
+check(rc == 0, "--text Hello: exit status 0 (got %d)" % rc)
+m = load_metrics("--text Hello", out)
 if m:
-    check(m.get("mode") == "text" and m.get("word") == "Hi", "--text Hi: metrics say mode text, word Hi")
-    check_many("--text Hi", m, 3)  # H, the stem of the i and its dot
-    check_outputs("--text Hi", out, m, bubbles=3)
+    check(m.get("mode") == "text" and m.get("word") == "Hello", "--text Hello: metrics say mode text, word Hello")
+    check_many("--text Hello", m, 3 + 2 * 3)  # H, l, l one each; e and o three each
+    frames = check_outputs("--text Hello", out, m, bubbles=9)
+    holes = m.get("holes", [])
+    check(len(holes) == 2 and m.get("goals_met", {}).get("holes_open") is True,
+          "--text Hello: metrics judge 2 counters open (%s)" % holes)
+    if frames:
+        cover = counter_cover(out, len(frames) - 1)
+        check(len(cover) == 2 and max(cover) <= 0.02,
+              "--text Hello: the last frame's bubbles leave both counters open (covered %s; "
+              "at most 2 %%)" % ["%.4f" % c for c in cover])
+
 
 # --- ./scripts/demo --3d: the default 3D target, and an STL of the user's ------------
 def check_film_exports(label, out, m, n):

@@ -1,7 +1,8 @@
 """pvpython: the Text Target proxy (vtkTextTargetSource) as a user meets it:
 its pvpython name, the word sequence in TimestepValues and in the time
-keeper, the word shown at a requested time, and a bubble taking a typed
-letter through the plugin's own pipeline."""
+keeper, the word shown at a requested time with its counters open (and
+filled with FillHoles), and a bubble taking a typed letter through the
+plugin's own pipeline."""
 import sys
 
 import bubbleflow_pipeline as bf
@@ -39,14 +40,22 @@ for t, word, holes in ((0.0, "S", 0), (15.0, "O", 1), (25.0, "N", 0), (99.0, "N"
     fd = img.GetFieldData()
     shown = fd.GetAbstractArray("Word").GetValue(0)
     check(shown == word, "t=%g shows %s, got %s" % (t, word, shown))
-    check(int(fd.GetArray("FilledHoleCount").GetValue(0)) == holes,
-          "t=%g: %d filled holes" % (t, holes))
+    check(int(fd.GetArray("HoleCount").GetValue(0)) == holes and
+          int(fd.GetArray("FilledHoleCount").GetValue(0)) == 0,
+          "t=%g: %d open holes, none filled (FillHoles off, the default)" % (t, holes))
     mask = img.GetPointData().GetArray("TargetMask")
     inside = sum(1 for i in range(mask.GetNumberOfTuples()) if mask.GetValue(i) > 0)
     area = fd.GetArray("TargetArea").GetValue(0)
     check(abs(area - inside) < 1e-9, "t=%g: TargetArea %g = inside pixels %d" % (t, area, inside))
     dims.add(img.GetDimensions())
 check(len(dims) == 1, "one extent for every word, got %s" % dims)
+# FillHoles from pvpython: the O's counter filled, counted in TargetArea.
+open_area = bf.fetch(text, 15.0).GetFieldData().GetArray("TargetArea").GetValue(0)
+text.FillHoles = 1
+fd = bf.fetch(text, 15.0).GetFieldData()
+check(int(fd.GetArray("FilledHoleCount").GetValue(0)) == 1 and int(fd.GetArray("HoleCount").GetValue(0)) == 0
+      and fd.GetArray("TargetArea").GetValue(0) > open_area,
+      "FillHoles=1: the O's counter is filled and counted in TargetArea")
 simple.Delete(text)
 
 # A single word publishes no time.

@@ -4,7 +4,8 @@
 
 set(BUBBLEFLOW_BASELINE_DIR "${PROJECT_SOURCE_DIR}/Data/Baselines")
 
-set(rendering_programs RenderDriverField RenderBubbleOnTarget RenderBubble3D RenderBubbleFilm RenderFoam3D)
+set(rendering_programs RenderDriverField RenderBubbleOnTarget RenderBubble3D RenderBubbleFilm RenderFoam3D
+  RenderFoamOnTarget3D)
 foreach (prog IN LISTS rendering_programs)
   add_executable(${prog} "${prog}.cxx" RegressionCompare.h)
   target_link_libraries(${prog} PRIVATE
@@ -12,7 +13,7 @@ foreach (prog IN LISTS rendering_programs)
     VTK::TestingRendering VTK::RenderingCore VTK::RenderingOpenGL2
     VTK::InteractionStyle VTK::RenderingFreeType VTK::IOImage VTK::ImagingCore
     VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel
-    VTK::FiltersSources VTK::FiltersGeneral VTK::FiltersCore)
+    VTK::FiltersSources VTK::FiltersGeneral VTK::FiltersCore VTK::CommonDataModel)
   target_compile_definitions(${prog} PRIVATE
     BUBBLEFLOW_DATA_DIR="${BUBBLEFLOW_DATA_DIR}"
     BUBBLEFLOW_BASELINE_DIR="${BUBBLEFLOW_BASELINE_DIR}"
@@ -23,11 +24,13 @@ foreach (prog IN LISTS rendering_programs)
 endforeach ()
 
 # One test per image: name -> program and arguments.
-set(rendering_tests Rendering.DriverField Rendering.Bubble3D Rendering.BubbleFilm Rendering.Foam3D)
+set(rendering_tests Rendering.DriverField Rendering.Bubble3D Rendering.BubbleFilm Rendering.Foam3D
+  Rendering.FoamOnTarget3D)
 set(Rendering.DriverField_command $<TARGET_FILE:RenderDriverField>)
 set(Rendering.Bubble3D_command $<TARGET_FILE:RenderBubble3D>)
 set(Rendering.BubbleFilm_command $<TARGET_FILE:RenderBubbleFilm>)
 set(Rendering.Foam3D_command $<TARGET_FILE:RenderFoam3D>)
+set(Rendering.FoamOnTarget3D_command $<TARGET_FILE:RenderFoamOnTarget3D>)
 file(GLOB target_pngs CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/Data/Targets/*.png")
 list(SORT target_pngs)
 foreach (png IN LISTS target_pngs)

@@ -489,15 +489,60 @@ TEST(FoamFillingMask, BadInputsAreRefusedWithAReason)
   refuse(Square(64), std::vector<unsigned char>(10, 1), 3, 1.0, 10, "one value per pixel");
   refuse(Square(64), disk, 3, 0.0, 10, "edge length");
   refuse(Square(64), disk, 3, 1.0, -1, "iterations");
-  // An annulus taken by one bubble would be a bubble with a hole.
-  const auto ring = MaskOf(64, [](int i, int j) {
-    const double r = std::hypot(i - 32.0, j - 32.0);
-    return r <= 25.0 && r >= 10.0;
+  // A hole far smaller than the bubbles lies inside one cell whatever the
+  // count around it: that bubble would have a hole, so it is refused.
+  const auto pinhole = MaskOf(64, [](int i, int j) {
+    return std::hypot(i - 32.0, j - 32.0) <= 25.0 && !(i >= 44 && i < 46 && j >= 31 && j < 33);
   });
-  refuse(Square(64), ring, 1, 1.0, 10, "hole");
-  // With several bubbles the hole lies between them.
-  EXPECT_TRUE(bubbleflow::FoamFillingMask(Square(64), ring, 6, 1.0, 30, net, error)) << error;
-  ExpectValid(net);
+  refuse(Square(64), pinhole, 3, 1.0, 10, "hole");
+}
+
+namespace
+{
+/// The annulus of radii 10 and 25 about pixel (32, 32).
+bool InRing(int i, int j)
+{
+  const double r = std::hypot(i - 32.0, j - 32.0);
+  return r <= 25.0 && r >= 10.0;
+}
+} // namespace
+
+TEST(FoamFillingMask, EveryHoleGetsBubblesAroundIt)
+{
+  // An annulus asked for 1 bubble gets 3 (BubblesPerHole): one bubble
+  // cannot keep the hole open, three cut the ring into arcs.
+  FoamNetwork net;
+  FoamFillReport report;
+  std::string error;
+  const auto ring = MaskOf(64, [](int i, int j) { return InRing(i, j); });
+  ASSERT_TRUE(bubbleflow::FoamFillingMask(Square(64), ring, 1, 1.0, 30, net, error, &report)) << error;
+  EXPECT_EQ(report.Bubbles, bubbleflow::BubblesPerHole);
+  ExpectFillsMask(net, report, bubbleflow::BubblesPerHole);
+  // A word-like target: a bar four times the ring's area and the ring. By
+  // area alone 4 bubbles would give the ring 1 (and fail); the ring gets
+  // its 3 first and the bar the one left.
+  const auto word = MaskOf(200, [](int i, int j) {
+    return InRing(i, j) || (i >= 70 && i < 190 && j >= 12 && j < 52);
+  });
+  ASSERT_TRUE(bubbleflow::FoamFillingMask(Square(200), word, 4, 1.0, 30, net, error, &report)) << error;
+  EXPECT_EQ(report.Bubbles, 4);
+  ExpectFillsMask(net, report, 4);
+  int onRing = 0;
+  for (const Vec2& c : report.Centroids)
+  {
+    onRing += c.x < 64.0 ? 1 : 0;
+  }
+  EXPECT_EQ(onRing, 3) << "three bubbles around the ring's hole, one for the bar";
+  // More than the holes need: shared by area, 1649 : 4800 pixels, so of
+  // 20 bubbles the ring gets 5 (20 x 0.256 = 5.1) and the bar 15.
+  ASSERT_TRUE(bubbleflow::FoamFillingMask(Square(200), word, 20, 1.0, 30, net, error, &report)) << error;
+  EXPECT_EQ(report.Bubbles, 20);
+  onRing = 0;
+  for (const Vec2& c : report.Centroids)
+  {
+    onRing += c.x < 64.0 ? 1 : 0;
+  }
+  EXPECT_EQ(onRing, 5);
 }
 
 TEST(FoamFromLabels, StripesBecomeWallsAndCornerContactsAreFilled)

@@ -62,32 +62,6 @@ Target Torus(int n, double R, double r)
   });
 }
 
-/// The outer films (Regions {b, -1}, normal out of the union) as one closed
-/// surface: what the union of the bubbles is. Only the outer films' points
-/// are kept (the distances are measured from every point of the mesh).
-SurfaceMesh OuterSurface(const FoamSurface& f)
-{
-  SurfaceMesh m;
-  std::vector<std::size_t> index(f.X.size(), f.X.size());
-  auto point = [&](std::size_t v) {
-    if (index[v] == f.X.size())
-    {
-      index[v] = m.X.size();
-      m.X.push_back(f.X[v]);
-    }
-    return index[v];
-  };
-  for (std::size_t t = 0; t < f.Triangles.size(); ++t)
-  {
-    const Triangle& tri = f.Triangles[t];
-    if (f.Regions[t][1] < 0)
-      m.Triangles.push_back({ point(tri[0]), point(tri[1]), point(tri[2]) });
-    else if (f.Regions[t][0] < 0)
-      m.Triangles.push_back({ point(tri[0]), point(tri[2]), point(tri[1]) });
-  }
-  return m;
-}
-
 } // namespace
 
 TEST(FoamSurfaceFill, BoxFilledByEightBubbles)
@@ -245,7 +219,7 @@ ControlOutcome RunFoamControl(const Target& t, int bubbles, double time)
     }
   }
   EXPECT_TRUE(ValidateFoam(s.Foam(), error)) << "bubbles cross: " << error;
-  const SurfaceMesh outer = OuterSurface(s.Foam());
+  const SurfaceMesh outer = FoamUnionSurface(s.Foam());
   std::vector<std::uint8_t> inside;
   EXPECT_TRUE(RasteriseClosedSurface(outer, t.Grid, inside, error)) << error;
   const std::vector<std::uint8_t> mask(t.Mask.begin(), t.Mask.end());

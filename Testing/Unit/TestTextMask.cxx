@@ -212,6 +212,32 @@ TEST(TextMask, MakeWordMaskCropsFillsAndCounts)
   EXPECT_EQ(static_cast<int>(word.InsideCount), cv::countNonZero(disk));
 }
 
+TEST(TextMask, MakeWordMaskKeepsHolesOpenUnlessAsked)
+{
+  // The same ring with the hole kept: the mask is the ring itself, its
+  // hole counted, nothing filled, the coverage untouched in the hole.
+  const cv::Mat cov = RingCoverage(64, 12, 20);
+  WordMask open, filled;
+  std::string error;
+  ASSERT_TRUE(MakeWordMask(cov, open, error, false)) << error;
+  ASSERT_TRUE(MakeWordMask(cov, filled, error, true)) << error;
+  EXPECT_EQ(open.Holes, 1);
+  EXPECT_EQ(open.HolesFilled, 0);
+  EXPECT_EQ(filled.Holes, 0);
+  EXPECT_EQ(filled.HolesFilled, 1);
+  EXPECT_EQ(CountHoles(open.Mask), 1);
+  EXPECT_EQ(CountHoles(filled.Mask), 0);
+  cv::Mat ring(64, 64, CV_8UC1, cv::Scalar(0));
+  cv::circle(ring, cv::Point(32, 32), 20, cv::Scalar(1), cv::FILLED);
+  cv::circle(ring, cv::Point(32, 32), 12, cv::Scalar(0), cv::FILLED);
+  EXPECT_NEAR(static_cast<double>(open.InsideCount), cv::countNonZero(ring), 0.02 * cv::countNonZero(ring));
+  EXPECT_GT(filled.InsideCount, open.InsideCount + 400); // the hole: about pi 12^2 = 452 px
+  const cv::Point centre(open.Mask.cols / 2, open.Mask.rows / 2);
+  EXPECT_EQ(open.Mask.at<unsigned char>(centre), 0);
+  EXPECT_EQ(open.Coverage.at<float>(centre), 0.0f);
+  EXPECT_EQ(filled.Mask.at<unsigned char>(centre), 1);
+}
+
 TEST(TextMask, MakeWordMaskRefusesNoInk)
 {
   WordMask word;
@@ -249,8 +275,9 @@ TEST(TextMask, HoleWarningNamesTheLetters)
 {
   EXPECT_EQ(bubbleflow::HoleWarning({}, 0, 0), "");
   EXPECT_EQ(bubbleflow::HoleWarning({ "A", "B" }, 3, 0),
-    "the letters 'A', 'B' have holes; they are filled because one bubble cannot take a shape "
-    "with holes (several bubbles per letter come with foams)");
+    "the letters 'A', 'B' have holes; they are filled because FillHoles is on (one bubble per "
+    "letter cannot keep a hole; turn FillHoles off and fill the word with Foam Seed On Target to "
+    "keep the counters open)");
   const std::string o = bubbleflow::HoleWarning({ "O" }, 1, 0);
   EXPECT_EQ(o.rfind("the letter 'O' has a hole; it is filled", 0), 0u) << o;
   const std::string b = bubbleflow::HoleWarning({ "B" }, 2, 1);
