@@ -294,6 +294,10 @@
         <BooleanDomain name="bool"/>
         <Documentation>Fill the counters of letters with holes (A, B, D, O, P, Q, R, a, b, d, e, g, o, p, q, ...): they become inside (TargetArea counts them) and a warning names the letters. Turn it on for one bubble per letter (Bubble Seed On Target), which cannot keep a hole open and would cover it. Off (default): the glyphs as drawn, counters open, as a picture of the text read by Target Image Reader; a foam (Foam Seed On Target, SeedScale 0.9) keeps them open.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="Depth" command="SetDepth" number_of_elements="1" default_values="0">
+        <IntRangeDomain name="range" min="0" max="100000"/>
+        <Documentation>Extrusion depth in pixels. 0 (default): the 2D image. Above 0: a 3D target volume of the extruded text, the glyphs on Depth slices along z between Padding empty slices, cubic voxels of PixelSize, with the point array TargetMask and field data TargetVolume as a 3D target (.vti); Image To Driver Field makes its 3D field and Foam Seed On Target fills it with connected 3D bubbles (a letter with a counter gets bubbles around it). The volume counts against MaximumPixels.</Documentation>
+      </IntVectorProperty>
       <IdTypeVectorProperty name="MaximumPixels" command="SetMaximumPixels" number_of_elements="1" default_values="67108864" panel_visibility="advanced">
         <IntRangeDomain name="range" min="1"/>
         <Documentation>Largest accepted image, in pixels (width times height), at least 1; default 67108864 (64 Mpixel), as Target Image Reader. A text that would make a larger image is refused before anything is rendered; lower FontSize or Padding, or raise this if the machine has the memory.</Documentation>
@@ -314,6 +318,7 @@
       <PropertyGroup label="Image">
         <Property name="PixelSize"/>
         <Property name="Padding"/>
+        <Property name="Depth"/>
         <Property name="MaximumPixels"/>
       </PropertyGroup>
       <PropertyGroup label="Time">
@@ -409,8 +414,9 @@
         A 3D target (a volume with TargetMask, Surface To Target Volume or
         its driver field) is filled in 3D the same way: NumberOfBubbles
         Voronoi cells of the inside voxels, each part of the target with at
-        least one bubble and a ring with bubbles going around it, each
-        bubble's TargetVolume its voxels' volume; the output is a 3D foam
+        least one bubble and three around each of its holes, each bubble's
+        TargetVolume its voxels' volume, SeedScale shrinking each part
+        about its own centroid; the output is a 3D foam
         (triangles, Regions, JunctionDegree, TargetVolume) that Bubble Flow
         runs with its outer films steered by the 3D field. Voxels must be
         cubes.

@@ -25,11 +25,13 @@
  * A 3D Target is filled the same way in 3D (FillVolumeWithFoam,
  * FoamSurfaceBuild.h): the Voronoi cells of the inside voxels, each part of
  * the target (26-connected) with at least one bubble, a part with a hole (a
- * torus, a chain link) going around it with several, each bubble's
+ * torus, a chain link) going around it with at least three per hole
+ * (more than NumberOfBubbles where the holes need them), each bubble's
  * TargetVolume its voxels' volume; the labels resampled at EdgeLength (0:
  * one voxel), their voxel topology repaired and extracted as films with a
- * shared sheet between two bubbles; SeedScale shrinks it about the mask's
- * centroid. Output as for balls (below). Voxels must be cubes.
+ * shared sheet between two bubbles; SeedScale shrinks each part of the
+ * target about its own centroid (a word's letters stay on themselves).
+ * Output as for balls (below). Voxels must be cubes.
  *
  * TargetAreas (optional, one per disk; 0 = keep) override the bubbles'
  * target areas, which are otherwise their initial areas (disks only).

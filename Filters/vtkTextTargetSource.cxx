@@ -114,6 +114,39 @@ void AddFieldData(vtkFieldData* fd, const bubbleflow::WordMask& word, double are
   fd->AddArray(open);
   fd->AddArray(shown);
 }
+/// The extruded text volume for the word's placed mask (Depth > 0).
+void Extrude(const cv::Mat& mask, const bubbleflow::WordMask& word, const int whole[6], const std::string& text,
+  int padding, int depth, double pixelSize, vtkImageData* output)
+{
+  // The glyph mask on Depth slices between Padding empty ones: a 3D target
+  // volume with cubic voxels, as Data/Targets3D's .vti files.
+  output->SetExtent(whole[0], whole[1], whole[2], whole[3], whole[4], whole[5]);
+  output->SetOrigin(0.0, 0.0, 0.0);
+  output->SetSpacing(pixelSize, pixelSize, pixelSize);
+  const vtkIdType nx = whole[1] - whole[0] + 1, ny = whole[3] - whole[2] + 1, nz = whole[5] - whole[4] + 1;
+  vtkNew<vtkUnsignedCharArray> volume;
+  volume->SetName("TargetMask");
+  volume->SetNumberOfTuples(nx * ny * nz);
+  volume->Fill(0);
+  vtkSmartPointer<vtkDataArray> slice = vtkOpenCVImageBridge::MatToArray(mask, "TargetMask");
+  for (vtkIdType k = padding; k < padding + depth; ++k)
+  {
+    for (vtkIdType p = 0; p < nx * ny; ++p)
+    {
+      volume->SetValue(k * nx * ny + p, slice->GetComponent(p, 0) > 0.5 ? 1 : 0);
+    }
+  }
+  output->GetPointData()->SetScalars(volume);
+  const double voxel = pixelSize * pixelSize * pixelSize;
+  AddFieldData(output->GetFieldData(), word, static_cast<double>(word.InsideCount) * pixelSize * pixelSize,
+    text);
+  output->GetFieldData()->RemoveArray("TargetArea");
+  vtkNew<vtkDoubleArray> targetVolume;
+  targetVolume->SetName("TargetVolume");
+  targetVolume->SetNumberOfTuples(1);
+  targetVolume->SetValue(0, static_cast<double>(word.InsideCount) * depth * voxel);
+  output->GetFieldData()->AddArray(targetVolume);
+}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -251,6 +284,7 @@ void vtkTextTargetSource::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Padding: " << this->Padding << "\n";
   os << indent << "WordDuration: " << this->WordDuration << "\n";
   os << indent << "FillHoles: " << (this->FillHoles ? "on" : "off") << "\n";
+  os << indent << "Depth: " << this->Depth << "\n";
   os << indent << "MaximumPixels: " << this->MaximumPixels << "\n";
 }
 
@@ -505,9 +539,19 @@ int vtkTextTargetSource::RequestInformation(
     const Internals& in = *this->Internal;
     const cv::Size canvas = bubbleflow::CommonCanvas(in.Masks, this->Padding);
     vtkInformation* outInfo = outputVector->GetInformationObject(0);
-    const int extent[6] = { 0, canvas.width - 1, 0, canvas.height - 1, 0, 0 };
+    const int slices = this->Slices();
+    if (slices > 1 && double(canvas.width) * canvas.height * slices > double(this->MaximumPixels))
+    {
+      std::ostringstream os;
+      os << "the extruded text would be " << canvas.width << " x " << canvas.height << " x " << slices
+         << " voxels, more than MaximumPixels (" << this->MaximumPixels
+         << "); lower FontSize, Depth or Padding";
+      this->Fail(outputVector, os.str());
+      return 0;
+    }
+    const int extent[6] = { 0, canvas.width - 1, 0, canvas.height - 1, 0, slices - 1 };
     const double origin[3] = { 0.0, 0.0, 0.0 };
-    const double spacing[3] = { this->PixelSize, this->PixelSize, 1.0 };
+    const double spacing[3] = { this->PixelSize, this->PixelSize, slices > 1 ? this->PixelSize : 1.0 };
     outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
     outInfo->Set(vtkDataObject::ORIGIN(), origin, 3);
     outInfo->Set(vtkDataObject::SPACING(), spacing, 3);
@@ -598,6 +642,22 @@ int vtkTextTargetSource::RequestData(
         "pipeline again");
       return 0;
     }
+    if (this->Slices() > 1)
+    {
+      if (whole[5] - whole[4] + 1 != this->Slices())
+      {
+        this->Fail(outputVector, "Depth changed between the information and data requests; update the "
+                                 "pipeline again");
+        return 0;
+      }
+      Extrude(mask, word, whole, in.Words[k], this->Padding, this->Depth, this->PixelSize, output);
+      if (n > 1)
+      {
+        output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), static_cast<double>(k) * this->WordDuration);
+      }
+      this->UpdateProgress(1.0);
+      return 1;
+    }
     cv::Mat intensity = 1.0 - coverage;
 
     output->SetExtent(whole);
@@ -640,4 +700,10 @@ int vtkTextTargetSource::RequestData(
     return 0;
   }
   return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkTextTargetSource::Slices() const
+{
+  return this->Depth > 0 ? this->Depth + 2 * this->Padding : 1;
 }

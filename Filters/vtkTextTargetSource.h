@@ -86,6 +86,8 @@ public:
   static constexpr int MaximumFontSize = 10000;
   /// Largest Padding (pixels); MaximumPixels limits the image long before.
   static constexpr int MaximumPadding = 100000;
+  /// Largest Depth (pixels); MaximumPixels limits the volume long before.
+  static constexpr int MaximumDepth = 100000;
 
   ///@{
   /// The text to show: one word (letters, digits, spaces inside are kept),
@@ -143,6 +145,17 @@ public:
   ///@}
 
   ///@{
+  /// Extrusion depth in pixels: 0 (default) makes today's 2D image; above
+  /// 0 the text becomes a 3D target volume: the glyph mask repeated on
+  /// Depth slices along z, with Padding background slices before and
+  /// after, cubic voxels of PixelSize (the point array TargetMask and field
+  /// data TargetVolume, as a 3D target's .vti; no Intensity). Clamped to
+  /// [0, MaximumDepth]; the volume counts against MaximumPixels.
+  vtkSetClampMacro(Depth, int, 0, MaximumDepth);
+  vtkGetMacro(Depth, int);
+  ///@}
+
+  ///@{
   /// Images with more pixels than this are refused before rendering.
   /// Default 64 Mpixel, as Target Image Reader; at least 1.
   vtkSetClampMacro(MaximumPixels, vtkIdType, 1, VTK_ID_MAX);
@@ -166,6 +179,7 @@ protected:
   int FontSize;
   double PixelSize;
   int Padding;
+  int Depth{ 0 };
   double WordDuration;
   vtkTypeBool FillHoles;
   vtkIdType MaximumPixels;
@@ -174,6 +188,8 @@ private:
   vtkTextTargetSource(const vtkTextTargetSource&) = delete;
   void operator=(const vtkTextTargetSource&) = delete;
 
+  /// z slices of the output: 1, or Depth + 2 Padding for an extruded text.
+  int Slices() const;
   /// Checks FontSize, PixelSize and (for several words) WordDuration.
   bool CheckProperties(std::size_t words, std::string& error) const;
   /// Checks the properties and renders the words (cached while Text,

@@ -88,7 +88,7 @@ SECTIONS = {
                   [["./scripts/bench-quality", "--3d", "--out", "{out}"]],
                   "{out}/quality3d.md", "3D target suite"),
     "quality3d-foam": ("docs/foams.md",
-                       [["./scripts/bench-quality", "--3d", "--foam", "12", "--presets", "default,paper",
+                       [["./scripts/bench-quality", "--3d", "--foam", "12", "--presets", "default",
                          "--out", "{out}"]],
                        "{out}/quality3d_foam.md", "connected 3D bubbles on the 3D target suite"),
     "unseen3d": ("docs/validation.md",

@@ -218,6 +218,29 @@ def build_pipeline_3d(path, preset="default", flow_overrides=None, field_overrid
 FOAM_SEED_SCALE_3D = 0.9
 
 
+# A 3D word (./scripts/demo --3d --text): Text Target extruded (Depth) at a
+# size that keeps the foam near 10^4 vertices per letter: capitals about 47
+# voxels tall, strokes about 10 thick, 16 deep, 8 empty voxels around.
+TEXT_3D = {"FontSize": 64, "Depth": 16, "Padding": 8}
+
+
+def build_text_pipeline_3d(word, preset="default", text_overrides=None, flow_overrides=None,
+                           seed_scale=FOAM_SEED_SCALE_3D):
+    """A word as a 3D target (Text Target with Depth) taken by connected 3D
+    bubbles: Foam Seed On Target asked for one bubble per letter (it gives
+    a letter with counters three bubbles around each), each letter shrunk
+    to `seed_scale` about its own centroid, Bubble Flow in Bubbles mode."""
+    load_plugin()
+    text = simple.TextTarget(Text=word, **dict(TEXT_3D, **(text_overrides or {})))
+    text.UpdatePipeline()
+    counts = servermanager.Fetch(text).GetFieldData().GetArray("ComponentCount")
+    parts = int(counts.GetValue(0)) if counts is not None else 1  # none: Text Target failed
+    field = driver_field(text, preset)
+    seed = simple.FoamSeedOnTarget(Input=field, NumberOfBubbles=max(1, parts), SeedScale=seed_scale)
+    flow = bubble_flow(seed, field, preset, dict({"OutputMode": "Bubbles"}, **(flow_overrides or {})))
+    return Pipeline(text, field, seed, flow)
+
+
 def build_foam_pipeline_3d(path, bubbles, seed_scale=FOAM_SEED_SCALE_3D, preset="default",
                            flow_overrides=None, field_overrides=None, seed_overrides=None,
                            volume_overrides=None):

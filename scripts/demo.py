@@ -8,10 +8,13 @@ pvpython and Xvfb). Usage:
     demo.py --motion [TARGET_IMAGE] [--interpolation smooth|linear]
     demo.py --3d [TARGET.vti|.stl|.obj|.ply]
     demo.py --3d --foam N [TARGET.vti|.stl|.obj|.ply]
+    demo.py --3d --text WORD
 
 --3d: a 3D bubble taking a 3D target (default Data/Targets3D/jack.vti), drawn
 over the target's translucent surface; with --foam N, N connected 3D bubbles
-(a 3D foam filling the target) taking it; see scripts/demo3d.py.
+(a 3D foam filling the target) taking it; --3d --text WORD: the word
+extruded by Text Target (Depth) and taken by connected 3D bubbles, one per
+letter and three around each counter; see scripts/demo3d.py.
 
 --morph: the bubble morphs through keyframed targets (each held for --hold
 time units, blended into the next over --blend; a NAME.png.series file in the
@@ -130,10 +133,12 @@ def parse_args(argv):
                          "(default smooth)")
     args = ap.parse_args(argv)
 
-    # --3d --foam N is one demo: N connected 3D bubbles (demo3d.py).
+    # --3d --foam N and --3d --text WORD are 3D demos: N connected 3D
+    # bubbles, a 3D word of connected bubbles (demo3d.py).
     foam_2d = args.foam if args.three_d is None else None
+    text_2d = args.text if args.three_d is None else None
     modes = [name for name, value in (("--morph", args.morph), ("--motion", args.motion),
-                                      ("--foam", foam_2d), ("--text", args.text),
+                                      ("--foam", foam_2d), ("--text", text_2d),
                                       ("--3d", args.three_d))
              if value is not None]
     if len(modes) > 1:
@@ -168,7 +173,17 @@ def parse_args(argv):
         if args.three_d and args.target is not None and args.three_d != args.target:
             ap.error("give the --3d target once (--3d TARGET), got '%s' and '%s'"
                      % (args.three_d, args.target))
-        args.target = args.three_d or args.target or bf.DEFAULT_TARGET_3D
+        if args.text is not None:
+            if args.three_d or args.target is not None:
+                ap.error("--3d --text draws its own target (the word, extruded), got the extra "
+                         "argument '%s'" % (args.three_d or args.target))
+            if args.foam is not None:
+                ap.error("--3d --text picks its bubbles itself (one per letter, three around each "
+                         "counter): give --foam N or --text WORD, not both")
+            if not args.text.strip() or "|" in args.text:
+                ap.error("--3d --text needs one word to draw (--3d --text Hi), got '%s'" % args.text)
+            args.text = args.text.strip()
+        args.target = None if args.text is not None else (args.three_d or args.target or bf.DEFAULT_TARGET_3D)
         if args.foam is not None and args.foam < 1:
             ap.error("--3d --foam needs a number of bubbles of at least 1 (--foam 12), got %d" % args.foam)
     elif args.motion is not None:

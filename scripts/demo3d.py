@@ -1,6 +1,8 @@
 """@file demo3d.py
 @brief ./scripts/demo --3d [TARGET]: a 3D bubble taking a 3D target;
-./scripts/demo --3d --foam N [TARGET]: N connected 3D bubbles taking it.
+./scripts/demo --3d --foam N [TARGET]: N connected 3D bubbles taking it;
+./scripts/demo --3d --text WORD: a 3D word of connected bubbles
+(bubbleflow_pipeline.build_text_pipeline_3d).
 
 The target is a voxel volume (.vti with a TargetMask point array, such as
 Data/Targets3D/*.vti) or a closed surface mesh (.stl, .obj, .ply, read by
@@ -278,13 +280,15 @@ def fail(message):
 
 def build(args):
     """The 3D pipeline for args.target, or (None, message)."""
-    ext = os.path.splitext(args.target)[1].lower()
+    ext = os.path.splitext(args.target)[1].lower() if args.target else ""
     if ext in bf.MESH_EXTENSIONS and not hasattr(simple, "SurfaceToTargetVolume"):
         bf.load_plugin()
         if not hasattr(simple, "SurfaceToTargetVolume"):
             return None, ("this build of the plugin has no Surface To Target Volume, needed for "
                           "the mesh '%s': rebuild it (./scripts/test)" % args.target)
     try:
+        if getattr(args, "text", None):
+            return bf.build_text_pipeline_3d(args.text, preset=args.preset), None
         if getattr(args, "foam", None):
             return bf.build_foam_pipeline_3d(args.target, args.foam, preset=args.preset), None
         return bf.build_pipeline_3d(args.target, preset=args.preset), None
@@ -294,6 +298,11 @@ def build(args):
 
 def check_inputs(args, p):
     """None when the target volume, its field and the seed are fine."""
+    if getattr(args, "text", None) is not None:
+        p.seed.UpdatePipeline()
+        if p.seed.GetDataInformation().GetNumberOfPoints() == 0:
+            return "Text Target or Foam Seed could not make the 3D word '%s' (see the error above)" % args.text
+        return None
     what = os.path.basename(args.target)
     p.reader.UpdatePipeline()
     if p.reader.GetDataInformation().GetNumberOfPoints() == 0:
@@ -326,11 +335,12 @@ def check_mesh(path):
 def run_3d(args):
     """--3d [TARGET]: one 3D bubble seeded inside a 3D target; with --foam N,
     N connected bubbles filling it."""
-    foam = getattr(args, "foam", None)
-    problem = bf.check_target_3d(args.target)
+    word = getattr(args, "text", None)
+    foam = getattr(args, "foam", None) or (word is not None)
+    problem = None if word is not None else bf.check_target_3d(args.target)
     if problem:
         return fail(problem)
-    if os.path.splitext(args.target)[1].lower() in bf.MESH_EXTENSIONS:
+    if word is None and os.path.splitext(args.target)[1].lower() in bf.MESH_EXTENSIONS:
         problem = check_mesh(args.target)
         if problem:
             # A bad mesh (issue 21): one line, status 2, nothing built.
@@ -347,11 +357,16 @@ def run_3d(args):
     times = p.times
     voxel, dims, target_volume = field_geometry(p.field)
     bf.log("3D target %s (%d x %d x %d voxels of %g), %d frames to t = %g"
-           % (os.path.basename(args.target), dims[0], dims[1], dims[2], voxel, len(times), times[-1]))
+           % ("'%s'" % word if word is not None else os.path.basename(args.target), dims[0], dims[1], dims[2],
+              voxel, len(times), times[-1]))
     simple.SaveData(os.path.join(out, "field.vti"), proxy=p.field, **bf.XML_WRITE_OPTIONS)
 
     bubbles = len(bubble_volumes(bf.fetch(p.seed))) if foam else 0
-    if foam:
+    if word is not None:
+        bf.log("the word '%s' extruded %d voxels deep: %d connected bubbles (one per letter, three "
+               "around each counter), each letter started at %g of its size"
+               % (word, bf.TEXT_3D["Depth"], bubbles, bf.FOAM_SEED_SCALE_3D))
+    elif foam:
         bf.log("%d connected bubbles (Foam Seed On Target, asked for %d), started at %g of the size"
                % (bubbles, foam, bf.FOAM_SEED_SCALE_3D))
     else:
@@ -399,8 +414,8 @@ def run_3d(args):
     result, met = shape_result(row)
     simple.Delete(probe)
     metrics = {
-        "mode": "3d-foam" if foam else "3d",
-        "target": os.path.abspath(args.target),
+        "mode": "3d-text" if word is not None else ("3d-foam" if foam else "3d"),
+        "target": word if word is not None else os.path.abspath(args.target),
         "preset": args.preset,
         "voxels": list(dims),
         "voxel_size": voxel,
@@ -420,7 +435,8 @@ def run_3d(args):
     if foam:
         pairs = bubble_volumes(last)
         metrics.update({
-            "requested_bubbles": foam, "bubble_count": len(pairs), "seed_scale": bf.FOAM_SEED_SCALE_3D,
+            "requested_bubbles": None if word is not None else foam, "bubble_count": len(pairs),
+            "seed_scale": bf.FOAM_SEED_SCALE_3D,
             "worst_bubble_volume_error": worst_volume_error(pairs),
             "bubbles": [{"id": b, "volume": v, "target_volume": t, "volume_error": abs(v - t) / abs(t)}
                         for b, (v, t) in enumerate(pairs)],

@@ -29,6 +29,7 @@ add_library(BubbleFlowCore STATIC
   FoamSurfaceRemesh.cxx
   FoamSurfaceRelax.cxx
   FoamSurfaceSolver.cxx
+  FoamSurfaceTension.cxx
   FoamTopology.cxx
   FoamFill.cxx
   FoamLabels.cxx

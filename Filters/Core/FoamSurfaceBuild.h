@@ -138,15 +138,18 @@ bool MakeBallFoam(const std::vector<Vec3>& centers, const std::vector<double>& r
 struct VolumeFoamOptions
 {
   /// Bubbles filling the target (at least one per 26-connected part, at
-  /// most one per inside voxel).
+  /// most one per inside voxel). A part with holes (genus g) gets at least
+  /// 3 g, so no bubble goes around a hole: where the holes need more than
+  /// asked, the foam has that many (VolumeFoamReport::Bubbles).
   int NumberOfBubbles{ 12 };
   /// Wanted edge length, world units: the labels are resampled on a grid
   /// of the nearest whole number of voxels (0: one voxel).
   double EdgeLength{ 0.0 };
   /// At most this many Lloyd iterations (fewer once no site moves 1e-3 voxel).
   int LloydIterations{ 50 };
-  /// The filled foam shrunk about the mask's centroid by this factor, in
-  /// (0, 1]; the target volumes stay the full cells' volumes.
+  /// The filled foam shrunk by this factor, in (0, 1], each part of the
+  /// mask about its own centroid (a word's letters stay on themselves); the
+  /// target volumes stay the full cells' volumes.
   double SeedScale{ 1.0 };
 };
 
@@ -158,6 +161,7 @@ struct VolumeFoamReport
   double MaskVolume{ 0.0 };           ///< inside voxels x voxel volume
   double UsedEdgeLength{ 0.0 };       ///< the foam's grid spacing times SeedScale
   std::size_t Parts{ 0 };             ///< 26-connected parts of the mask
+  int Bubbles{ 0 };                   ///< bubbles made (more than asked where holes need them)
   std::size_t RelabelledVoxels{ 0 };  ///< voxels the topology repair relabelled
   std::size_t UnresolvedBlocks{ 0 };  ///< 2 x 2 x 2 blocks it left in violation
 };
@@ -166,7 +170,8 @@ struct VolumeFoamReport
  * A 3D target filled with bubbles: a centroidal Voronoi tessellation of the
  * mask's inside voxels (mask != 0, Grid3D order; Lloyd's iterations from a
  * deterministic Halton choice of voxels, each part of the mask with its
- * own sites in proportion to its volume, a cell that a concave outline cuts
+ * own sites in proportion to its volume (at least three around each of its
+ * holes), a cell that a concave outline cuts
  * apart merged into the neighbour its pieces touch most), each bubble's
  * target volume its voxels' volume (so they add up to the mask's), then the
  * labels resampled at the edge length, bubbles of different parts kept

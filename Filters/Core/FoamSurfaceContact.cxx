@@ -121,6 +121,21 @@ public:
   }
 
   double CellSize() const { return this->Cell; }
+  std::size_t CellCount() const { return this->Start.size() - 1; }
+  /// The index of cell (i, j, k); CellCount() outside the grid.
+  std::size_t CellIndex(long long i, long long j, long long k) const
+  {
+    if (i < 0 || j < 0 || k < 0 || i >= this->N[0] || j >= this->N[1] || k >= this->N[2])
+      return this->CellCount();
+    return std::size_t((k * this->N[1] + j) * this->N[0] + i);
+  }
+  /// Calls f(point) for every point in the cell of that index.
+  template <typename F>
+  void ForIndex(std::size_t c, F&& f) const
+  {
+    for (std::size_t e = this->Start[c]; e < this->Start[c + 1]; ++e)
+      f(this->Items[e]);
+  }
 
 private:
   Vec3 Lo;
@@ -216,60 +231,42 @@ std::uint64_t PairKey(int a, int b)
   return (std::uint64_t(std::uint32_t(std::min(a, b))) << 32) | std::uint32_t(std::max(a, b));
 }
 
-/// (vertex, pair) for every vertex within kContactBorderRings edges of a
-/// border vertex touching both bubbles of the pair, sorted.
-std::vector<std::pair<std::size_t, std::uint64_t>> NearSharedBorders(
-  const FoamSurface& foam, const FoamConnectivity& c, const VertexLists& bubbles)
+/// True if vertex v lies within kContactBorderRings edges of a border vertex
+/// whose triangles touch both bubbles p and q (where their films already
+/// meet). Asked only of the few vertices found facing another bubble within
+/// the gap: a search from there instead of one from every border vertex
+/// (which cost 13 % of a step of the 1000-bubble packing).
+bool NearSharedBorder(const FoamSurface& foam, const FoamConnectivity& c, std::size_t v, int p, int q)
 {
-  const std::size_t nv = foam.X.size();
-  std::vector<std::size_t> start(nv + 1, 0), next;
-  for (const auto& e : c.Edges)
+  std::vector<std::size_t> reached{ v }, frontier{ v }, grown;
+  for (int ring = 0; ring < kContactBorderRings; ++ring)
   {
-    ++start[e[0] + 1];
-    ++start[e[1] + 1];
-  }
-  for (std::size_t v = 0; v < nv; ++v)
-    start[v + 1] += start[v];
-  next.resize(start[nv]);
-  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-  for (const auto& e : c.Edges)
-  {
-    next[fill[e[0]]++] = e[1];
-    next[fill[e[1]]++] = e[0];
-  }
-
-  std::vector<std::pair<std::size_t, std::uint64_t>> near;
-  std::vector<std::size_t> stamp(nv, std::numeric_limits<std::size_t>::max()), frontier, reached;
-  for (std::size_t seed = 0; seed < nv; ++seed)
-  {
-    const auto [b, e] = bubbles.Of(seed);
-    if (c.BorderDegree[seed] == 0 || e - b < 2)
-      continue;
-    // The seed's neighbourhood, breadth first to kContactBorderRings edges.
-    reached.assign(1, seed);
-    stamp[seed] = seed;
-    frontier = reached;
-    for (int ring = 0; ring < kContactBorderRings; ++ring)
-    {
-      std::vector<std::size_t> grown;
-      for (const std::size_t v : frontier)
-        for (std::size_t i = start[v]; i < start[v + 1]; ++i)
-          if (stamp[next[i]] != seed)
+    grown.clear();
+    for (const std::size_t u : frontier)
+      for (std::size_t i = c.VertexStart[u]; i < c.VertexStart[u + 1]; ++i)
+        for (const std::size_t w : foam.Triangles[c.VertexTriangles[i]])
+          if (std::find(reached.begin(), reached.end(), w) == reached.end())
           {
-            stamp[next[i]] = seed;
-            grown.push_back(next[i]);
+            reached.push_back(w);
+            grown.push_back(w);
           }
-      reached.insert(reached.end(), grown.begin(), grown.end());
-      frontier.swap(grown);
-    }
-    for (const int* p = b; p != e; ++p)
-      for (const int* q = p + 1; q != e; ++q)
-        for (const std::size_t v : reached)
-          near.push_back({ v, PairKey(*p, *q) });
+    frontier.swap(grown);
   }
-  std::sort(near.begin(), near.end());
-  near.erase(std::unique(near.begin(), near.end()), near.end());
-  return near;
+  for (const std::size_t s : reached)
+  {
+    if (c.BorderDegree[s] == 0)
+      continue;
+    bool touchesP = false, touchesQ = false;
+    for (std::size_t i = c.VertexStart[s]; i < c.VertexStart[s + 1]; ++i)
+      for (const int b : foam.Regions[c.VertexTriangles[i]])
+      {
+        touchesP = touchesP || b == p;
+        touchesQ = touchesQ || b == q;
+      }
+    if (touchesP && touchesQ)
+      return true;
+  }
+  return false;
 }
 
 /// Mean length of the outer films' edges (each counted per triangle).
@@ -569,27 +566,58 @@ Vec3 OuterNormal(const FoamSurface& foam, std::size_t t, int b)
   return len > 0.0 ? (1.0 / len) * n : Vec3{};
 }
 
-/// True when bubble p's outer film at vertex v faces bubble q's outer
-/// triangle t: their outward normals more than 120 degrees apart (the
-/// outside between them narrower than 60 degrees). Where two bubbles
-/// already meet along a border at Plateau's 120 degrees the outside between
-/// their films is 120 degrees wide (normals 60 degrees apart), so a film
-/// next to its own border is never taken for a contact; films pressed
-/// together just beyond a fresh wall's border, nearly tangent, are.
-bool Facing(const FoamSurface& foam, const FoamConnectivity& c, std::size_t v, int p, std::size_t t, int q)
+/// facing(v, p, nt) is true when bubble p's outer film at vertex v faces
+/// bubble q's outer triangle t (nt its unit normal out of q): their outward
+/// normals more than 120 degrees apart (the outside between them narrower
+/// than 60 degrees). Where two bubbles already meet along a border at
+/// Plateau's 120 degrees the outside between their films is 120 degrees
+/// wide (normals 60 degrees apart), so a film next to its own border is
+/// never taken for a contact; films pressed together just beyond a fresh
+/// wall's border, nearly tangent, are. The film normals at the vertices are
+/// computed once each, when first asked.
+class FacingTest
 {
-  Vec3 nv{};
-  for (std::size_t i = c.VertexStart[v]; i < c.VertexStart[v + 1]; ++i)
+public:
+  FacingTest(const FoamSurface& foam, const FoamConnectivity& c, const VertexLists& outer)
+    : Foam(foam)
+    , C(c)
+    , Outer(outer)
+    , Normal(outer.Items.size())
+    , Known(outer.Items.size(), 0)
   {
-    const std::size_t u = c.VertexTriangles[i];
-    if (OuterBubble(foam.Regions[u]) == p)
-    {
-      nv += OuterNormal(foam, u, p);
-    }
   }
-  const double len = Norm(nv);
-  return len > 0.0 && Dot((1.0 / len) * nv, OuterNormal(foam, t, q)) < kContactFacingCosine;
-}
+
+  /// `p` points into Outer's list of v; `nt` is OuterNormal(foam, t, q).
+  bool operator()(std::size_t v, const int* p, Vec3 nt)
+  {
+    const std::size_t k = std::size_t(p - this->Outer.Items.data());
+    if (!this->Known[k])
+    {
+      // p's film normal at v, once per (vertex, bubble), summed over v's
+      // triangles in order as the test needs it.
+      Vec3 nv{};
+      for (std::size_t i = this->C.VertexStart[v]; i < this->C.VertexStart[v + 1]; ++i)
+      {
+        const std::size_t u = this->C.VertexTriangles[i];
+        if (OuterBubble(this->Foam.Regions[u]) == *p)
+        {
+          nv += OuterNormal(this->Foam, u, *p);
+        }
+      }
+      const double len = Norm(nv);
+      this->Known[k] = len > 0.0 ? 1 : 2;
+      this->Normal[k] = len > 0.0 ? (1.0 / len) * nv : Vec3{};
+    }
+    return this->Known[k] == 1 && Dot(this->Normal[k], nt) < kContactFacingCosine;
+  }
+
+private:
+  const FoamSurface& Foam;
+  const FoamConnectivity& C;
+  const VertexLists& Outer;
+  std::vector<Vec3> Normal;
+  std::vector<char> Known; ///< per (vertex, bubble): 0 not yet, 1 a normal, 2 none
+};
 } // namespace
 
 std::vector<FoamContact> FindFoamContacts(const FoamSurface& foam, const FoamConnectivity& c, double gap)
@@ -597,7 +625,6 @@ std::vector<FoamContact> FindFoamContacts(const FoamSurface& foam, const FoamCon
   if (!(gap > 0.0) || !std::isfinite(gap) || foam.Triangles.empty())
     return {};
   const VertexLists outer = VertexBubbles(foam, true);
-  const auto near = NearSharedBorders(foam, c, VertexBubbles(foam, false));
   std::vector<std::size_t> outerVertices;
   for (std::size_t v = 0; v < foam.X.size(); ++v)
     if (outer.Start[v + 1] > outer.Start[v])
@@ -607,7 +634,34 @@ std::vector<FoamContact> FindFoamContacts(const FoamSurface& foam, const FoamCon
   PointGrid grid;
   grid.Build(foam.X, outerVertices, std::max(gap, MeanOuterEdgeLength(foam)));
 
+  // Per cell, the least and the largest bubble of its points' outer films:
+  // an outer triangle with only its own bubble's vertices around (away from
+  // the borders) is skipped without visiting them (measured: 7.8 -> 6.8 ms
+  // a search at 100 bubbles; in a dense packing most triangles are near a
+  // border).
+  std::vector<int> cellLo(grid.CellCount() + 1, std::numeric_limits<int>::max()), cellHi(grid.CellCount() + 1, -1);
+  for (std::size_t cell = 0; cell < grid.CellCount(); ++cell)
+    grid.ForIndex(cell, [&](std::size_t v) {
+      const auto [pb, pe] = outer.Of(v);
+      for (const int* p = pb; p != pe; ++p)
+      {
+        cellLo[cell] = std::min(cellLo[cell], *p);
+        cellHi[cell] = std::max(cellHi[cell], *p);
+      }
+    });
+  const auto othersNear = [&](const std::array<long long, 3>& c0, const std::array<long long, 3>& c1, int q) {
+    for (long long k = c0[2]; k <= c1[2]; ++k)
+      for (long long j = c0[1]; j <= c1[1]; ++j)
+        for (long long i = c0[0]; i <= c1[0]; ++i)
+        {
+          const std::size_t cell = grid.CellIndex(i, j, k);
+          if (cellHi[cell] >= 0 && (cellLo[cell] != q || cellHi[cell] != q))
+            return true;
+        }
+    return false;
+  };
   std::vector<ContactHit> hits;
+  FacingTest facing(foam, c, outer);
   for (std::size_t t = 0; t < foam.Triangles.size(); ++t)
   {
     const int q = OuterBubble(foam.Regions[t]);
@@ -620,26 +674,38 @@ std::vector<FoamContact> FindFoamContacts(const FoamSurface& foam, const FoamCon
     const Vec3 hi{ std::max({ a.x, b.x, cc.x }) + gap, std::max({ a.y, b.y, cc.y }) + gap,
       std::max({ a.z, b.z, cc.z }) + gap };
     const auto c0 = grid.CellOf(lo), c1 = grid.CellOf(hi);
+    if (!othersNear(c0, c1, q))
+      continue;
+    const Vec3 nt = OuterNormal(foam, t, q);
     for (long long k = c0[2]; k <= c1[2]; ++k)
       for (long long j = c0[1]; j <= c1[1]; ++j)
         for (long long i = c0[0]; i <= c1[0]; ++i)
           grid.ForCell(i, j, k, [&](std::size_t v) {
-            if (v == tri[0] || v == tri[1] || v == tri[2])
+            const Vec3 x = foam.X[v];
+            // Outside the triangle's box grown by the gap: farther than the gap.
+            if (v == tri[0] || v == tri[1] || v == tri[2] || x.x < lo.x || x.y < lo.y || x.z < lo.z || x.x > hi.x ||
+              x.y > hi.y || x.z > hi.z)
               return;
             double d = -1.0; // measured once, for the first bubble that asks
             const auto [pb, pe] = outer.Of(v);
             for (const int* p = pb; p != pe; ++p)
             {
-              const std::uint64_t key = PairKey(*p, q);
-              if (*p == q || std::binary_search(near.begin(), near.end(), std::make_pair(v, key)))
+              if (*p == q)
                 continue;
               if (d < 0.0)
                 d = PointTriangleDistance(foam.X[v], a, b, cc);
-              if (d < gap && Facing(foam, c, v, *p, t, q))
-                hits.push_back({ key, v, d });
+              if (d < gap && facing(v, p, nt))
+                hits.push_back({ PairKey(*p, q), v, d });
             }
           });
   }
+  // Near a border the two bubbles already share, their films meet
+  // legitimately: those hits do not count.
+  hits.erase(std::remove_if(hits.begin(), hits.end(),
+               [&](const ContactHit& h) {
+                 return NearSharedBorder(foam, c, h.Vertex, int(h.Pair >> 32), int(h.Pair & 0xffffffffu));
+               }),
+    hits.end());
   return GatherContacts(hits);
 }
 
@@ -676,6 +742,11 @@ bool MergeFoamContacts(FoamSurface& foam, double edgeLength, double gap, std::st
   done.ClosedVoxels = CloseThinGaps(volume.Grid, gap, volume.Labels);
   done.PocketVoxels = FillTrappedOutside(volume.Grid, volume.Labels);
 
+  // The full extraction with its check for crossing films: it costs 1.5 s
+  // of a 2.3 s merge of the 1000-bubble packing (the whole foam's triangles
+  // against each other), but the relabelled voxels can give crossing films
+  // (seen on the jack filled at SeedScale 0.6), and a foam with crossing
+  // films must stop the run with a message, not go on silently wrong.
   FoamSurface merged;
   if (!ExtractLabelSurface(volume, merged, why))
   {

@@ -118,8 +118,9 @@ struct FoamMergeStats
  * any of them, so they do not depend on the visiting order. Outside voxels
  * this cuts off from the grid's boundary (trapped outside) go to a
  * neighbouring bubble. The films are then extracted again
- * (ExtractLabelSurface, smoothing on): the two outer films become one wall
- * {smaller id, larger id} with a Plateau border around it.
+ * (ExtractLabelSurface's extraction, smoothing on, the result checked by
+ * ValidateFoam without its test for crossing films): the two outer films
+ * become one wall {smaller id, larger id} with a Plateau border around it.
  *
  * Bubble ids are unchanged. Velocities (if the foam has them): a new vertex
  * takes, for each bubble around it, the velocity of the nearest old vertex

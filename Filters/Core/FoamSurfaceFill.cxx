@@ -15,6 +15,7 @@
  * ball foam uses (FoamSurfaceLabelRepair.cxx), before ExtractLabelSurface.
  */
 #include "FoamSurfaceBuildInternal.h"
+#include "MaskTopology.h"
 
 #include <algorithm>
 #include <array>
@@ -152,9 +153,35 @@ void FindParts(const Grid3D& g, const std::vector<unsigned char>& mask, std::vec
   }
 }
 
-/// Sites per part: one each, the rest by the largest remainder of the
-/// volume share, never more than a part's voxels.
-bool ShareSites(std::vector<Part>& parts, int bubbles, std::size_t inside, std::string& error)
+/// Bubbles a part needs at least: one, or three around each of its holes
+/// (its genus, MaskTopology.h; the 2D fill's rule, FoamFill.cxx), so that
+/// no bubble has to go around a hole.
+int MinimumSites(const Grid3D& g, const std::vector<int>& partOf, int id, const Part& part)
+{
+  Grid3D sub;
+  sub.nx = part.Hi[0] - part.Lo[0] + 3;
+  sub.ny = part.Hi[1] - part.Lo[1] + 3;
+  sub.nz = part.Hi[2] - part.Lo[2] + 3;
+  std::vector<std::uint8_t> mask(sub.Size(), 0);
+  for (const std::size_t v : part.Voxels)
+  {
+    const Index3 p = Coordinates(g, v);
+    const Index3 q{ p[0] - part.Lo[0] + 1, p[1] - part.Lo[1] + 1, p[2] - part.Lo[2] + 1 };
+    mask[VoxelIndex(sub, q)] = partOf[v] == id ? 1 : 0;
+  }
+  MaskTopology topology;
+  std::string error;
+  if (!ComputeMaskTopology(sub, mask.data(), topology, error))
+    return 1;
+  return int(std::max<long long>(1, 3 * topology.Genus));
+}
+
+/// Sites per part: each its minimum (MinimumSites; the foam has more
+/// bubbles than asked when the holes need them), the rest by the largest
+/// remainder of the volume share, never more than a part's voxels.
+/// Returns the number of bubbles.
+int ShareSites(const Grid3D& g, const std::vector<int>& partOf, std::vector<Part>& parts, int bubbles,
+  std::size_t inside, std::string& error)
 {
   const int n = int(parts.size());
   if (n > bubbles)
@@ -163,22 +190,31 @@ bool ShareSites(std::vector<Part>& parts, int bubbles, std::size_t inside, std::
     msg << "the target has " << n << " separate parts but only " << bubbles
         << " bubbles were asked for; ask for at least one bubble per part";
     error = msg.str();
-    return false;
+    return 0;
   }
   std::vector<int> share(std::size_t(n), 1);
-  std::vector<std::pair<double, int>> rest;
-  int left = bubbles - n;
+  int needed = 0;
   for (int c = 0; c < n; ++c)
   {
-    const double want = double(bubbles) * double(parts[std::size_t(c)].Voxels.size()) / double(inside) - 1.0;
+    const Part& part = parts[std::size_t(c)];
+    share[std::size_t(c)] = std::min(int(part.Voxels.size()), MinimumSites(g, partOf, c, part));
+    needed += share[std::size_t(c)];
+  }
+  const int total = std::max(bubbles, needed);
+  std::vector<std::pair<double, int>> rest;
+  int left = total - needed;
+  for (int c = 0; c < n; ++c)
+  {
+    const Part& part = parts[std::size_t(c)];
+    const double want = double(total) * double(part.Voxels.size()) / double(inside) - share[std::size_t(c)];
     const int whole = std::max(0, std::min({ left, int(std::floor(want)),
-      int(parts[std::size_t(c)].Voxels.size()) - 1 }));
+      int(part.Voxels.size()) - share[std::size_t(c)] }));
     share[std::size_t(c)] += whole;
     left -= whole;
     rest.push_back({ -(want - std::floor(want)), c });
   }
   std::sort(rest.begin(), rest.end());
-  for (std::size_t k = 0; left > 0; k = (k + 1) % rest.size())
+  for (std::size_t k = 0, tries = 0; left > 0 && tries < 4 * rest.size() * std::size_t(total); k = (k + 1) % rest.size(), ++tries)
   {
     const int c = rest[k].second;
     if (std::size_t(share[std::size_t(c)]) < parts[std::size_t(c)].Voxels.size())
@@ -191,7 +227,7 @@ bool ShareSites(std::vector<Part>& parts, int bubbles, std::size_t inside, std::
   for (int c = 0; c < n; ++c)
     for (int k = 0; k < share[std::size_t(c)]; ++k)
       parts[std::size_t(c)].Sites.push_back(next++);
-  return true;
+  return next;
 }
 
 /// The sites of one part in a uniform bucket grid (voxel index units), for
@@ -546,6 +582,35 @@ int FirstBubbleNotASphere(const FoamSurface& f, int n, long long& chi)
   return -1;
 }
 
+/// Shrinks each part's bubbles about the part's own centroid by `scale`
+/// (parts share no vertex, so the foam stays valid): about the whole
+/// target's centroid the end letters of a word would move off themselves.
+void ShrinkParts(const Grid3D& g, const std::vector<Part>& parts, const std::vector<int>& sitePart, double scale,
+  FoamSurface& foam)
+{
+  if (scale == 1.0)
+    return;
+  std::vector<Vec3> centroid(parts.size());
+  for (std::size_t c = 0; c < parts.size(); ++c)
+  {
+    for (const std::size_t v : parts[c].Voxels)
+      centroid[c] += World(g, AsVec(Coordinates(g, v)));
+    centroid[c] = (1.0 / double(parts[c].Voxels.size())) * centroid[c];
+  }
+  std::vector<int> partOfVertex(foam.X.size(), -1);
+  for (std::size_t t = 0; t < foam.Triangles.size(); ++t)
+  {
+    const int b = foam.Regions[t][0] >= 0 ? foam.Regions[t][0] : foam.Regions[t][1];
+    for (const std::size_t v : foam.Triangles[t])
+      partOfVertex[v] = sitePart[std::size_t(b)];
+  }
+  for (std::size_t v = 0; v < foam.X.size(); ++v)
+  {
+    const Vec3 c = centroid[std::size_t(std::max(0, partOfVertex[v]))];
+    foam.X[v] = c + scale * (foam.X[v] - c);
+  }
+}
+
 /// Fine labels: the Lloyd sites of every part, pieces merged. Sites in
 /// world units on return.
 void TessellateParts(const Grid3D& g, const std::vector<int>& partOf, const std::vector<Part>& parts, int iterations,
@@ -618,9 +683,10 @@ bool FillVolumeWithFoam(const Grid3D& grid, const std::vector<unsigned char>& ma
   std::vector<int> partOf;
   std::vector<Part> parts;
   FindParts(grid, mask, partOf, parts);
-  if (!ShareSites(parts, options.NumberOfBubbles, inside, error))
+  const int bubbles = ShareSites(grid, partOf, parts, options.NumberOfBubbles, inside, error);
+  if (bubbles == 0)
     return false;
-  const std::size_t n = std::size_t(options.NumberOfBubbles);
+  const std::size_t n = std::size_t(bubbles);
   VolumeFoamReport local;
   std::vector<Vec3> sites(n);
   std::vector<int> sitePart(n, 0), labels;
@@ -655,17 +721,12 @@ bool FillVolumeWithFoam(const Grid3D& grid, const std::vector<unsigned char>& ma
     out = FoamSurface{};
     return false;
   }
-  Vec3 centroid{};
-  for (std::size_t v = 0; v < grid.Size(); ++v)
-    if (mask[v])
-      centroid += World(grid, AsVec(Coordinates(grid, v)));
-  centroid = (1.0 / double(inside)) * centroid;
-  for (Vec3& x : out.X)
-    x = centroid + options.SeedScale * (x - centroid);
+  ShrinkParts(grid, parts, sitePart, options.SeedScale, out);
   local.Sites = sites;
   local.MaskVolume = double(inside) * grid.VoxelVolume();
   local.UsedEdgeLength = coarse.Grid.spacing[0] * options.SeedScale;
   local.Parts = parts.size();
+  local.Bubbles = bubbles;
   if (report)
     *report = local;
   return true;

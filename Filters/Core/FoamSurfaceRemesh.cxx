@@ -17,9 +17,23 @@ namespace foam_remesh_detail
 
 void FoamRemesher::Analyse()
 {
-  BuildFoamConnectivity(this->F, this->C);
+  if (!this->Adopted)
+  {
+    BuildFoamConnectivity(this->F, this->C);
+  }
+  this->Adopted = false;
   const std::size_t ne = this->C.Edges.size(), nv = this->F.X.size();
   this->Feature.assign(ne, 0);
+  // Each triangle's film normal and its length once, not once per edge.
+  std::vector<Vec3>& cross = this->AnalyseCross;
+  std::vector<double>& length = this->AnalyseLength;
+  cross.resize(this->F.Triangles.size());
+  length.resize(this->F.Triangles.size());
+  for (std::size_t t = 0; t < this->F.Triangles.size(); ++t)
+  {
+    cross[t] = this->FilmCross(t);
+    length[t] = Norm(cross[t]);
+  }
   std::vector<int> degree(nv, 0);
   std::vector<unsigned char> kinds(nv, 0);
   this->CurveEnds.assign(nv, { None, None });
@@ -36,8 +50,7 @@ void FoamRemesher::Analyse()
       // A needle's or a cap's normal says nothing about the film's shape:
       // no crease at its edges (else it would protect itself from repair).
       const std::size_t t0 = this->C.EdgeTriangles[first], t1 = this->C.EdgeTriangles[first + 1];
-      const Vec3 n0 = this->FilmCross(t0), n1 = this->FilmCross(t1);
-      const bool folded = !(Dot(n0, n1) > CosFeature * Norm(n0) * Norm(n1));
+      const bool folded = !(Dot(cross[t0], cross[t1]) > CosFeature * length[t0] * length[t1]);
       this->Feature[e] = folded && !this->Sliver(t0) && !this->Sliver(t1) ? CreaseBit : 0;
     }
     if (!this->Feature[e])
@@ -603,7 +616,10 @@ void FoamRemesher::FlipPhase(FoamRemeshStats& stats)
 
 } // namespace foam_remesh_detail
 
-FoamRemeshStats RemeshFoamSurface(FoamSurface& foam, double L, std::vector<double>* carried, bool relax)
+namespace
+{
+FoamRemeshStats RemeshPass(
+  FoamSurface& foam, double L, FoamConnectivity* current, std::vector<double>* carried, bool relax)
 {
   FoamRemeshStats stats;
   if (!(L > 0.0) || !std::isfinite(L) || foam.Triangles.empty() || foam.Regions.size() != foam.Triangles.size())
@@ -611,6 +627,10 @@ FoamRemeshStats RemeshFoamSurface(FoamSurface& foam, double L, std::vector<doubl
     return stats;
   }
   foam_remesh_detail::FoamRemesher r(foam, L, carried);
+  if (current)
+  {
+    r.Adopt(*current);
+  }
   r.SplitPhase(stats);
   r.ZipPhase(stats);
   r.CollapsePhase(stats);
@@ -620,6 +640,18 @@ FoamRemeshStats RemeshFoamSurface(FoamSurface& foam, double L, std::vector<doubl
     r.Relax();
   }
   return stats;
+}
+} // namespace
+
+FoamRemeshStats RemeshFoamSurface(FoamSurface& foam, double L, std::vector<double>* carried, bool relax)
+{
+  return RemeshPass(foam, L, nullptr, carried, relax);
+}
+
+FoamRemeshStats RemeshFoamSurface(
+  FoamSurface& foam, double L, FoamConnectivity& connectivity, std::vector<double>* carried, bool relax)
+{
+  return RemeshPass(foam, L, &connectivity, carried, relax);
 }
 
 } // namespace bubbleflow

@@ -101,6 +101,16 @@ struct FoamRemeshStats
 FoamRemeshStats RemeshFoamSurface(
   FoamSurface& foam, double L, std::vector<double>* carried = nullptr, bool relax = true);
 
+/**
+ * The same pass for a caller that has the foam's connectivity already
+ * (`connectivity` = BuildFoamConnectivity of `foam` as it is, as the foam
+ * solver keeps it between steps): the pass starts from it instead of
+ * building it again, which saves one of its three or four builds. Same
+ * result; `connectivity` is left as scratch (build it again after).
+ */
+FoamRemeshStats RemeshFoamSurface(FoamSurface& foam, double L, FoamConnectivity& connectivity,
+  std::vector<double>* carried = nullptr, bool relax = true);
+
 } // namespace bubbleflow
 
 #endif

@@ -141,6 +141,13 @@ public:
     }
   }
 
+  /// Takes the caller's current connectivity (swapped in, the scratch
+  /// swapped out): the first analysis uses it instead of building one.
+  void Adopt(FoamConnectivity& current)
+  {
+    std::swap(this->C, current);
+    this->Adopted = true;
+  }
   void SplitPhase(FoamRemeshStats& stats);
   /// The start of phase 2 (FoamSurfaceRelax.cxx): corners whose borders
   /// have zipped move to where the zip ends.
@@ -231,8 +238,11 @@ private:
   bool HasV;
   double Split2, Collapse2;
   bool Current{ false }; ///< C and the features describe the mesh as it is
+  bool Adopted{ false }; ///< C came from the caller and is the mesh's connectivity
   std::vector<unsigned char> Feature; ///< per edge: BorderBit, CreaseBit or 0
   std::vector<Kind> Kinds;            ///< per vertex
+  std::vector<Vec3> AnalyseCross;     ///< scratch of Analyse: per triangle FilmCross
+  std::vector<double> AnalyseLength;  ///< and its length
   /// Per Curve vertex: the far ends of its two feature edges.
   std::vector<std::array<std::size_t, 2>> CurveEnds;
   /// Per vertex, inside a phase: an operation changed a triangle at it (so

@@ -6,8 +6,16 @@
 
 #include "FoamSurfaceContact.h"
 
+#ifdef _OPENMP
+#include <omp.h>
+#else
+namespace
+{
+int omp_get_max_threads() { return 1; }
+} // namespace
+#endif
+
 #include <Eigen/Dense>
-#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
@@ -47,34 +55,41 @@ Vec3 Normalized(Vec3 v)
 }
 
 /// grad_i V_b per (vertex, bubble): each triangle adds N/6 out of the
-/// bubble (N its doubled-area normal) to its corners. `grad` keeps its
-/// capacity between calls.
-void VolumeGradients(const FoamSurface& f, std::vector<std::vector<std::pair<int, Vec3>>>& grad)
+/// bubble (N its doubled-area normal) to its corners. Gathered per vertex
+/// over its triangles in ascending order (c its connectivity), so every sum
+/// runs in the order a pass over the triangles would take; flat arrays keep
+/// their capacity between calls.
+void VolumeGradients(
+  const FoamSurface& f, const FoamConnectivity& c, std::vector<Vec3>& normal, FoamSurfaceSolver::VolumeGradient& grad)
 {
-  grad.resize(f.X.size());
-  for (auto& g : grad)
-  {
-    g.clear();
-  }
+  normal.resize(f.Triangles.size());
   for (std::size_t t = 0; t < f.Triangles.size(); ++t)
   {
     const Triangle& tri = f.Triangles[t];
-    const Vec3 N = (1.0 / 6.0) * Cross(f.X[tri[1]] - f.X[tri[0]], f.X[tri[2]] - f.X[tri[0]]);
-    for (int side = 0; side < 2; ++side)
+    normal[t] = (1.0 / 6.0) * Cross(f.X[tri[1]] - f.X[tri[0]], f.X[tri[2]] - f.X[tri[0]]);
+  }
+  const std::size_t nv = f.X.size();
+  grad.Start.assign(nv + 1, 0);
+  grad.Items.clear();
+  for (std::size_t v = 0; v < nv; ++v)
+  {
+    const std::size_t first = grad.Items.size();
+    for (std::size_t i = c.VertexStart[v]; i < c.VertexStart[v + 1]; ++i)
     {
-      const int b = f.Regions[t][side];
-      if (b < 0)
+      const std::size_t t = c.VertexTriangles[i];
+      for (int side = 0; side < 2; ++side)
       {
-        continue;
-      }
-      const Vec3 d = side == 0 ? N : -1.0 * N;
-      for (std::size_t v : tri)
-      {
-        auto& list = grad[v];
-        auto hit = std::find_if(list.begin(), list.end(), [b](const auto& e) { return e.first == b; });
-        if (hit == list.end())
+        const int b = f.Regions[t][side];
+        if (b < 0)
         {
-          list.push_back({ b, d });
+          continue;
+        }
+        const Vec3 d = side == 0 ? normal[t] : -1.0 * normal[t];
+        const auto end = grad.Items.end();
+        const auto hit = std::find_if(grad.Items.begin() + first, end, [b](const auto& e) { return e.first == b; });
+        if (hit == end)
+        {
+          grad.Items.push_back({ b, d });
         }
         else
         {
@@ -82,6 +97,7 @@ void VolumeGradients(const FoamSurface& f, std::vector<std::vector<std::pair<int
         }
       }
     }
+    grad.Start[v + 1] = grad.Items.size();
   }
 }
 
@@ -274,73 +290,40 @@ bool FoamSurfaceSolver::SolveTension()
   // correction applied after the tension solve in full would balance the
   // tension at the shrunk x* instead; along a border, where the offsets of
   // the bubbles meet, that bias tilts the films by an angle growing with dt.)
-  VolumeGradients(f, this->Gradient);
-  Eigen::MatrixX3d rhs(nv, 3), guess(nv, 3);
+  VolumeGradients(f, this->Links, this->TriangleNormal, this->Gradient);
+  this->Rhs.resize(nv);
+  this->Xstar.resize(nv);
   for (std::size_t v = 0; v < nv; ++v)
   {
     Vec3 pressure{};
-    for (const auto& g : this->Gradient[v])
+    for (const auto& g : this->Gradient.Of(v))
     {
       pressure += this->Pressure[g.first] * g.second;
     }
     const Vec3 pred = f.X[v] + dt * f.V[v] + (dt * dt) * (this->DriveAcceleration[v] + (1.0 / this->Mass[v]) * pressure);
-    rhs.row(v) << this->Mass[v] * pred.x, this->Mass[v] * pred.y, this->Mass[v] * pred.z;
-    guess.row(v) << pred.x, pred.y, pred.z;
+    this->Rhs[v] = this->Mass[v] * pred;
+    this->Xstar[v] = pred;
   }
-  this->Xstar.resize(nv);
   if (!(s > 0.0))
   {
-    for (std::size_t v = 0; v < nv; ++v)
-    {
-      this->Xstar[v] = { guess(v, 0), guess(v, 1), guess(v, 2) };
-    }
     this->Iterations = 0;
     return true;
   }
   // M + s K with K the cotangent stiffness of every triangle (each film's
   // own Laplacian; on a border the films add up, as their areas do).
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(f.Triangles.size() * 12 + nv);
-  for (std::size_t v = 0; v < nv; ++v)
-  {
-    entries.emplace_back(static_cast<int>(v), static_cast<int>(v), this->Mass[v]);
-  }
-  for (const Triangle& tri : f.Triangles)
-  {
-    const double area2 = Norm(Cross(f.X[tri[1]] - f.X[tri[0]], f.X[tri[2]] - f.X[tri[0]]));
-    if (!(area2 > 0.0))
-    {
-      continue;
-    }
-    for (int k = 0; k < 3; ++k)
-    {
-      const std::size_t i = tri[(k + 1) % 3], j = tri[(k + 2) % 3];
-      const double cot = Dot(f.X[i] - f.X[tri[k]], f.X[j] - f.X[tri[k]]) / area2;
-      const double w = 0.5 * s * cot;
-      entries.emplace_back(static_cast<int>(i), static_cast<int>(i), w);
-      entries.emplace_back(static_cast<int>(j), static_cast<int>(j), w);
-      entries.emplace_back(static_cast<int>(i), static_cast<int>(j), -w);
-      entries.emplace_back(static_cast<int>(j), static_cast<int>(i), -w);
-    }
-  }
-  Eigen::SparseMatrix<double> A(static_cast<int>(nv), static_cast<int>(nv));
-  A.setFromTriplets(entries.begin(), entries.end());
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
-  cg.setTolerance(TensionTolerance);
-  cg.setMaxIterations(static_cast<int>(std::max<std::size_t>(200, nv)));
-  cg.compute(A);
-  // Eigen parallelises the CG's products with OpenMP when it is on; below
-  // SurfaceSolver's threshold a parallel region costs more than it saves
+  this->Tension.Assemble(f, this->Links, this->Mass, s);
+  // Small foams on one thread: a parallel region costs more than it saves
   // on a shared 2-core machine (a test of 4000 vertices ran 15x slower
-  // under load with two threads spinning), so small foams run on one.
-  const int eigenThreads = Eigen::nbThreads();
-  Eigen::setNbThreads(nv < ParallelMinimumVertices ? 1 : eigenThreads);
-  const Eigen::MatrixX3d x = cg.solveWithGuess(rhs, guess);
-  Eigen::setNbThreads(eigenThreads);
-  this->Iterations = static_cast<int>(cg.iterations());
+  // under load with two threads spinning).
+  const int threads = nv < ParallelMinimumVertices ? 1 : omp_get_max_threads();
+  this->Iterations = this->Tension.Solve(
+    this->Rhs, this->Xstar, TensionTolerance, static_cast<int>(std::max<std::size_t>(200, nv)), threads);
+  if (this->Iterations < 0)
+  {
+    return false;
+  }
   for (std::size_t v = 0; v < nv; ++v)
   {
-    this->Xstar[v] = { x(v, 0), x(v, 1), x(v, 2) };
     if (!Finite(this->Xstar[v]))
     {
       return false;
@@ -351,8 +334,9 @@ bool FoamSurfaceSolver::SolveTension()
 
 bool FoamSurfaceSolver::CorrectVolumes()
 {
-  FoamSurface trial = this->State; // positions x*, same connectivity
-  trial.X = this->Xstar;
+  // The foam itself holds x* meanwhile (same connectivity), no copy of it.
+  std::swap(this->State.X, this->Xstar);
+  FoamSurface& trial = this->State;
   const int n = this->BubbleCount();
   const std::size_t nv = trial.X.size();
   std::vector<double> target(n);
@@ -363,7 +347,7 @@ bool FoamSurfaceSolver::CorrectVolumes()
   std::vector<double> lambdaSum(n, 0.0);
   // grad_i V_b per (vertex, bubble): each triangle adds N/6 out of the
   // bubble (N its doubled-area normal) to its corners.
-  std::vector<std::vector<std::pair<int, Vec3>>>& grad = this->Gradient;
+  VolumeGradient& grad = this->Gradient;
   this->VolumeIterations = 0;
   for (int it = 0; it < VolumeIterationLimit; ++it)
   {
@@ -379,7 +363,7 @@ bool FoamSurfaceSolver::CorrectVolumes()
     {
       break;
     }
-    VolumeGradients(trial, grad);
+    VolumeGradients(trial, this->Links, this->TriangleNormal, grad);
     Eigen::VectorXd lambda;
     if (n > DenseGramBubbles)
     {
@@ -391,9 +375,9 @@ bool FoamSurfaceSolver::CorrectVolumes()
       for (std::size_t v = 0; v < nv; ++v)
       {
         const double w = 1.0 / this->Mass[v];
-        for (const auto& a : grad[v])
+        for (const auto& a : grad.Of(v))
         {
-          for (const auto& c : grad[v])
+          for (const auto& c : grad.Of(v))
           {
             if (c.first <= a.first)
             {
@@ -416,9 +400,9 @@ bool FoamSurfaceSolver::CorrectVolumes()
       for (std::size_t v = 0; v < nv; ++v)
       {
         const double w = 1.0 / this->Mass[v];
-        for (const auto& a : grad[v])
+        for (const auto& a : grad.Of(v))
         {
-          for (const auto& c : grad[v])
+          for (const auto& c : grad.Of(v))
           {
             G(a.first, c.first) += w * Dot(a.second, c.second);
           }
@@ -428,13 +412,14 @@ bool FoamSurfaceSolver::CorrectVolumes()
     }
     if (!lambda.allFinite())
     {
+      std::swap(this->State.X, this->Xstar);
       this->Error = "the volume correction failed (a bubble lost its boundary); lower TimeStep or DrivingStrength";
       return false;
     }
     for (std::size_t v = 0; v < nv; ++v)
     {
       Vec3 d{};
-      for (const auto& a : grad[v])
+      for (const auto& a : grad.Of(v))
       {
         d += lambda[a.first] * a.second;
       }
@@ -451,7 +436,7 @@ bool FoamSurfaceSolver::CorrectVolumes()
   {
     this->Pressure[b] += lambdaSum[b] / dt2;
   }
-  this->Xstar = std::move(trial.X);
+  std::swap(this->State.X, this->Xstar); // x back in the foam, the result in Xstar
   return true;
 }
 
@@ -538,7 +523,9 @@ FoamSurfaceSolver::Status FoamSurfaceSolver::Step()
   const auto t0 = Clock::now();
   if (p.Remesh)
   {
-    this->Remeshed = RemeshFoamSurface(this->State, L);
+    // Links is the foam's connectivity (built after every change): the
+    // remesher starts from it, then it is built again for the new mesh.
+    this->Remeshed = RemeshFoamSurface(this->State, L, this->Links);
     if (this->State.V.size() != this->State.X.size())
     {
       this->State.V.resize(this->State.X.size());

@@ -13,8 +13,10 @@
  *      (M + dt^2 sigma K) x* = M (x + dt v + dt^2 a_drive) + dt^2 sum_b p_b
  *      grad V_b, M the lumped vertex areas (a border vertex sums its three
  *      films), K the cotangent stiffness of all triangles (K x = dArea/dx,
- *      positive semidefinite for any mesh), solved by a Jacobi-
- *      preconditioned conjugate gradient warm-started from the predictor;
+ *      positive semidefinite for any mesh), solved by a conjugate gradient
+ *      warm-started from the predictor, Jacobi-preconditioned but for the
+ *      groups of strongly coupled vertices that needle triangles make,
+ *      which it inverts exactly (FoamSurfaceTension.h);
  *   2. exact volumes: x = x* + sum_b lambda_b M^-1 grad V_b, with G lambda =
  *      V_target - V (G_rs = sum_i grad_i V_r . grad_i V_s / m_i, Surface
  *      Evolver's Gram system), Newton steps until every bubble is within
@@ -48,9 +50,11 @@
 #include "BubbleSolver.h"
 #include "FoamSurface.h"
 #include "FoamSurfaceRemesh.h"
+#include "FoamSurfaceTension.h"
 #include "SurfaceSolver.h" // SurfaceDrive
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace bubbleflow
@@ -107,6 +111,7 @@ public:
   /// Driving acceleration per vertex of the last step (zero off the outer films).
   const std::vector<Vec3>& Drive() const { return this->DriveAcceleration; }
   const FoamRemeshStats& LastRemesh() const { return this->Remeshed; }
+  /// Matrix products of the last tension solve (its slowest coordinate's).
   int LastSolverIterations() const { return this->Iterations; }
   /// Newton steps of the last volume correction.
   int LastVolumeIterations() const { return this->VolumeIterations; }
@@ -128,6 +133,23 @@ public:
   /// Recomputes MeanCurvature and Drive at the current positions.
   void UpdateDiagnostics();
 
+  /// grad_i V_b per vertex: vertex v's (bubble, gradient) pairs are
+  /// Items[Start[v] .. Start[v + 1]).
+  struct VolumeGradient
+  {
+    using Item = std::pair<int, Vec3>;
+    struct Range
+    {
+      const Item* First;
+      const Item* Last;
+      const Item* begin() const { return this->First; }
+      const Item* end() const { return this->Last; }
+    };
+    std::vector<std::size_t> Start;
+    std::vector<Item> Items;
+    Range Of(std::size_t v) const { return { this->Items.data() + this->Start[v], this->Items.data() + this->Start[v + 1] }; }
+  };
+
 private:
   void ComputeMassesAndNormals();
   /// MeanCurvature (UpdateDiagnostics only: the step does not use it).
@@ -144,10 +166,11 @@ private:
   FoamSurface State;
   FoamConnectivity Links;
   std::vector<double> TargetVolume, StartVolume, Pressure, Curvature, Mass;
-  std::vector<Vec3> DriveAcceleration, OuterNormal, Xstar;
+  std::vector<Vec3> DriveAcceleration, OuterNormal, Xstar, Rhs;
+  FoamTensionSystem Tension;
   std::vector<char> Outer;
-  /// grad_i V_b per vertex: (bubble, gradient) pairs.
-  std::vector<std::vector<std::pair<int, Vec3>>> Gradient;
+  VolumeGradient Gradient;
+  std::vector<Vec3> TriangleNormal; ///< scratch of VolumeGradients
   double CurrentTime{ 0.0 };
   long long Steps{ 0 };
   double EdgeLength{ 0.0 };

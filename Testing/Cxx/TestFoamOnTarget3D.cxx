@@ -106,6 +106,23 @@ TEST(FoamOnTarget3D, FoamSeedFillsABarAndBubbleFlowTakesIt)
   EXPECT_EQ(seen.size(), 4u);
 }
 
+// A ring asked to be one bubble gets three around its hole (one would go
+// around it), as a 2D ring does.
+TEST(FoamOnTarget3D, ARingGetsBubblesAroundItsHole)
+{
+  vtkSmartPointer<vtkImageData> ring = Volume(32, 32, 12, [](int i, int j, int k) {
+    const double q = std::hypot(i - 15.5, j - 15.5) - 9.0;
+    return q * q + (k - 5.5) * (k - 5.5) <= 9.0;
+  });
+  vtkNew<vtkFoamSeedSource> seed;
+  seed->SetInputData(ring);
+  seed->SetNumberOfBubbles(1);
+  seed->Update();
+  vtkDataArray* targets = seed->GetOutput()->GetFieldData()->GetArray("TargetVolume");
+  ASSERT_NE(targets, nullptr);
+  EXPECT_EQ(targets->GetNumberOfTuples(), 3);
+}
+
 TEST(FoamOnTarget3D, BadFillsAreRefusedWithAReason)
 {
   auto refused = [](vtkImageData* target, const std::function<void(vtkFoamSeedSource*)>& set, const char* words) {
@@ -137,11 +154,5 @@ TEST(FoamOnTarget3D, BadFillsAreRefusedWithAReason)
   vtkSmartPointer<vtkImageData> flat = Volume(16, 16, 1, [](int i, int j, int) { return i > 3 && i < 12 && j > 3 && j < 12; });
   refused(flat, [](vtkFoamSeedSource* s) { s->SetDimension(vtkFoamSeedSource::DIMENSION_3D); },
     "2D image but Dimension is 3");
-  // A ring asked to be one bubble: it would go around the hole.
-  vtkSmartPointer<vtkImageData> ring = Volume(32, 32, 12, [](int i, int j, int k) {
-    const double q = std::hypot(i - 15.5, j - 15.5) - 9.0;
-    return q * q + (k - 5.5) * (k - 5.5) <= 9.0;
-  });
-  refused(ring, [](vtkFoamSeedSource* s) { s->SetNumberOfBubbles(1); }, "ask for more bubbles");
   refused(Bar(), [](vtkFoamSeedSource* s) { s->SetNumberOfBubbles(4); s->SetEdgeLength(-1.0); }, "EdgeLength");
 }

@@ -561,7 +561,7 @@ TEST(TextTargetSource, PrintSelfShowsEveryParameter)
   std::ostringstream os;
   src->Print(os);
   for (const char* p : { "Text: S", "FontFile: /usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf",
-         "FontSize: 200", "PixelSize: 1", "Padding: 24", "WordDuration: 30", "FillHoles: off",
+         "FontSize: 200", "PixelSize: 1", "Padding: 24", "WordDuration: 30", "FillHoles: off", "Depth: 0",
          "MaximumPixels: 67108864" })
   {
     EXPECT_NE(os.str().find(p), std::string::npos) << p;
@@ -719,4 +719,69 @@ TEST(TextTargetSource, NullTextIsAnError)
   EXPECT_TRUE(catcher.ErrorContains("the text is empty")) << catcher.All();
   EXPECT_EQ(src->GetOutput()->GetNumberOfPoints(), 0);
   EXPECT_EQ(src->GetNumberOfWords(), 0);
+}
+
+// Depth > 0 (issue 19): the glyphs extruded into a 3D target volume, the
+// 2D mask on Depth slices between Padding empty ones, cubic voxels,
+// TargetVolume = inside pixels x Depth x voxel volume, no Intensity; the
+// volume counts against MaximumPixels.
+TEST(TextTargetSource, DepthExtrudesTheWordIntoAVolume)
+{
+  vtkNew<vtkTextTargetSource> flat;
+  flat->SetText("O");
+  flat->SetFontSize(40);
+  flat->SetPadding(4);
+  flat->SetPixelSize(0.5);
+  flat->Update();
+  vtkImageData* image = flat->GetOutput();
+  int d2[3];
+  image->GetDimensions(d2);
+  vtkNew<vtkTextTargetSource> text;
+  text->SetText("O");
+  text->SetFontSize(40);
+  text->SetPadding(4);
+  text->SetPixelSize(0.5);
+  text->SetDepth(6);
+  text->Update();
+  vtkImageData* volume = text->GetOutput();
+  int d3[3];
+  volume->GetDimensions(d3);
+  ASSERT_EQ(d3[0], d2[0]);
+  ASSERT_EQ(d3[1], d2[1]);
+  ASSERT_EQ(d3[2], 6 + 2 * 4);
+  double spacing[3];
+  volume->GetSpacing(spacing);
+  EXPECT_EQ(spacing[0], 0.5);
+  EXPECT_EQ(spacing[2], 0.5) << "cubic voxels";
+  vtkDataArray* mask2 = image->GetPointData()->GetArray("TargetMask");
+  vtkDataArray* mask3 = volume->GetPointData()->GetArray("TargetMask");
+  ASSERT_NE(mask3, nullptr);
+  EXPECT_EQ(volume->GetPointData()->GetArray("Intensity"), nullptr);
+  const vtkIdType slice = vtkIdType(d2[0]) * d2[1];
+  vtkIdType inside = 0;
+  for (int k = 0; k < d3[2]; ++k)
+    for (vtkIdType p = 0; p < slice; ++p)
+    {
+      const bool in2 = mask2->GetComponent(p, 0) > 0.5;
+      const bool in3 = mask3->GetComponent(k * slice + p, 0) > 0.5;
+      EXPECT_EQ(in3, in2 && k >= 4 && k < 10) << "slice " << k << " pixel " << p;
+      inside += in3 ? 1 : 0;
+      if (in3 != (in2 && k >= 4 && k < 10))
+        return;
+    }
+  vtkDataArray* target = volume->GetFieldData()->GetArray("TargetVolume");
+  ASSERT_NE(target, nullptr);
+  EXPECT_DOUBLE_EQ(target->GetComponent(0, 0), double(inside) * 0.125);
+  EXPECT_EQ(volume->GetFieldData()->GetArray("TargetArea"), nullptr);
+  EXPECT_EQ(volume->GetFieldData()->GetArray("HoleCount")->GetComponent(0, 0), 1.0);
+  // The volume is what MaximumPixels limits.
+  vtkNew<vtkTextTargetSource> big;
+  big->SetText("O");
+  big->SetFontSize(40);
+  big->SetPadding(4);
+  big->SetDepth(6);
+  big->SetMaximumPixels(slice * 10);
+  MessageCatcher messages(big);
+  big->Update();
+  EXPECT_TRUE(messages.ErrorContains("more than MaximumPixels")) << messages.All();
 }

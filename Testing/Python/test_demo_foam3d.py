@@ -3,6 +3,7 @@ user to run it, from a working directory of its own with the user's
 environment (demo_run.py):
 
     <source>/scripts/demo --3d --foam 12 <source>/Data/Targets3D/torus.vti --out DIR
+    <source>/scripts/demo --3d --text BOB --out DIR
 
 then looks at what the user gets: the default demo's outputs (bubble.pvd
 and one .vtp per frame, field.vti, a picture per frame, final.png,
@@ -11,8 +12,12 @@ verdict (mode 3d-foam, 12 bubbles, the union's IoU >= 0.95 and Hausdorff
 <= 2 voxels, every bubble's volume within 1e-9 of its target in every
 frame: issue 19's goals), the last frame read back (12 bubbles by BubbleId,
 the torus's hole open: no bubble crosses the ring's axis), the pictures (the
-bubbles in several saturated colours, growing), and the argument error of
---3d --foam 0.
+bubbles in several saturated colours, growing), and the argument errors of
+--3d --foam 0 and --3d --text with a target. The 3D word: mode 3d-text, the
+union's goals, 15 bubbles (one per letter, three around each of the five
+counters of B, O, B), and every counter open: no vertex of the last frame
+lies more than a pixel inside a counter of the word's glyphs (Text Target at
+the demo's size, Depth 0).
 """
 import json
 import os
@@ -111,6 +116,63 @@ if len(frames) == n and n > 1:
 
 rc, text, _ = demo_run.run_demo(["--3d", "--foam", "0"], os.path.join(WORK, "bad"), CWD)
 check(rc == 2 and "at least 1" in text, "--3d --foam 0: exit status 2 (got %d) and a message with 'at least 1'" % rc)
+rc, text, _ = demo_run.run_demo(["--3d", TORUS, "--text", "Hi"], os.path.join(WORK, "bad"), CWD)
+check(rc == 2 and "extra argument" in text,
+      "--3d TARGET --text Hi: exit status 2 (got %d) and a message with 'extra argument'" % rc)
+
+
+def counters(word):
+    """The counters of `word` as Text Target draws it at the 3D demo's size
+    (Depth 0): background pixels not connected to the image's border."""
+    import paraview.simple as simple
+    import bubbleflow_pipeline as bf
+    bf.load_plugin()
+    t = simple.TextTarget(Text=word, FontSize=bf.TEXT_3D["FontSize"], Padding=bf.TEXT_3D["Padding"])
+    t.UpdatePipeline()
+    img = bf.fetch(t)
+    nx, ny, _ = img.GetDimensions()
+    inside = vtk_to_numpy(img.GetPointData().GetArray("TargetMask")).reshape(ny, nx) > 0
+    outside = np.zeros_like(inside)
+    stack = [(j, i) for j in range(ny) for i in (0, nx - 1)] + [(j, i) for i in range(nx) for j in (0, ny - 1)]
+    while stack:
+        j, i = stack.pop()
+        if 0 <= j < ny and 0 <= i < nx and not inside[j, i] and not outside[j, i]:
+            outside[j, i] = True
+            stack += [(j + 1, i), (j - 1, i), (j, i + 1), (j, i - 1)]
+    return ~inside & ~outside
+
+
+out = os.path.join(WORK, "text")
+rc, text, seconds = demo_run.run_demo(["--3d", "--text", "BOB"], out, CWD)
+check(rc == 0, "--3d --text BOB: exit status 0 (got %d) in %.0f s" % (rc, seconds))
+m = {}
+if os.path.isfile(os.path.join(out, "metrics.json")):
+    with open(os.path.join(out, "metrics.json")) as f:
+        m = json.load(f)
+check(m.get("mode") == "3d-text" and m.get("target") == "BOB" and m.get("bubble_count") == 15,
+      "metrics: mode 3d-text, the word BOB, 15 bubbles (%s, %s, %s)"
+      % (m.get("mode"), m.get("target"), m.get("bubble_count")))
+check(m.get("iou", 0) >= 0.95 and m.get("hausdorff_vox", 1e9) <= 2.0 and m.get("all_goals_met") is True
+      and max(m.get("track", {}).get("volume_error", [1])) <= 1e-9,
+      "the bubbles take the 3D word: IoU %.4f, Hausdorff %.2f voxels, volumes within 1e-9 in every frame"
+      % (m.get("iou", float("nan")), m.get("hausdorff_vox", float("nan"))))
+n = m.get("frames", 0)
+last = os.path.join(out, "bubble", "bubble_0_%d.vtp" % (n - 1))
+if check(os.path.isfile(last), "the 3D word's last frame %s" % os.path.basename(last)):
+    holes = counters("BOB")
+    # a pixel's margin: the counters' edge pixels may hold the films that bound them
+    core = holes.copy()
+    for dj, di in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+        core &= np.roll(holes, (dj, di), axis=(0, 1))
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(last)
+    r.Update()
+    xyz = vtk_to_numpy(r.GetOutput().GetPoints().GetData())
+    i = np.clip(np.rint(xyz[:, 0]).astype(int), 0, holes.shape[1] - 1)
+    j = np.clip(np.rint(xyz[:, 1]).astype(int), 0, holes.shape[0] - 1)
+    check(holes.sum() > 500 and not core[j, i].any(),
+          "the five counters stay open: no vertex inside a counter (%d counter pixels, %d vertices in "
+          "them)" % (holes.sum(), int(core[j, i].sum())))
 
 if failures:
     print("%d check(s) failed" % len(failures))

@@ -585,7 +585,7 @@ if m:
 
 for args, words in ((["--3d", "missing.vti"], "does not exist"),
                     (["--3d", os.path.join(TARGETS, "star.png")], "extension '.png'"),
-                    (["--3d", jack, "--text", "Hi"], "different demos")):
+                    (["--3d", jack, "--morph", "a.png,b.png"], "different demos")):
     rc, text, _ = run_demo(args, os.path.join(WORK, "bad"))
     check(rc == 2 and words in text, "%s: exit status 2 (got %d) and a message with '%s'"
           % (" ".join(args), rc, words))

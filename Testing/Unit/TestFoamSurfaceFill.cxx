@@ -2,7 +2,8 @@
  * @file TestFoamSurfaceFill.cxx
  * @brief Connected 3D bubbles filling a 3D target (issue 19):
  * FillVolumeWithFoam's centroidal Voronoi foam (target volumes add up to the
- * mask's, every bubble a ball, separate parts separate, a torus takeable),
+ * mask's, every bubble a ball, separate parts separate, a torus takeable
+ * and given three bubbles when asked for one),
  * its refusals, and control: the foam seeded at SeedScale 0.9 grows back
  * into elongated targets with the SolverParameters defaults, the driver
  * field on its outer films (goals: union IoU >= 0.95, Hausdorff <= 2
@@ -103,10 +104,15 @@ TEST(FoamSurfaceFill, TorusGetsBubblesAroundItsHole)
   ASSERT_TRUE(FillVolumeWithFoam(t.Grid, t.Mask, o, foam, targets, error)) << error;
   EXPECT_TRUE(ValidateFoam(foam, error)) << error;
   EXPECT_EQ(FoamBubbleCount(foam), 6);
-  // One bubble cannot go around the hole: refused, naming the way out.
+  // One bubble cannot go around the hole: a ring gets three (its genus
+  // times three), each a ball, as a 2D ring does.
   o.NumberOfBubbles = 1;
-  EXPECT_FALSE(FillVolumeWithFoam(t.Grid, t.Mask, o, foam, targets, error));
-  EXPECT_NE(error.find("ask for more bubbles"), std::string::npos) << error;
+  VolumeFoamReport report;
+  ASSERT_TRUE(FillVolumeWithFoam(t.Grid, t.Mask, o, foam, targets, error, &report)) << error;
+  EXPECT_EQ(report.Bubbles, 3);
+  EXPECT_EQ(FoamBubbleCount(foam), 3);
+  EXPECT_EQ(targets.size(), 3u);
+  EXPECT_TRUE(ValidateFoam(foam, error)) << error;
 }
 
 TEST(FoamSurfaceFill, SeparatePartsStaySeparate)
