@@ -19,6 +19,9 @@ target_link_libraries(BenchFoam PRIVATE BubbleFlow::FiltersCore benchmark::bench
 add_executable(BenchFoam3D BenchFoam3D.cxx)
 target_link_libraries(BenchFoam3D PRIVATE BubbleFlow::FiltersCore benchmark::benchmark)
 
+add_executable(BenchFoamOnTarget3D BenchFoamOnTarget3D.cxx)
+target_link_libraries(BenchFoamOnTarget3D PRIVATE BubbleFlow::FiltersCore benchmark::benchmark)
+
 add_executable(BenchSurfaceFlow BenchSurfaceFlow.cxx)
 target_link_libraries(BenchSurfaceFlow PRIVATE BubbleFlow::FiltersCore benchmark::benchmark)
 
