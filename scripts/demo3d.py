@@ -75,6 +75,11 @@ FILM_SPECULAR_POWER = 100.0
 # Connected bubbles: opaque enough for each bubble's colour, clear enough
 # for the walls inside.
 FOAM_OPACITY = 0.5
+# The camera's distance as a multiple of the target's bounding sphere (over
+# sin of half the view angle): 0.82 lets a compact target's sphere overfill
+# the view a little; a word is long and thin, and at 0.82 its end letters
+# leave the picture in the 3/4 view.
+WORD_FIT = 0.95
 
 
 def film_lut(target_volume):
@@ -88,13 +93,13 @@ def film_lut(target_volume):
     return lut
 
 
-def camera_3d(view, bounds):
+def camera_3d(view, bounds, fit=0.82):
     """A perspective camera from VIEW_DIRECTION that fits the sphere about
     `bounds` (the target surface's) with a small margin."""
     c = [0.5 * (bounds[2 * i] + bounds[2 * i + 1]) for i in range(3)]
     r = 0.5 * math.sqrt(sum((bounds[2 * i + 1] - bounds[2 * i]) ** 2 for i in range(3)))
     n = math.sqrt(sum(d * d for d in VIEW_DIRECTION))
-    dist = 0.82 * r / math.sin(math.radians(0.5 * VIEW_ANGLE))
+    dist = fit * r / math.sin(math.radians(0.5 * VIEW_ANGLE))
     view.CameraFocalPoint = c
     view.CameraPosition = [c[i] + dist * VIEW_DIRECTION[i] / n for i in range(3)]
     view.CameraViewUp = [0.0, 0.0, 1.0]
@@ -103,7 +108,7 @@ def camera_3d(view, bounds):
     view.CenterOfRotation = c
 
 
-def make_view_3d(p, size, target_volume, foam_bubbles=0):
+def make_view_3d(p, size, target_volume, foam_bubbles=0, fit=0.82):
     """The bubble (the preset's look; with foam_bubbles > 0 the foam's
     bubbles in their BubbleId colours) inside the target's surface (its
     TargetMask contour at 0.5, light gray, translucent) on a dark background."""
@@ -142,7 +147,7 @@ def make_view_3d(p, size, target_volume, foam_bubbles=0):
     bubble.Interpolation = "Gouraud"
 
     surface.UpdatePipeline()
-    camera_3d(view, surface.GetDataInformation().GetBounds())
+    camera_3d(view, surface.GetDataInformation().GetBounds(), fit)
     return view
 
 
@@ -371,7 +376,8 @@ def run_3d(args):
                % (bubbles, foam, bf.FOAM_SEED_SCALE_3D))
     else:
         soap_film(p, target_volume)
-    view = make_view_3d(p, [args.size, args.size], target_volume, bubbles)
+    view = make_view_3d(p, [args.size, args.size], target_volume, bubbles,
+                        WORD_FIT if word is not None else 0.82)
     track = {"time": [], "vertices": [], "volume_error": []}
     pvd = []
     centroids = []

@@ -6,7 +6,7 @@ Run through ./scripts/gallery (which installs, builds and starts this under
 pvpython and Xvfb). Usage:
   gallery.py [--out DIR] [--targets NAME ...] [--flow NAME]
              [--strip-frames N] [--gif-frames N] [--gif-size PX]
-             [--no-motion] [--no-morph] [--no-film3d] [--no-foam3d]
+             [--no-motion] [--no-morph] [--no-film3d] [--no-foam3d] [--no-word3d]
 
 Writes into DIR (default Data/Gallery/, the pictures README shows):
   gallery.png  every target of Data/Targets (sorted by name) in a grid: the
@@ -39,6 +39,11 @@ Writes into DIR (default Data/Gallery/, the pictures README shows):
                dark background): the seed and the relaxed foam side by side in
                FOAM3D_CELL px cells, labelled with t and the films' angles at
                the borders (skip with --no-foam3d)
+  word3d.png   a 3D word: WORD3D drawn by Text Target with Depth and taken by
+               connected 3D bubbles (one per letter, three around each counter),
+               the demo's look (scripts/demo3d.py): the seed and the bubbles at
+               WORD3D_TIME side by side, labelled with t, the bubbles and the
+               union's IoU (skip with --no-word3d)
   morph.png    the keyframed targets of Data/Examples/bubbleflow_morph.png.series
                (circle, heart, star; TargetInterpolation Linear): the seed, then
                for each keyframe the end of its hold (settled) and, between
@@ -110,6 +115,13 @@ FOAM3D_CELL = 400
 FOAM3D_VIEW_DIRECTION = (0.4, -0.8, 1.5)
 FOAM3D_FIT = 0.75          # the distance: the seed's bounding sphere over 0.75 of the view's height
 FOAM3D_TUBE_RADIUS = 0.022  # the borders' tubes, world units (radii ~ 1)
+# word3d.png: the word WORD3D extruded by Text Target (Depth) and taken by
+# connected 3D bubbles (bubbleflow_pipeline.build_text_pipeline_3d, as
+# ./scripts/demo --3d --text): the seed, each letter at 0.9 of its size, and
+# the bubbles at WORD3D_TIME, in demo3d's look (each bubble its own colour,
+# translucent, over the word's gray surface), in cells of FOAM3D_CELL px.
+WORD3D = "BOB"
+WORD3D_TIME = 30.0          # 300 steps: the volume ramp (20) over, the films settled
 GOLD = (1.0, 0.78, 0.15)
 
 # Layout in pixels (the checker's contract, see the docstring).
@@ -701,6 +713,47 @@ def make_foam3d(out, tmp):
     return dest, "%d x %d, %d frames" % (w, h, len(cells))
 
 
+
+def make_word3d(out, tmp):
+    """word3d.png: WORD3D as a 3D target taken by connected 3D bubbles, the
+    seed beside the bubbles at WORD3D_TIME; the volumes and the union's IoU
+    checked before the picture is written."""
+    start = time.time()
+    frames = 3
+    p = bf.build_text_pipeline_3d(WORD3D, flow_overrides={
+        "NumberOfFrames": frames, "StepsPerFrame": int(round(WORD3D_TIME / frames / 0.1))})
+    p.flow.UpdatePipelineInformation()
+    times = p.times
+    p.seed.UpdatePipeline()
+    bubbles = len(demo3d.bubble_volumes(bf.fetch(p.seed)))
+    if bubbles == 0:
+        raise RuntimeError("Foam Seed made no 3D foam for the word %s (see the error above)" % WORD3D)
+    view = demo3d.make_view_3d(p, [FOAM3D_CELL, FOAM3D_CELL], 0.0, bubbles, demo3d.WORD_FIT)
+    metrics = simple.BubbleShapeMetrics(Input=p.flow, Target=p.field)
+    cells, labels = [], []
+    for j, (t, what) in enumerate(((times[0], "the seed"), (times[-1], "taken"))):
+        p.flow.UpdatePipeline(t)
+        worst = demo3d.worst_volume_error(demo3d.bubble_volumes(bf.fetch(p.flow, t)))
+        if not worst < 1e-9:
+            raise RuntimeError("the 3D word's bubbles lost their volumes by t = %g (%.2g)" % (t, worst))
+        metrics.UpdatePipeline(t)
+        table = servermanager.Fetch(metrics)
+        iou = table.GetColumnByName("IoU").GetValue(0) if table.GetColumnByName("IoU") else float("nan")
+        cells.append(shoot(view, t, os.path.join(tmp, "word3d_%02d.png" % j), FOAM3D_CELL))
+        labels.append("t = %g   %s: %d bubbles, IoU %.3f" % (t, what, bubbles, iou))
+        bf.log("word3d: t = %g  IoU %.4f, volumes within %.1g" % (t, iou, worst))
+    if not iou >= 0.95:
+        raise RuntimeError("the 3D word %s was not taken (IoU %.3f at t = %g)" % (WORD3D, iou, times[-1]))
+    dest = os.path.join(out, "word3d.png")
+    title = "a 3D word: %s extruded, taken by %d connected bubbles, counters open" % (WORD3D, bubbles)
+    w, h = compose(cells, labels, FOAM3D_CELL, title, dest, len(cells))
+    simple.Delete(metrics)
+    simple.Delete(view)
+    for proxy in (p.flow, p.seed, p.field, p.reader):
+        simple.Delete(proxy)
+    bf.log("word3d: pair (%.1f s)" % (time.time() - start))
+    return dest, "%d x %d, %d frames" % (w, h, len(cells))
+
 def main(argv):
     ap = argparse.ArgumentParser(description="Render README's pictures of BubbleFlow.")
     ap.add_argument("--out", default=DEFAULT_OUT, help="output folder (default Data/Gallery/)")
@@ -716,6 +769,7 @@ def main(argv):
     ap.add_argument("--no-morph", action="store_true", help="do not write morph.png")
     ap.add_argument("--no-film3d", action="store_true", help="do not write film3d.png")
     ap.add_argument("--no-foam3d", action="store_true", help="do not write foam3d.png")
+    ap.add_argument("--no-word3d", action="store_true", help="do not write word3d.png")
     args = ap.parse_args(argv)
     if args.strip_frames < 2:
         return fail("--strip-frames must be at least 2 (got %d)" % args.strip_frames)
@@ -772,6 +826,8 @@ def main(argv):
             report(make_film3d(out, tmp))
         if not args.no_foam3d:
             report(make_foam3d(out, tmp))
+        if not args.no_word3d:
+            report(make_word3d(out, tmp))
     except (ValueError, RuntimeError) as e:
         return fail(str(e))
     finally:

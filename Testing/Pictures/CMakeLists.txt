@@ -16,7 +16,7 @@ endif ()
 set(pictures_temp "${BUBBLEFLOW_TEST_TEMP_DIR}/pictures")
 file(MAKE_DIRECTORY "${pictures_temp}/cwd")
 # Three targets (a round one, one with corners, the star) and a 6-frame GIF
-# keep the test near 20 s (plus about 15 s for the 3D foam of foam3d.png);
+# keep the test near 20 s (plus about 15 s for the 3D foam of foam3d.png and 30-60 s for the 3D word of word3d.png);
 # the full gallery is the same code per target.
 add_test(NAME Pictures.Gallery
   COMMAND ${PVPYTHON_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/check_gallery.py"
@@ -29,7 +29,7 @@ add_test(NAME Pictures.Gallery
   WORKING_DIRECTORY "${pictures_temp}/cwd")
 # RESOURCE_LOCK: concurrent `xvfb-run -a` calls can pick the same display
 # (see Testing/GUI/CMakeLists.txt).
-set_tests_properties(Pictures.Gallery PROPERTIES TIMEOUT 300 RESOURCE_LOCK bubbleflow_xvfb)
+set_tests_properties(Pictures.Gallery PROPERTIES TIMEOUT 600 RESOURCE_LOCK bubbleflow_xvfb)
 # scripts/gallery builds and uses build/ (BF_BUILD in scripts/common.sh); a
 # test of another build tree must run that tree's plugin, not configure and
 # build a second tree in build/.

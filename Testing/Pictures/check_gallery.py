@@ -2,9 +2,9 @@
 current working directory, with the environment ctest gives), then checks
 what a reader of README sees in the pictures it wrote (the gallery, the
 strip, the GIF, the moving-target strip motion.png, the morph strip
-morph.png, the 3D film strip film3d.png and the 3D foam pair foam3d.png);
-then checks that --no-motion, --no-morph, --no-film3d and --no-foam3d skip
-those four, and that a missing target fails with a message naming it and
+morph.png, the 3D film strip film3d.png, the 3D foam pair foam3d.png and
+the 3D word pair word3d.png); then checks that --no-motion, --no-morph,
+--no-film3d, --no-foam3d and --no-word3d skip those five, and that a missing target fails with a message naming it and
 writes nothing.
 
     pvpython check_gallery.py --gallery SOURCE/scripts/gallery --out DIR
@@ -357,6 +357,36 @@ def check_foam3d(path, text):
               "(%.2f < 3)" % (devs[0], devs[-1]))
 
 
+def check_word3d(path, text):
+    """word3d.png: the seed and the taken word, each the word's bubbles in
+    several saturated colours over the dark background, whole in the cell;
+    the bubbles grew from the seed (more coloured pixels), and the run's
+    log has the taken word's IoU at 0.95 or more."""
+    img = read_rgb(path)
+    n = FOAM3D_FRAMES
+    w = 2 * MARGIN + n * FOAM3D_CELL + (n - 1) * GAP
+    h = TITLE + MARGIN + FOAM3D_CELL + LABEL + MARGIN
+    if not check(img.shape[:2] == (h, w), "word3d.png is %d x %d for %d frames (got %d x %d)"
+                 % (w, h, n, img.shape[1], img.shape[0])):
+        return
+    coloured = []
+    for k in range(n):
+        cell = cell_of(img, k, FOAM3D_CELL, n).astype(int)
+        bg = np.abs(cell - FOAM3D_BACKGROUND).max(axis=2) <= 12
+        sat = (cell.max(axis=2) - cell.min(axis=2)) > 60
+        hues = np.unique((cell[sat] // 32).reshape(-1, 3), axis=0, return_counts=True)[1]
+        check(bg[:3].all() and bg[-3:].all(), "word3d frame %d: the dark background above and below, "
+              "the word whole in the frame" % k)
+        check((hues >= 200).sum() >= 6, "word3d frame %d: bubbles in at least six colours (%d)"
+              % (k, (hues >= 200).sum()))
+        coloured.append(int(sat.sum()))
+    check(coloured[1] > 1.05 * coloured[0], "word3d: the bubbles grew from the seed (%d to %d coloured px)"
+          % tuple(coloured))
+    ious = [float(m) for m in re.findall(r"word3d: t = \S+\s+IoU ([0-9.]+)", text)]
+    if check(len(ious) == n, "word3d: the run logged the IoU of %d frames (got %d)" % (n, len(ious))):
+        check(ious[-1] >= 0.95, "word3d: the taken word's union IoU %.4f >= 0.95" % ious[-1])
+
+
 def check_morph(path, series):
     """The morph: the seed inside the first target, each keyframe's settled
     frame with the bubble on that target's outline, the frames between two
@@ -436,15 +466,15 @@ def main(argv):
 
     cmd = [args.gallery, "--out", out, "--targets"] + args.targets + [
         "--flow", args.flow, "--gif-frames", str(args.gif_frames)]
-    rc, text = run(cmd, 240)
+    rc, text = run(cmd, 480)
     check(rc == 0, "scripts/gallery succeeded (exit status %s)" % rc)
     files = {f: os.path.join(out, f)
              for f in ("gallery.png", "strip.png", "flow.gif", "motion.png", "morph.png",
-                       "film3d.png", "foam3d.png")}
+                       "film3d.png", "foam3d.png", "word3d.png")}
     for f, path in files.items():
         there = os.path.isfile(path) and os.path.getsize(path) > 0
         check(there and ("wrote " + path) in text, "%s written and reported" % f)
-    for f in ("gallery.png", "strip.png", "motion.png", "morph.png", "film3d.png", "foam3d.png"):
+    for f in ("gallery.png", "strip.png", "motion.png", "morph.png", "film3d.png", "foam3d.png", "word3d.png"):
         if os.path.isfile(files[f]):
             check(os.path.getsize(files[f]) < 1024 * 1024, "%s is %d KB (< 1 MB)"
                   % (f, os.path.getsize(files[f]) // 1024))
@@ -462,17 +492,19 @@ def main(argv):
         check_film3d(files["film3d.png"])
     if os.path.isfile(files["foam3d.png"]):
         check_foam3d(files["foam3d.png"], text)
+    if os.path.isfile(files["word3d.png"]):
+        check_word3d(files["word3d.png"], text)
 
-    # --no-motion --no-morph --no-film3d --no-foam3d: the other pictures only
+    # --no-motion --no-morph --no-film3d --no-foam3d --no-word3d: the other pictures only
     # (one small target).
     skip_out = out + "-skip"
     shutil.rmtree(skip_out, ignore_errors=True)
     rc, text = run([args.gallery, "--out", skip_out, "--targets", "circle", "--flow", "circle",
                     "--gif-frames", "2", "--no-motion", "--no-morph", "--no-film3d",
-                    "--no-foam3d"], 120)
+                    "--no-foam3d", "--no-word3d"], 120)
     written = sorted(os.listdir(skip_out)) if os.path.isdir(skip_out) else []
     check(rc == 0 and written == ["flow.gif", "gallery.png", "strip.png"],
-          "--no-motion --no-morph --no-film3d --no-foam3d write gallery.png, strip.png and "
+          "--no-motion --no-morph --no-film3d --no-foam3d --no-word3d write gallery.png, strip.png and "
           "flow.gif only (exit status %s, wrote %s)" % (rc, written))
 
     # Bad input: a clear message, a failing exit status, nothing written.
