@@ -791,7 +791,8 @@ def main_3d(args, overrides, field_overrides, seed_overrides, presets, foams=())
             return 2
     rows = []
     if foams:
-        return finish_3d(args, run_foam_rows_3d(args, targets, foams, presets, overrides, field_overrides))
+        return finish_3d(args, run_foam_rows_3d(args, targets, foams, presets, overrides, field_overrides),
+                         "quality3d_foam_unseen" if args.unseen else "quality3d_foam")
     for path in targets:
         for preset in presets:
             info = {"target": os.path.splitext(os.path.basename(path))[0], "preset": preset, "kind": "3d"}
