@@ -33,15 +33,35 @@ namespace
 constexpr const char* kMaskName = "TargetMask";
 constexpr const char* kTargetAreaName = "TargetArea";
 
+/// False with `error` unless `offsets` holds one x, y, z triple per time (or none).
+bool OffsetsFit(const std::vector<double>& times, const std::vector<double>& offsets, std::string& error)
+{
+  if (offsets.empty() || offsets.size() == 3 * times.size())
+  {
+    return true;
+  }
+  std::ostringstream msg;
+  msg << "KeyframeOffsets has " << offsets.size() / 3 << " (x, y, z) triples but KeyframeTimes has "
+      << times.size() << " keyframes; give one x, y, z triple per keyframe time (" << 3 * times.size()
+      << " numbers; z is ignored for an image), or none for no translation";
+  error = msg.str();
+  return false;
+}
+
 /// The core track of the keyframe lists about `center`; false with `error`.
 bool BuildTrack(const std::vector<double>& times, const std::vector<double>& offsets,
   const std::vector<double>& degrees, const std::vector<double>& scales, bubbleflow::Vec2 center,
   int interpolation, bubbleflow::RigidMotionTrack& track, std::string& error)
 {
-  std::vector<bubbleflow::Vec2> xy(offsets.size() / 2);
+  // Offsets are x, y, z triples; an image moves in its plane (z ignored).
+  if (!OffsetsFit(times, offsets, error))
+  {
+    return false;
+  }
+  std::vector<bubbleflow::Vec2> xy(offsets.size() / 3);
   for (std::size_t k = 0; k < xy.size(); ++k)
   {
-    xy[k] = { offsets[2 * k], offsets[2 * k + 1] };
+    xy[k] = { offsets[3 * k], offsets[3 * k + 1] };
   }
   std::vector<double> radians(degrees.size());
   for (std::size_t k = 0; k < degrees.size(); ++k)
@@ -182,21 +202,24 @@ double vtkTargetMotion::GetKeyframeTime(int i) const
 
 void vtkTargetMotion::SetNumberOfKeyframeOffsets(int n)
 {
-  this->ResizeList(this->KeyframeOffsets, 2 * static_cast<std::size_t>(std::max(0, n)), 0.0);
+  this->ResizeList(this->KeyframeOffsets, 3 * static_cast<std::size_t>(std::max(0, n)), 0.0);
 }
 
-void vtkTargetMotion::SetKeyframeOffset(int i, double x, double y)
+void vtkTargetMotion::SetKeyframeOffset(int i, double x, double y, double z)
 {
-  const std::size_t k = 2 * static_cast<std::size_t>(std::max(0, i));
+  const std::size_t k = 3 * static_cast<std::size_t>(std::max(0, i));
   this->SetListValue(this->KeyframeOffsets, k, x, "KeyframeOffsets");
   this->SetListValue(this->KeyframeOffsets, k + 1, y, "KeyframeOffsets");
+  this->SetListValue(this->KeyframeOffsets, k + 2, z, "KeyframeOffsets");
 }
 
-void vtkTargetMotion::GetKeyframeOffset(int i, double offset[2]) const
+void vtkTargetMotion::GetKeyframeOffset(int i, double offset[3]) const
 {
   const bool in = i >= 0 && i < this->GetNumberOfKeyframeOffsets();
-  offset[0] = in ? this->KeyframeOffsets[2 * i] : 0.0;
-  offset[1] = in ? this->KeyframeOffsets[2 * i + 1] : 0.0;
+  for (int c = 0; c < 3; ++c)
+  {
+    offset[c] = in ? this->KeyframeOffsets[3 * i + c] : 0.0;
+  }
 }
 
 void vtkTargetMotion::SetNumberOfKeyframeAngles(int n)

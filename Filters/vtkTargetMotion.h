@@ -18,7 +18,8 @@
  * C1 monotone cubic spline that eases into and out of the holds). Before
  * the first and after the last keyframe the pose holds. An empty list of
  * offsets, angles or scales means 0, 0 or 1 at every keyframe; otherwise
- * each list has one entry (one x, y pair for offsets) per keyframe time.
+ * each list has one entry (one x, y, z triple for offsets; z is ignored for
+ * a single-slice image) per keyframe time.
  *
  * Output at the requested time t: the input's lattice (extent, origin,
  * spacing); every one-component point array moved by the pose: TargetMask
@@ -94,11 +95,12 @@ public:
   ///@}
 
   ///@{
-  /// Keyframe offsets (x, y), world units: none, or one per keyframe time.
+  /// Keyframe offsets (x, y, z), world units: none, or one triple per
+  /// keyframe time (z is ignored for a single-slice image).
   void SetNumberOfKeyframeOffsets(int n);
-  int GetNumberOfKeyframeOffsets() const { return static_cast<int>(this->KeyframeOffsets.size() / 2); }
-  void SetKeyframeOffset(int i, double x, double y);
-  void GetKeyframeOffset(int i, double offset[2]) const;
+  int GetNumberOfKeyframeOffsets() const { return static_cast<int>(this->KeyframeOffsets.size() / 3); }
+  void SetKeyframeOffset(int i, double x, double y, double z);
+  void GetKeyframeOffset(int i, double offset[3]) const;
   ///@}
 
   ///@{
@@ -149,7 +151,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   std::vector<double> KeyframeTimes;
-  std::vector<double> KeyframeOffsets; ///< x, y per keyframe
+  std::vector<double> KeyframeOffsets; ///< x, y, z per keyframe
   std::vector<double> KeyframeAngles;  ///< degrees
   std::vector<double> KeyframeScales;
   int Interpolation = LINEAR;

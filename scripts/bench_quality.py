@@ -308,7 +308,8 @@ def plot_iou(rows, paths, goal=GOALS["iou"][1]):
 # time unit) of the translation.
 TRACKING_MOTIONS = {
     "translate": {"KeyframeTimes": [0, 25, 35, 55, 65],
-                  "KeyframeOffsets": [0, 0, 0, 0, 20, 0, -20, 0, 0, 0], "KeyframeAngles": [],
+                  "KeyframeOffsets": [0, 0, 0, 0, 0, 0, 20, 0, 0, -20, 0, 0, 0, 0, 0],
+                  "KeyframeAngles": [],
                   "speed": 2.0, "start": 25.0, "end": 65.0},
     "rotate": {"KeyframeTimes": [0, 25, 45], "KeyframeOffsets": [],
                "KeyframeAngles": [0, 0, math.degrees(1.0)], "speed": 0.0, "start": 25.0, "end": 45.0},

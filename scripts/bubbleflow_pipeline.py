@@ -489,7 +489,7 @@ MORPH_BLEND = 10.0
 MOTION_CAPTURE = 30.0
 MOTION_KEYFRAMES = {
     "times": [0.0, 40.0, 80.0, 120.0],          # after the capture phase
-    "offsets": [0.0, 0.0, 30.0, 0.0, -30.0, 0.0, 0.0, 0.0],
+    "offsets": [0.0, 0.0, 0.0, 30.0, 0.0, 0.0, -30.0, 0.0, 0.0, 0.0, 0.0, 0.0],  # x, y, z
     "angles": [0.0, 0.0, 45.0, 45.0],
     "scales": [1.0, 1.0, 1.0, 1.0],
 }
@@ -613,7 +613,7 @@ def build_motion_pipeline(image_path, times=None, offsets=None, angles=None, sca
                           interpolation="Smooth", preset="default", flow_overrides=None,
                           field_overrides=None, capture=MOTION_CAPTURE):
     """A target moved by Target Motion: `times` (absolute; default
-    MOTION_KEYFRAMES' times after `capture`), `offsets` (x, y per keyframe),
+    MOTION_KEYFRAMES' times after `capture`), `offsets` (x, y, z per keyframe; z ignored for an image),
     `angles` (degrees), `scales`. p.extra["mask"] is a second Target Motion
     with the same keyframes (the moving mask for metrics and pictures)."""
     load_plugin()
@@ -633,7 +633,7 @@ def build_motion_pipeline(image_path, times=None, offsets=None, angles=None, sca
     for k, t in enumerate(times):
         kf = {"index": k, "time": float(t)}
         if offsets:
-            kf["offset"] = [float(offsets[2 * k]), float(offsets[2 * k + 1])]
+            kf["offset"] = [float(offsets[3 * k]), float(offsets[3 * k + 1])]
         if angles:
             kf["angle_deg"] = float(angles[k])
         if scales:

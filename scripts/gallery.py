@@ -84,7 +84,7 @@ DEFAULT_OUT = os.path.join(bf.ROOT, "Data", "Gallery")
 # frames of the strip (evenly spaced from the start to the end of the move).
 MOTION_TARGET = os.path.join(TARGETS_DIR, "star.png")
 MOTION_KEYFRAMES = {"KeyframeTimes": [0.0, 30.0, 90.0],
-                    "KeyframeOffsets": [0.0, 0.0, 0.0, 0.0, -30.0, 40.0],
+                    "KeyframeOffsets": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -30.0, 40.0, 0.0],
                     "KeyframeAngles": [0.0, 0.0, 45.0],
                     "KeyframeScales": [1.0, 1.0, 1.0],
                     "Interpolation": "Smooth"}

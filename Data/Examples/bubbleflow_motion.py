@@ -134,7 +134,7 @@ star = simple.TargetImageReader(registrationName="star.png", FileName=TARGET)
 # inside the 256 x 256 image (x 10 ... 195, y 60 ... 245).
 motion = simple.TargetMotion(registrationName="TargetMotion1", Input=star)
 motion.KeyframeTimes = [0.0, 30.0, 90.0]
-motion.KeyframeOffsets = [0.0, 0.0, 0.0, 0.0, -30.0, 40.0]
+motion.KeyframeOffsets = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -30.0, 40.0, 0.0]  # x, y, z per keyframe
 motion.KeyframeAngles = [0.0, 0.0, 45.0]
 motion.KeyframeScales = [1.0, 1.0, 1.0]
 motion.Interpolation = "Smooth"

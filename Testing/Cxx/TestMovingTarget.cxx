@@ -161,7 +161,7 @@ struct MovingPipeline
     }
     for (std::size_t k = 0; k < o.size(); ++k)
     {
-      this->Motion->SetKeyframeOffset(static_cast<int>(k), o[k].x, o[k].y);
+      this->Motion->SetKeyframeOffset(static_cast<int>(k), o[k].x, o[k].y, 0.0);
     }
     for (std::size_t k = 0; k < deg.size(); ++k)
     {
@@ -184,11 +184,11 @@ struct MovingPipeline
     for (int k = 0; k < m->GetNumberOfKeyframeTimes(); ++k)
     {
       m->SetKeyframeTime(k, this->Motion->GetKeyframeTime(k));
-      double o[2];
+      double o[3];
       this->Motion->GetKeyframeOffset(k, o);
       if (k < m->GetNumberOfKeyframeOffsets())
       {
-        m->SetKeyframeOffset(k, o[0], o[1]);
+        m->SetKeyframeOffset(k, o[0], o[1], o[2]);
       }
       if (k < m->GetNumberOfKeyframeAngles())
       {

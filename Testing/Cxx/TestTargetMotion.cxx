@@ -112,7 +112,7 @@ struct Motion
     this->Filter->SetNumberOfKeyframeOffsets(static_cast<int>(o.size()));
     for (std::size_t k = 0; k < o.size(); ++k)
     {
-      this->Filter->SetKeyframeOffset(static_cast<int>(k), o[k][0], o[k][1]);
+      this->Filter->SetKeyframeOffset(static_cast<int>(k), o[k][0], o[k][1], 0.0);
     }
   }
   void Angles(const std::vector<double>& a)

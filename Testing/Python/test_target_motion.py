@@ -9,6 +9,9 @@ import sys
 
 import bubbleflow_pipeline as bf
 from paraview import simple, servermanager
+from vtkmodules.util.misc import calldata_type
+from vtkmodules.util.vtkConstants import VTK_STRING
+from vtkmodules.vtkCommonCore import vtkCommand
 
 failures = []
 
@@ -28,7 +31,7 @@ reader = simple.TargetImageReader(FileName=os.path.join(bf.ROOT, "Data", "Target
 # still until 25 (the bubble takes the square), then 30 px right and 15 degrees
 # counter-clockwise by 45: 1.5 px and 0.75 degree per time unit
 motion = simple.TargetMotion(Input=reader, KeyframeTimes=[0, 25, 45],
-                             KeyframeOffsets=[0, 0, 0, 0, 30, 0], KeyframeAngles=[0, 0, 15],
+                             KeyframeOffsets=[0, 0, 0, 0, 0, 0, 30, 0, 0], KeyframeAngles=[0, 0, 15],
                              KeyframeScales=[1, 1, 1])
 motion.UpdatePipelineInformation()
 time_range = list(motion.GetProperty("TimeRange"))
@@ -63,7 +66,7 @@ cx, cy = sx / n, sy / n
 # field at its first keyframe, the metrics' target at t) would give both the
 # last one asked.
 moving_mask = simple.TargetMotion(Input=reader, KeyframeTimes=[0, 25, 45],
-                                  KeyframeOffsets=[0, 0, 0, 0, 30, 0], KeyframeAngles=[0, 0, 15],
+                                  KeyframeOffsets=[0, 0, 0, 0, 0, 0, 30, 0, 0], KeyframeAngles=[0, 0, 15],
                                   KeyframeScales=[1, 1, 1])
 metrics = simple.BubbleShapeMetrics(Input=flow, Target=moving_mask)
 iou_at = {}
@@ -93,6 +96,22 @@ metrics.UpdatePipeline(40.0)
 iou_without = servermanager.Fetch(metrics).GetColumnByName("IoU").GetValue(0)
 check(iou_without < iou_at[40.0] - 0.01, "without the feed-forward the bubble lags behind (IoU %.4f, "
       "%.4f with it)" % (iou_without, iou_at[40.0]))
+
+# Offsets are (x, y, z) triples: a list of x, y pairs (4 numbers for 2
+# keyframes, not a multiple of 3) is refused with a message saying so.
+pairs = simple.TargetMotion(Input=reader, KeyframeTimes=[0, 25], KeyframeOffsets=[0, 0, 30, 0])
+pair_errors = []
+
+
+@calldata_type(VTK_STRING)
+def on_pair_error(obj, event, message):
+    pair_errors.append(str(message))
+
+
+pairs.GetClientSideObject().AddObserver(vtkCommand.ErrorEvent, on_pair_error)
+pairs.UpdatePipeline(10.0)
+check(any("(x, y, z) triples" in m for m in pair_errors),
+      "offsets given as x, y pairs are refused naming the triples (%s)" % pair_errors)
 
 if failures:
     print("%d failure(s)" % len(failures))
