@@ -47,6 +47,13 @@ void ShareOut(std::vector<double>& shares, double total)
     v *= total / sum;
   }
 }
+
+/// Each bubble's share of a changing target's area: its weight over the sum.
+std::vector<double> FoamShares(std::vector<double> weights)
+{
+  ShareOut(weights, 1.0);
+  return weights;
+}
 } // namespace
 
 namespace
@@ -734,7 +741,14 @@ bool vtkBubbleFlowFilter::LoadBubbles(
     {
       ShareOut(net.TargetArea, staticField->TargetArea);
     }
-    return report(I.Simulation.SetNetwork(net, error));
+    if (!I.Simulation.SetNetwork(net, error))
+    {
+      return report(false);
+    }
+    // A changing target: each bubble follows its share of the target's area
+    // at the time, in proportion to its own TargetArea (Foam Seed's).
+    return report(!(temporal && followField) ||
+      I.Simulation.Foam().SetAreaShares(FoamShares(net.TargetArea), error));
   }
 
   std::vector<std::vector<Vec2>> loops;
@@ -760,16 +774,21 @@ bool vtkBubbleFlowFilter::LoadBubbles(
     weight[k] = seedWeights ? seedAreas[k] : bubbleflow::SignedArea(loops[k]);
     total += weight[k];
   }
-  if (loops.size() > 1 && !temporal)
+  if (loops.size() > 1)
   {
     // Separate bubbles as a network without junctions: the foam solver keeps
     // them from crossing and merges them into shared walls where they touch.
+    // Under a changing target each follows its share of the target's area.
     std::vector<double> targets(loops.size(), 0.0);
     for (std::size_t k = 0; k < loops.size(); ++k)
     {
-      targets[k] = followField ? weight[k] / total * staticField->TargetArea : 0.0;
+      targets[k] = followField && staticField ? weight[k] / total * staticField->TargetArea : 0.0;
     }
-    return report(I.Simulation.SetNetwork(bubbleflow::NetworkFromLoops(loops, targets), error));
+    if (!I.Simulation.SetNetwork(bubbleflow::NetworkFromLoops(loops, targets), error))
+    {
+      return report(false);
+    }
+    return report(!(temporal && followField) || I.Simulation.Foam().SetAreaShares(FoamShares(weight), error));
   }
   for (std::size_t k = 0; k < loops.size(); ++k)
   {

@@ -19,14 +19,17 @@
  *    junctions. With a DriverField each gets its share of the field's
  *    TargetArea, in proportion to the input's TargetArea cell array (Bubble
  *    Seed writes one per bubble: one per letter of a word) or else to its
- *    own area. (With a DriverField that changes in time, several loops run
- *    as separate curves, without contact.)
+ *    own area. With a DriverField that changes in time (a file series, a
+ *    morph, Text Target words in time, Target Motion) each bubble follows
+ *    that share of the field's TargetArea at the time, ramped over
+ *    AreaRampTime as one bubble's area is, contact and walls kept.
  *  - a film network (a cell array Regions, 2 components: the bubble on the
  *    left and on the right of each polyline, -1 outside): films whose end
  *    points are shared point ids, as Foam Seed writes them (FoamSolver:
  *    tension on every film, 120 degree junctions, one pressure per bubble
  *    keeping every area exact, T1 transitions); field data TargetArea gives
- *    each bubble's area (scaled to the field's TargetArea with a field).
+ *    each bubble's area (scaled to the field's TargetArea with a field;
+ *    with a field that changes in time, each bubble follows its share of it).
  *    Only the outside films feel the driving force; inner walls are free.
  *  - 3D: triangles spread in z (ParaView's Sphere, an STL, Bubble Seed with
  *    Dimension 3): closed surfaces (SurfaceSolver: tension sigma H n over

@@ -70,6 +70,7 @@ bool FoamSolver::SetNetwork(const FoamNetwork& net, std::string& error)
     this->Net.V.assign(this->Net.X.size(), Vec2{});
   }
   this->StartArea = RegionAreas(this->Net);
+  this->Shares.clear();
   this->CurvatureData.assign(this->Net.X.size(), 0.0);
   this->DriveData.assign(this->Net.X.size(), Vec2{});
   this->Lambda.assign(this->Net.RegionCount(), 0.0);
@@ -95,6 +96,27 @@ bool FoamSolver::SetNetwork(const FoamNetwork& net, std::string& error)
   return true;
 }
 
+bool FoamSolver::SetAreaShares(const std::vector<double>& shares, std::string& error)
+{
+  if (shares.size() != this->Net.RegionCount())
+  {
+    error = "the foam has " + std::to_string(this->Net.RegionCount()) + " bubbles but " +
+      std::to_string(shares.size()) + " area shares were given; give one share per bubble";
+    return false;
+  }
+  for (std::size_t r = 0; r < shares.size(); ++r)
+  {
+    if (!(shares[r] > 0.0) || !std::isfinite(shares[r]))
+    {
+      error = "bubble " + std::to_string(r) + " has area share " + std::to_string(shares[r]) +
+        "; every share of the target's area must be positive and finite";
+      return false;
+    }
+  }
+  this->Shares = shares;
+  return true;
+}
+
 double FoamSolver::CurrentTargetArea(int region) const
 {
   return this->TargetAreaAt(region, this->CurrentTime);
@@ -106,8 +128,15 @@ double FoamSolver::TargetAreaAt(int region, double t) const
   {
     return 0.0;
   }
-  const double target = this->Net.TargetArea[region];
   const double T = this->Params.AreaRampTime;
+  if (this->Target && !this->Shares.empty())
+  {
+    // As BubbleSolver::TargetAreaAt: RampedArea is affine in its start area,
+    // so a share of it ramps from this bubble's own start to its share.
+    const double s = this->Shares[region];
+    return s * this->Target->RampedArea(t, this->StartArea[region] / s, T);
+  }
+  const double target = this->Net.TargetArea[region];
   if (T <= 0.0 || t >= T)
   {
     return target;

@@ -149,6 +149,17 @@ public:
   /// AreaRampTime, as in BubbleSolver. False (solver unchanged) with `error`
   /// on bad input.
   bool SetNetwork(const FoamNetwork& net, std::string& error);
+  /// Each region follows its share of a changing target's area
+  /// (BubbleSolver::AddLoopFollowingTarget for every bubble at once): while
+  /// a target is set, region r's area is shares[r] x the target's
+  /// RampedArea, ramped from its own area at t = 0 and through every jump
+  /// of the target's area over AreaRampTime; without a target, the
+  /// network's TargetArea as before. Call after SetNetwork (which clears
+  /// the shares). False (nothing changed) with `error` unless there is one
+  /// positive finite share per region; the shares need not sum to 1.
+  bool SetAreaShares(const std::vector<double>& shares, std::string& error);
+  /// The shares of SetAreaShares (empty: the regions keep their TargetArea).
+  const std::vector<double>& AreaShares() const { return this->Shares; }
 
   /// Advances one time step. On failure LastError() says why.
   Status Step();
@@ -274,6 +285,7 @@ private:
   const TargetFieldProvider* Target{ nullptr };
   FoamNetwork Net;
   std::vector<double> StartArea;
+  std::vector<double> Shares; ///< per region: its share of a changing target's area (empty: none)
   std::vector<double> CurvatureData;
   std::vector<Vec2> DriveData;
   std::vector<double> Lambda;  ///< per region: pressure x dt^2 of the last step
