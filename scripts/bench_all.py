@@ -82,7 +82,7 @@ SECTIONS = {
     "remedies": ("docs/validation.md", remedies_commands(), remedies_table,
                  "the remedies of the method, each a property of the flow or the seed"),
     "tracking": ("docs/moving-targets.md",
-                 [["./scripts/bench-quality", "--tracking", "--out", "{out}"]],
+                 [["./scripts/bench-quality", "--tracking", "--foam", "6,12", "--out", "{out}"]],
                  "{out}/tracking.md", "moving targets: IoU during the motion, centroid lag"),
     "quality3d": ("docs/validation.md",
                   [["./scripts/bench-quality", "--3d", "--out", "{out}"]],

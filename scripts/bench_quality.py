@@ -40,7 +40,10 @@ mean over the frames from 3 time units after the motion starts), the area
 centroid's lag behind the target's (mean, px) against the theory gamma u /
 V_f of a bubble damped on its absolute velocity (and its discrete-time value,
 with the damping rate (1 - exp(-gamma dt)) / dt of a step), and the wall
-time. Writes tracking.json and tracking.md.
+time. With --foam N[,N...], foam rows too (variant "foam N"): N bubbles of
+Foam Seed (SeedScale 0.9, as ./scripts/demo --foam) on the same moving
+targets with the defaults, judged by the union of the bubbles (IoU, and the
+lag of the union's area centroid). Writes tracking.json and tracking.md.
 
 --3d instead runs 3D targets (issue 13): every Data/Targets3D/*.vti, or the
 .vti / .stl / .obj / .ply targets given (bubbleflow_pipeline.build_pipeline_3d:
@@ -318,8 +321,9 @@ TRACKING_VARIANTS = (("feed-forward", "default", {}),
                      ("paper", "paper", {}))
 
 
-def run_tracking(path, motion_name, variant):
-    """One moving-target row (see --tracking)."""
+def run_tracking(path, motion_name, variant, bubbles=0):
+    """One moving-target row (see --tracking); `bubbles` > 0: a foam of that
+    many bubbles (Foam Seed at bf.FOAM_SEED_SCALE) judged by its union."""
     start = time.time()
     label, preset, extra = variant
     motion = TRACKING_MOTIONS[motion_name]
@@ -330,7 +334,11 @@ def run_tracking(path, motion_name, variant):
     field = simple.ImageToDriverField(Input=moving)
     for k, v in cfg["field"].items():
         setattr(field, k, v)
-    seed = simple.BubbleSeedOnTarget(Input=field)
+    if bubbles > 0:
+        seed = simple.FoamSeedOnTarget(Input=field, NumberOfBubbles=int(bubbles), SeedScale=bf.FOAM_SEED_SCALE)
+        extra = dict(extra, OutputMode="Bubbles")
+    else:
+        seed = simple.BubbleSeedOnTarget(Input=field)
     flow = simple.BubbleFlow(Input=seed, DriverField=field)
     for k, v in dict(cfg["flow"], **extra).items():
         setattr(flow, k, v)
@@ -357,7 +365,7 @@ def run_tracking(path, motion_name, variant):
                 simple.Delete(proxy)
             raise RuntimeError("the simulation stopped before t = %g (its error above)" % t)
         ious.append(column.GetValue(0))
-        (bx, by), _ = bf.area_centroid(loops[0])
+        (bx, by) = bf.union_centroid(loops) if bubbles > 0 else bf.area_centroid(loops[0])[0]
         mask.UpdatePipeline(t)
         fd = servermanager.Fetch(mask).GetFieldData()
         pose, vel = fd.GetArray("TargetMotionPose"), fd.GetArray("TargetMotionVelocity")
@@ -402,11 +410,14 @@ def main_tracking(args):
     names = args.targets or [os.path.join(bf.ROOT, "Data", "Targets", n + ".png")
                              for n in ("circle", "ellipse", "square", "star", "heart")]
     rows = []
+    foams = [int(n) for n in args.foam.split(",") if n] if args.foam else []
     for path in names:
         for motion_name in ("translate", "rotate"):
-            for variant in TRACKING_VARIANTS:
+            runs = [(v, 0) for v in TRACKING_VARIANTS] + [
+                (("foam %d" % n, "default", {}), n) for n in foams]
+            for variant, bubbles in runs:
                 try:
-                    r = run_tracking(path, motion_name, variant)
+                    r = run_tracking(path, motion_name, variant, bubbles)
                 except RuntimeError as e:
                     r = {"target": os.path.splitext(os.path.basename(path))[0], "motion": motion_name,
                          "variant": variant[0], "failed": str(e)}
@@ -899,6 +910,12 @@ def main(argv):
         return main_3d(args, parse_overrides(args.set), parse_overrides(args.field_set),
                        parse_overrides(args.seed_set), presets, foams)
     if args.tracking:
+        try:
+            foams = [int(n) for n in args.foam.split(",") if n] if args.foam else []
+        except ValueError:
+            ap.error("--foam takes bubble counts separated by commas (--foam 6,12), got '%s'" % args.foam)
+        if any(n < 1 for n in foams):
+            ap.error("--foam needs bubble counts of at least 1, got '%s'" % args.foam)
         os.makedirs(args.out, exist_ok=True)
         bf.load_plugin()
         return main_tracking(args)

@@ -558,12 +558,14 @@ def write_morph_series(path, images, hold=MORPH_HOLD, blend=MORPH_BLEND):
 
 
 def build_temporal_pipeline(target, seed_target, preset="default", interpolation=None,
-                            flow_overrides=None, field_overrides=None, end_time=None):
+                            flow_overrides=None, field_overrides=None, end_time=None, bubbles=0):
     """Image To Driver Field -> Bubble Flow on a temporal `target` proxy (a
     series reader, Target Motion, Text Target, ...), the seed placed on
     `seed_target` (a still image proxy: the first keyframe; None: the field
     itself, read at its first time). The frames reach
     `end_time` (default: the field's time range, CoverFieldTimeRange).
+    `bubbles` > 0: a foam of that many bubbles (Foam Seed On Target at
+    FOAM_SEED_SCALE, Bubble Flow in Bubbles mode) instead of one bubble.
     Returns (field, seed, flow)."""
     load_plugin()
     cfg = PRESETS[preset]
@@ -572,8 +574,15 @@ def build_temporal_pipeline(target, seed_target, preset="default", interpolation
     field.MaskArray = ["POINTS", "TargetMask"]
     for k, v in dict(cfg["field"], **(field_overrides or {})).items():
         setattr(field, k, v)
-    seed = simple.BubbleSeedOnTarget(Input=seed_target if seed_target is not None else field)
+    seed_input = seed_target if seed_target is not None else field
+    if bubbles > 0:
+        seed = simple.FoamSeedOnTarget(Input=seed_input, NumberOfBubbles=int(bubbles),
+                                       SeedScale=FOAM_SEED_SCALE)
+    else:
+        seed = simple.BubbleSeedOnTarget(Input=seed_input)
     flow = simple.BubbleFlow(Input=seed, DriverField=field)
+    if bubbles > 0:
+        flow.OutputMode = "Bubbles"
     if interpolation is not None:
         flow.TargetInterpolation = interpolation
     for k, v in dict(cfg["flow"], **(flow_overrides or {})).items():
@@ -611,11 +620,12 @@ def build_morph_pipeline(images, series_path, hold=MORPH_HOLD, blend=MORPH_BLEND
 
 def build_motion_pipeline(image_path, times=None, offsets=None, angles=None, scales=None,
                           interpolation="Smooth", preset="default", flow_overrides=None,
-                          field_overrides=None, capture=MOTION_CAPTURE):
+                          field_overrides=None, capture=MOTION_CAPTURE, bubbles=0):
     """A target moved by Target Motion: `times` (absolute; default
     MOTION_KEYFRAMES' times after `capture`), `offsets` (x, y per keyframe),
     `angles` (degrees), `scales`. p.extra["mask"] is a second Target Motion
-    with the same keyframes (the moving mask for metrics and pictures)."""
+    with the same keyframes (the moving mask for metrics and pictures);
+    `bubbles` > 0: a foam of that many bubbles (build_temporal_pipeline)."""
     load_plugin()
     if times is None:
         times = [capture + t for t in MOTION_KEYFRAMES["times"]]
@@ -628,7 +638,7 @@ def build_motion_pipeline(image_path, times=None, offsets=None, angles=None, sca
     reader = simple.TargetImageReader(FileName=os.path.abspath(image_path))
     motion = simple.TargetMotion(Input=reader, **track)
     field, seed, flow = build_temporal_pipeline(motion, None, preset, None, flow_overrides,
-                                                field_overrides, end_time=times[-1])
+                                                field_overrides, end_time=times[-1], bubbles=bubbles)
     keyframes = []
     for k, t in enumerate(times):
         kf = {"index": k, "time": float(t)}

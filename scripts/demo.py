@@ -5,7 +5,7 @@ pvpython and Xvfb). Usage:
 
     demo.py [TARGET_IMAGE] [--out DIR] [--preset NAME]
     demo.py --morph A.png,B.png[,C.png...] [--hold T] [--blend T] [--interpolation hold|linear]
-    demo.py --motion [TARGET_IMAGE] [--interpolation smooth|linear]
+    demo.py --motion [TARGET_IMAGE] [--interpolation smooth|linear] [--foam N]
     demo.py --3d [TARGET.vti|.stl|.obj|.ply]
     demo.py --3d --foam N [TARGET.vti|.stl|.obj|.ply]
     demo.py --3d --text WORD
@@ -22,7 +22,9 @@ output folder gives the reader those times), judged at the end of each hold
 against that keyframe's own image. --motion: a target (default star.png)
 moved along a keyframed path by Target Motion after a capture phase, judged
 at each keyframe and tracked every frame (IoU with the moving mask, centroid
-lag). Both write the default demo's outputs, with metrics per keyframe.
+lag); with --foam N, a foam of N bubbles (Foam Seed, as --foam) follows it,
+judged by the union of its bubbles. Both write the default demo's outputs,
+with metrics per keyframe.
 """
 import argparse
 import math
@@ -135,7 +137,8 @@ def parse_args(argv):
 
     # --3d --foam N and --3d --text WORD are 3D demos: N connected 3D
     # bubbles, a 3D word of connected bubbles (demo3d.py).
-    foam_2d = args.foam if args.three_d is None else None
+    # --foam N --motion: a foam of N bubbles on the moving target.
+    foam_2d = args.foam if args.three_d is None and args.motion is None else None
     text_2d = args.text if args.three_d is None else None
     modes = [name for name, value in (("--morph", args.morph), ("--motion", args.motion),
                                       ("--foam", foam_2d), ("--text", text_2d),
@@ -191,6 +194,8 @@ def parse_args(argv):
             ap.error("give the --motion target once (--motion TARGET), got '%s' and '%s'"
                      % (args.motion, args.target))
         args.target = args.motion or args.target or bf.DEFAULT_TARGET
+        if args.foam is not None and args.foam < 1:
+            ap.error("--foam needs a number of bubbles of at least 1 (--foam 6 --motion), got %d" % args.foam)
         args.interpolation = (args.interpolation or "smooth").lower()
         if args.interpolation not in ("smooth", "linear"):
             ap.error("--interpolation for --motion is smooth or linear, got '%s'" % args.interpolation)
@@ -475,7 +480,9 @@ def run_motion(args):
     start = time.time()
 
     interpolation = {"smooth": "Smooth", "linear": "Linear"}[args.interpolation]
-    p = bf.build_motion_pipeline(args.target, interpolation=interpolation, preset=args.preset)
+    bubbles = args.foam or 0
+    p = bf.build_motion_pipeline(args.target, interpolation=interpolation, preset=args.preset,
+                                 bubbles=bubbles)
     image, mask = p.extra["image"], p.extra["mask"]
     image.UpdatePipeline()
     if image.GetDataInformation().GetNumberOfPoints() == 0:
@@ -494,7 +501,7 @@ def run_motion(args):
     bf.log("target %s moving (%s) from t = %g to %g, %d frames"
            % (os.path.basename(args.target), interpolation, capture, p.keyframes[-1]["time"],
               len(times)))
-    view = make_view(p, [args.size, args.size], mask)
+    view = make_view(p, [args.size, args.size], mask, bubbles=bubbles)
     probe = simple.BubbleShapeMetrics(Input=p.flow, Target=mask)
 
     judged = {}
@@ -509,7 +516,7 @@ def run_motion(args):
         loops = render_frame(view, p.flow, t, out, k, args.size)
         if loops is None:
             return 1
-        (bx, by), _ = bf.area_centroid(loops[0])
+        (bx, by) = bf.union_centroid(loops) if bubbles else bf.area_centroid(loops[0])[0]
         row = metrics_row(probe, t)
         (cx, cy), offset, angle, scale = bf.motion_pose(mask, t)
         lag = (bx - cx, by - cy)
@@ -568,6 +575,7 @@ def run_motion(args):
     metrics = {
         "mode": "motion",
         "target": os.path.abspath(args.target),
+        "requested_bubbles": bubbles or 1,
         "interpolation": args.interpolation,
         "preset": args.preset,
         "capture_time": capture,
@@ -589,6 +597,15 @@ def run_motion(args):
         "wall_time_s": time.time() - start,
         "animation": movie,
     }
+    if bubbles > 0:
+        # a foam: the union judged as above, plus every bubble's own area
+        areas = bf.bubble_areas(bf.fetch(p.flow, times[-1]))
+        metrics["bubbles"] = len(areas)
+        metrics["bubble_areas"] = [{"bubble": k, "area": a, "target_area": ta,
+                                    "area_error": abs(a - ta) / ta if ta else float("nan")}
+                                   for k, (a, ta) in enumerate(areas)]
+        metrics["max_bubble_area_error"] = max(e["area_error"] for e in metrics["bubble_areas"]) \
+            if areas else float("nan")
     bf.write_json(os.path.join(out, "metrics.json"), metrics)
     bf.log("done in %.1f s: %d of %d keyframes meet the goals; tracking after t = %g: min IoU %.4f, "
            "max centroid lag %.3f px -> %s"

@@ -6,6 +6,7 @@ build):
     <source>/scripts/demo --morph circle.png,star.png,heart.png --out DIR
     <source>/scripts/demo --motion --out DIR
     <source>/scripts/demo --foam 6 --out DIR
+    <source>/scripts/demo --foam 6 --motion --out DIR
     <source>/scripts/demo --text Hello --out DIR
     <source>/scripts/demo --3d --out DIR          (Data/Targets3D/jack.vti)
     <source>/scripts/demo --3d egg.stl --out DIR  (an STL written here by ParaView)
@@ -345,6 +346,30 @@ def check_many(label, m, bubbles):
           % (label, m.get("max_bubble_area_error", float("nan"))))
 
 
+# --- ./scripts/demo --foam 6 --motion: a foam on the moving target ------------------
+out = os.path.join(WORK, "foam_motion")
+rc, text, walls["foam motion"] = run_demo(["--foam", "6", "--motion"], out)
+check(rc == 0, "--foam 6 --motion: exit status 0 (got %d)" % rc)
+m = load_metrics("--foam 6 --motion", out)
+if m:
+    check(m.get("mode") == "motion" and m.get("requested_bubbles") == 6 and
+          os.path.basename(m.get("target", "")) == "star.png",
+          "--foam 6 --motion: metrics say mode motion, 6 bubbles, star.png (the default)")
+    check(m.get("bubbles") == 6, "--foam 6 --motion: 6 bubbles in the last frame (got %s)" % m.get("bubbles"))
+    kfs = m.get("keyframes", [])
+    check(len(kfs) == 4, "--foam 6 --motion: one metrics entry per keyframe (%d)" % len(kfs))
+    check_keyframe_goals("--foam 6 --motion", kfs)
+    tr = m.get("tracking", {})
+    check(tr.get("min_iou", 0) >= 0.97, "--foam 6 --motion: min union IoU with the moving mask after "
+          "capture %.4f >= 0.97" % tr.get("min_iou", float("nan")))
+    check(tr.get("max_centroid_lag_px", 1e9) <= 0.5, "--foam 6 --motion: max centroid lag of the union "
+          "%.3f px <= 0.5" % tr.get("max_centroid_lag_px", float("nan")))
+    check(len(m.get("bubble_areas", [])) == 6 and m.get("max_bubble_area_error", 1) < 1e-6,
+          "--foam 6 --motion: every bubble keeps its target area (worst relative error %.2e)"
+          % m.get("max_bubble_area_error", float("nan")))
+    check(m.get("all_goals_met") is True, "--foam 6 --motion: all_goals_met")
+    check_outputs("--foam 6 --motion", out, m, bubbles=6)
+
 out = os.path.join(WORK, "foam")
 rc, text, walls["foam"] = run_demo(["--foam", "6"], out)
 check(rc == 0, "--foam 6: exit status 0 (got %d)" % rc)
@@ -590,7 +615,8 @@ for args, words in ((["--3d", "missing.vti"], "does not exist"),
     check(rc == 2 and words in text, "%s: exit status 2 (got %d) and a message with '%s'"
           % (" ".join(args), rc, words))
 
-for args, words in ((["--foam", "0"], "at least 1"), (["--text", " "], "empty"),
+for args, words in ((["--foam", "0"], "at least 1"), (["--foam", "0", "--motion"], "at least 1"),
+                    (["--text", " "], "empty"),
                     (["--foam", "3", "--morph", "a.png,b.png"], "different demos"),
                     (["--text", "Hi", "star.png"], "extra argument")):
     rc, text, _ = run_demo(args, os.path.join(WORK, "bad"))
