@@ -396,3 +396,38 @@ TEST(FoamMovingTarget, AWordWithMorePartsKeepsTheBubbles)
   EXPECT_LE(j.WorstArea, MaxBubbleAreaError);
   EXPECT_NEAR(TotalTarget(out) / area, 1.0, 1e-9);
 }
+
+// A frame of a foam on a changing target depends only on its time, not on
+// the order frames are asked for: after t = 90 (replayed from a snapshot),
+// t = 40 is bit for bit the t = 40 of a fresh run.
+TEST(FoamMovingTarget, FramesAreIdenticalWhateverTheRequestOrder)
+{
+  std::vector<vtkSmartPointer<vtkImageData>> images = { ReadTarget("circle"), ReadTarget("star") };
+  vtkNew<SeriesSource> series;
+  series->SetKeyframes(images);
+  auto frameAt = [&](const std::vector<double>& times) {
+    FoamPipeline p(series, images[0], 6, vtkBubbleFlowFilter::LINEAR);
+    vtkPolyData* out = nullptr;
+    for (double t : times)
+    {
+      out = p.At(t);
+    }
+    auto copy = vtkSmartPointer<vtkPolyData>::New();
+    copy->DeepCopy(out);
+    return copy;
+  };
+  vtkSmartPointer<vtkPolyData> fresh = frameAt({ 40.0 });
+  vtkSmartPointer<vtkPolyData> replayed = frameAt({ 90.0, 40.0 });
+  ASSERT_GT(fresh->GetNumberOfPoints(), 0);
+  ASSERT_EQ(fresh->GetNumberOfPoints(), replayed->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < fresh->GetNumberOfPoints(); ++i)
+  {
+    double a[3], b[3];
+    fresh->GetPoint(i, a);
+    replayed->GetPoint(i, b);
+    ASSERT_EQ(a[0], b[0]) << "point " << i;
+    ASSERT_EQ(a[1], b[1]) << "point " << i;
+  }
+  // and t = 90 differs from t = 40 (the star, not the circle)
+  EXPECT_LT(Judge(frameAt({ 90.0 }), images[0]).IoU, GoalIoU);
+}
