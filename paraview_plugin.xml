@@ -557,9 +557,12 @@
     <!-- ============================================================ -->
     <SourceProxy name="TargetMotion" class="vtkTargetMotion" label="Target Motion">
       <Documentation short_help="Moves a target along keyframed translation, rotation and scale: a target that moves in time."
-                     long_help="Keyframed rigid motion with uniform scale of a target image; the output is the moving target at the animation's time.">
+                     long_help="Keyframed rigid motion with uniform scale of a target image or volume; the output is the moving target at the animation's time.">
         Input: a still target image with a TargetMask point array (Target Image
-        Reader). Output at time t: the same image lattice with the target moved
+        Reader), or a 3D target volume (a .vti mask; turned about RotationAxis,
+        moved by the x, y, z offsets, its mask moved as the coverage of 27
+        samples per voxel, TargetVolume times scale cubed). Output at time t:
+        the same lattice with the target moved
         to its pose at t. A point y of the still target goes to
         c + offset(t) + scale(t) R(angle(t)) (y - c): c is the Center (by
         default the target's area centroid), offset, angle (degrees,
@@ -619,10 +622,13 @@
       </IntVectorProperty>
       <DoubleVectorProperty name="Center" command="SetCenter" number_of_elements="3" default_values="0 0 0">
         <DoubleRangeDomain name="range"/>
-        <Documentation>Centre of rotation and scale with CenterMode Custom, world units (z is ignored).</Documentation>
+        <Documentation>Centre of rotation and scale with CenterMode Custom, world units (z is ignored for an image).</Documentation>
         <Hints>
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="CenterMode" value="1"/>
         </Hints>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="RotationAxis" command="SetRotationAxis" number_of_elements="3" default_values="0 0 1">
+        <Documentation>The axis KeyframeAngles turn about (right-handed), through the centre; any finite nonzero length. Default 0 0 1: counter-clockwise in the XY plane. A single-slice image turns in its plane only (0 0 1 or 0 0 -1); a 3D target volume turns about any axis.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="TimestepValues" information_only="1" repeatable="1">
         <TimeStepsInformationHelper/>
@@ -642,6 +648,7 @@
       <PropertyGroup label="Centre of rotation and scale">
         <Property name="CenterMode"/>
         <Property name="Center"/>
+        <Property name="RotationAxis"/>
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="BubbleFlow"/>
@@ -672,7 +679,10 @@
         asked for at exactly those times (each file read once) and held or
         blended (TargetInterpolation); a time range without steps is sampled
         every FieldSampleInterval; Target Motion's pose is recognised and its
-        field computed once and moved rigidly. The bubble's area follows the
+        field computed once and moved rigidly (in 3D too: a volume moved by
+        Target Motion drives single or separate 3D bubbles; 3D series, morphs,
+        scaled volumes and 3D foams on a moving target are not followed yet
+        and are refused). The bubble's area follows the
         field's TargetArea, every change reached smoothly over AreaRampTime.
         TargetVelocityFeedForward keeps the bubble up with a moving target. By
         default the frames cover the field's time range (CoverFieldTimeRange).

@@ -15,6 +15,7 @@ set(private_classes
   vtkBubbleFlowExecutive
   vtkFoamNetworkConversion
   vtkFoamSurfaceConversion
+  vtkMotion3DConversion
   vtkOpenCVImageBridge
   vtkSurfaceConversion
 )

@@ -8,6 +8,7 @@
 #include "vtkBubbleFlowPipelineHelpers.h"
 #include "vtkFoamNetworkConversion.h"
 #include "vtkFoamSurfaceConversion.h"
+#include "vtkMotion3DConversion.h"
 #include "vtkSurfaceConversion.h"
 
 #include "vtkDemandDrivenPipeline.h"
@@ -592,6 +593,42 @@ bool vtkBubbleFlowFilter::LoadFoamSurface(vtkPolyData* input, double totalTarget
   return this->Internal->Simulation.SetFoamSurface(foam, volumes, error);
 }
 
+namespace
+{
+/// A temporal 3D field as single or separate 3D bubbles can follow it: Target
+/// Motion's rigid track (unscaled) read from the field; false with `error`.
+bool MovingTarget3D(vtkPolyData* input, vtkImageData* field, bool usePose, bubbleflow::RigidMotionTrack3D& track,
+  double& poseTime, std::string& error)
+{
+  const char* works = " What works in 3D: one or several separate bubbles (Bubble Seed with Dimension 3) on "
+                      "a still volume moved by Target Motion (KeyframeOffsets, KeyframeAngles about "
+                      "RotationAxis, scales 1), or a static 3D field (one time step).";
+  if (bubbleflow::IsFoamSurfaceInput(input))
+  {
+    error = std::string("The 3D DriverField input changes in time and the bubbles are a 3D foam (a film "
+                        "surface with Regions); 3D foams do not follow a moving 3D target yet.") + works;
+    return false;
+  }
+  if (!usePose || !bubbleflow::ReadMotionTrack3D(field->GetFieldData(), track, poseTime, error))
+  {
+    if (error.empty())
+    {
+      error = std::string("The 3D DriverField input changes in time but is not Target Motion of a still "
+                          "volume") + (usePose ? "" : " (UseTargetMotionPose is off)") +
+        "; 3D fields in time (a .vti series, keyframe morphs) are not followed yet." + works;
+    }
+    return false;
+  }
+  if (!track.Unscaled())
+  {
+    error = std::string("The 3D target is scaled by Target Motion (KeyframeScales other than 1); a "
+                        "scaled 3D target is not followed yet.") + works;
+    return false;
+  }
+  return true;
+}
+} // namespace
+
 bool vtkBubbleFlowFilter::ResetSurfaceSimulation(vtkPolyData* input, vtkImageData* field, bool temporal)
 {
   Internals& I = *this->Internal;
@@ -612,10 +649,11 @@ bool vtkBubbleFlowFilter::ResetSurfaceSimulation(vtkPolyData* input, vtkImageDat
     vtkErrorMacro(<< error);
     return false;
   }
-  if (temporal)
+  bubbleflow::RigidMotionTrack3D motion;
+  double poseTime = 0.0;
+  if (temporal && !MovingTarget3D(input, field, this->UseTargetMotionPose != 0, motion, poseTime, error))
   {
-    vtkErrorMacro(<< "The 3D DriverField input changes in time; 3D targets that move or change are "
-                     "not supported yet. Give a static 3D field (one time step).");
+    vtkErrorMacro(<< error);
     return false;
   }
   const bool followField = this->AreaMode == AREA_TARGET;
@@ -668,6 +706,11 @@ bool vtkBubbleFlowFilter::ResetSurfaceSimulation(vtkPolyData* input, vtkImageDat
   {
     vtkErrorMacro(<< error);
     return false;
+  }
+  if (temporal)
+  {
+    I.Simulation.SetFieldMotion3D(motion, poseTime); // the still field, moved rigidly
+    I.Mode = Internals::TargetMode::Rigid;
   }
   I.Simulation.Start(I.Frames);
   return true;

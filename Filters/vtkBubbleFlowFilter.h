@@ -40,8 +40,13 @@
  *    along its vertex normals by the chosen ForceModel, sampled trilinearly
  *    (SurfaceRegionDrive), and with AreaMode Target the surfaces share the
  *    field's TargetVolume in proportion to their own volumes, ramped over
- *    AreaRampTime. Cubic voxels only; a 3D field that changes in time is
- *    refused (not supported yet).
+ *    AreaRampTime. Cubic voxels only. A 3D field moved by Target Motion
+ *    (translations and turns about RotationAxis, scales 1) is computed once
+ *    and moved rigidly (MovingSurfaceDrive, RigidMotion3D.h), single and
+ *    separate surfaces damped relative to the target's velocity
+ *    (TargetVelocityFeedForward) with their volumes exact; other 3D fields in
+ *    time (a .vti series, morphs), scaled volumes and 3D foams on a moving
+ *    target are refused with a message naming what works.
  *
  * Port 1 (optional, "DriverField"): the output of vtkImageToDriverField
  * (point arrays DriverField, DriverGradient, SignedDistance, and with its

@@ -3,8 +3,10 @@
 
 #include "MovedImage.h"
 #include "RigidMotion.h"
+#include "RigidMotion3D.h"
 #include "vtkBubbleFlowConversion.h"
 #include "vtkBubbleFlowPipelineHelpers.h"
+#include "vtkMotion3DConversion.h"
 
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
@@ -160,6 +162,34 @@ void MovePointData(vtkTargetMotion* self, vtkImageData* input, vtkImageData* out
 //------------------------------------------------------------------------------
 vtkTargetMotion::vtkTargetMotion() = default;
 
+bool vtkTargetMotion::PlaneAngles(std::vector<double>& degrees, std::string& error) const
+{
+  const double* a = this->RotationAxis;
+  const double length = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+  if (!std::isfinite(length) || !(length > 0.0))
+  {
+    std::ostringstream msg;
+    msg << "RotationAxis (" << a[0] << ", " << a[1] << ", " << a[2]
+        << ") must be a finite vector of nonzero length (the axis the KeyframeAngles turn about; "
+           "default 0 0 1)";
+    error = msg.str();
+    return false;
+  }
+  degrees = this->KeyframeAngles;
+  if (std::hypot(a[0], a[1]) > 1e-12 * length)
+  {
+    return true; // not along z: only a volume can turn about it (checked there)
+  }
+  if (a[2] < 0.0)
+  {
+    for (double& d : degrees)
+    {
+      d = -d; // about -z: clockwise in the image plane
+    }
+  }
+  return true;
+}
+
 void vtkTargetMotion::ResizeList(std::vector<double>& list, std::size_t n, double fill)
 {
   if (list.size() != n)
@@ -274,8 +304,10 @@ int vtkTargetMotion::RequestInformation(
   const bubbleflow::Vec2 center = this->CenterMode == CUSTOM_CENTER
     ? bubbleflow::Vec2{ this->Center[0], this->Center[1] }
     : bubbleflow::Vec2{};
-  if (!BuildTrack(this->KeyframeTimes, this->KeyframeOffsets, this->KeyframeAngles, this->KeyframeScales,
-        center, this->Interpolation, track, error))
+  std::vector<double> degrees;
+  if (!this->PlaneAngles(degrees, error) ||
+    !BuildTrack(this->KeyframeTimes, this->KeyframeOffsets, degrees, this->KeyframeScales, center,
+      this->Interpolation, track, error))
   {
     vtkErrorMacro(<< error << ".");
     return 0;
@@ -344,16 +376,22 @@ int vtkTargetMotion::Execute(vtkInformationVector** inputVector, vtkInformationV
   int dims[3];
   input->GetDimensions(dims);
   vtkDataArray* mask = input->GetPointData()->GetArray(kMaskName);
-  if (dims[2] != 1)
-  {
-    vtkErrorMacro(<< "the input is a 3D image (" << dims[2] << " slices); Target Motion moves a "
-                  << "single-slice XY image.");
-    return 0;
-  }
   if (!mask || mask->GetNumberOfComponents() != 1)
   {
     vtkErrorMacro(<< "the input has no one-component point array 'TargetMask'; connect Target Image "
                      "Reader (or another image with a TargetMask array).");
+    return 0;
+  }
+  if (dims[2] != 1)
+  {
+    return this->ExecuteVolume(input, output, outInfo);
+  }
+  const double* axis = this->RotationAxis;
+  if (std::hypot(axis[0], axis[1]) > 1e-12 * std::abs(axis[2]) && !this->KeyframeAngles.empty())
+  {
+    vtkErrorMacro(<< "RotationAxis (" << axis[0] << ", " << axis[1] << ", " << axis[2]
+                  << ") is not along z: a single-slice image turns in its plane only; set RotationAxis "
+                     "to 0 0 1 (or give a 3D volume).");
     return 0;
   }
 
@@ -371,8 +409,10 @@ int vtkTargetMotion::Execute(vtkInformationVector** inputVector, vtkInformationV
   }
   bubbleflow::RigidMotionTrack track;
   std::string error;
-  if (!BuildTrack(this->KeyframeTimes, this->KeyframeOffsets, this->KeyframeAngles, this->KeyframeScales,
-        center, this->Interpolation, track, error))
+  std::vector<double> degrees;
+  if (!this->PlaneAngles(degrees, error) ||
+    !BuildTrack(this->KeyframeTimes, this->KeyframeOffsets, degrees, this->KeyframeScales, center,
+      this->Interpolation, track, error))
   {
     vtkErrorMacro(<< error << ".");
     return 0;
@@ -406,6 +446,74 @@ int vtkTargetMotion::Execute(vtkInformationVector** inputVector, vtkInformationV
   return 1;
 }
 
+int vtkTargetMotion::ExecuteVolume(vtkImageData* input, vtkImageData* output, vtkInformation* outInfo)
+{
+  const bubbleflow::Grid3D grid = bubbleflow::VolumeGrid(input);
+  vtkDataArray* mask = input->GetPointData()->GetArray(kMaskName);
+  std::vector<std::uint8_t> still(grid.Size());
+  for (std::size_t i = 0; i < still.size(); ++i)
+  {
+    still[i] = mask->GetComponent(static_cast<vtkIdType>(i), 0) > 0.5 ? 1 : 0;
+  }
+  bubbleflow::Vec3 center{ this->Center[0], this->Center[1], this->Center[2] };
+  if (this->CenterMode == TARGET_CENTROID && !bubbleflow::VolumeMaskCentroid(grid, still.data(), center))
+  {
+    center = { grid.origin[0] + 0.5 * (grid.nx - 1) * grid.spacing[0],
+      grid.origin[1] + 0.5 * (grid.ny - 1) * grid.spacing[1],
+      grid.origin[2] + 0.5 * (grid.nz - 1) * grid.spacing[2] }; // an empty mask: the volume's centre
+  }
+  std::string error;
+  if (!OffsetsFit(this->KeyframeTimes, this->KeyframeOffsets, error))
+  {
+    vtkErrorMacro(<< error << ".");
+    return 0;
+  }
+  std::vector<bubbleflow::Vec3> offsets(this->KeyframeOffsets.size() / 3);
+  for (std::size_t k = 0; k < offsets.size(); ++k)
+  {
+    offsets[k] = { this->KeyframeOffsets[3 * k], this->KeyframeOffsets[3 * k + 1],
+      this->KeyframeOffsets[3 * k + 2] };
+  }
+  std::vector<double> radians(this->KeyframeAngles.size());
+  for (std::size_t k = 0; k < radians.size(); ++k)
+  {
+    radians[k] = vtkMath::RadiansFromDegrees(this->KeyframeAngles[k]);
+  }
+  bubbleflow::RigidMotionTrack3D track;
+  const bubbleflow::Vec3 axis{ this->RotationAxis[0], this->RotationAxis[1], this->RotationAxis[2] };
+  if (!track.Set(this->KeyframeTimes, offsets, radians, this->KeyframeScales, center, axis,
+        this->Interpolation == SMOOTH ? bubbleflow::MotionInterpolation::Smooth
+                                      : bubbleflow::MotionInterpolation::Linear,
+        error))
+  {
+    vtkErrorMacro(<< error << ".");
+    return 0;
+  }
+  double t = this->KeyframeTimes.empty() ? 0.0 : this->KeyframeTimes.front();
+  if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()) && !this->KeyframeTimes.empty())
+  {
+    t = outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
+  }
+  double clipped = 0.0;
+  std::string dropped;
+  bubbleflow::MoveTargetVolume(input, output, track, t, clipped, dropped);
+  if (!dropped.empty())
+  {
+    vtkWarningMacro(<< "point arrays with several components are not moved and were dropped: " << dropped << ".");
+  }
+  if (clipped > 0.0)
+  {
+    vtkWarningMacro(<< "at t = " << t << " " << clipped
+                    << " % of the target lies outside the volume and is clipped; pad the target "
+                       "volume or keep the motion inside it.");
+  }
+  if (!this->KeyframeTimes.empty())
+  {
+    output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), t);
+  }
+  return 1;
+}
+
 //------------------------------------------------------------------------------
 void vtkTargetMotion::PrintSelf(ostream& os, vtkIndent indent)
 {
@@ -424,6 +532,8 @@ void vtkTargetMotion::PrintSelf(ostream& os, vtkIndent indent)
   list("KeyframeScales", this->KeyframeScales);
   os << indent << "Interpolation: " << this->Interpolation << "\n";
   os << indent << "CenterMode: " << this->CenterMode << "\n";
+  os << indent << "RotationAxis: " << this->RotationAxis[0] << ", " << this->RotationAxis[1] << ", "
+     << this->RotationAxis[2] << "\n";
   os << indent << "Center: " << this->Center[0] << ", " << this->Center[1] << ", " << this->Center[2]
      << "\n";
 }

@@ -12,7 +12,8 @@
  * Pose at time t (bubbleflow::RigidMotionTrack, Filters/Core/RigidMotion.h):
  * a point y of the still target is at x = c + o(t) + s(t) R(theta(t)) (y - c),
  * with c the Center, o the offset (KeyframeOffsets, world units), theta the
- * counter-clockwise angle (KeyframeAngles, degrees) and s the scale
+ * angle about RotationAxis (KeyframeAngles, degrees; counter-clockwise about
+ * the default z) and s the scale
  * (KeyframeScales, > 0), each interpolated through the keyframes
  * (KeyframeTimes, strictly increasing, time units) Linearly or Smoothly (a
  * C1 monotone cubic spline that eases into and out of the holds). Before
@@ -55,8 +56,17 @@
  * Metrics) in the same update, use a second Target Motion with the same
  * keyframes.
  *
- * Errors (vtkErrorMacro, the request fails, no output): no input, a 3D
- * image, no TargetMask array, KeyframeTimes not strictly increasing, lists
+ * Volumes (more than one slice, issue 20): the same pose in 3D,
+ * x = c + o + s R_a(theta) (y - c) with o = (x, y, z) and a the unit
+ * RotationAxis; the centre is the mask's volume centroid (or Center); the
+ * mask is a trilinear coverage thresholded at 0.5, other arrays trilinear;
+ * TargetVolume (if the input has it) times s^3; the 3D track in field data
+ * (vtkMotion3DConversion.h), which Bubble Flow reads to move one still 3D
+ * field (RigidMotion3D.h).
+ *
+ * Errors (vtkErrorMacro, the request fails, no output): no input, a
+ * RotationAxis of zero length or not finite (or, for an image, not along z),
+ * no TargetMask array, KeyframeTimes not strictly increasing, lists
  * of the wrong length, NaN or infinite keyframe values or Center,
  * non-positive scales. No exception escapes.
  */
@@ -66,6 +76,7 @@
 #include "BubbleFlowFiltersModule.h"
 #include "vtkImageAlgorithm.h"
 
+#include <string> // for errors
 #include <vector> // for the keyframe lists
 
 class BUBBLEFLOWFILTERS_EXPORT vtkTargetMotion : public vtkImageAlgorithm
@@ -136,8 +147,16 @@ public:
   ///@}
 
   ///@{
+  /// The axis KeyframeAngles turn about (right-handed), through the centre;
+  /// any finite nonzero length. Default (0, 0, 1): counter-clockwise in the
+  /// XY plane. An image turns in its plane only: the axis must be +z or -z.
+  vtkSetVector3Macro(RotationAxis, double);
+  vtkGetVector3Macro(RotationAxis, double);
+  ///@}
+
+  ///@{
   /// The centre of rotation and scale with CenterMode CUSTOM_CENTER, world
-  /// units (z ignored). Default (0, 0, 0).
+  /// units (z ignored for an image). Default (0, 0, 0).
   vtkSetVector3Macro(Center, double);
   vtkGetVector3Macro(Center, double);
   ///@}
@@ -157,9 +176,15 @@ protected:
   int Interpolation = LINEAR;
   int CenterMode = TARGET_CENTROID;
   double Center[3] = { 0.0, 0.0, 0.0 };
+  double RotationAxis[3] = { 0.0, 0.0, 1.0 };
 
 private:
   int Execute(vtkInformationVector** inputVector, vtkInformationVector* outputVector);
+  /// Execute for a volume (more than one slice).
+  int ExecuteVolume(vtkImageData* input, vtkImageData* output, vtkInformation* outInfo);
+  /// The angles in radians as an image turns them (the axis' z sign); false
+  /// with `error` for an axis that is not finite, zero, or not along z.
+  bool PlaneAngles(std::vector<double>& degrees, std::string& error) const;
   /// Sets a list's size (new entries take `fill`); Modified when it changed.
   void ResizeList(std::vector<double>& list, std::size_t n, double fill);
   /// Sets one entry; Modified when it changed; an index out of range is an error.

@@ -39,6 +39,7 @@ add_library(BubbleFlowCore STATIC
   MaskTopology.cxx
   MovedImage.cxx
   RigidMotion.cxx
+  RigidMotion3D.cxx
   SeedPlacement.cxx
   SeedPlacement3D.cxx
   SurfaceChecks.cxx

@@ -20,6 +20,7 @@ void FlowSimulation::Reset(const SolverParameters& p, int stepsPerFrame)
   this->StaticView = DriverFieldView();
   this->TargetField.reset();
   this->Field3D.reset();
+  this->Moving3D.reset();
   this->Drive3D = SurfaceRegionDrive();
   BubbleSolver solver;
   solver.SetParameters(p);
@@ -88,7 +89,7 @@ bool FlowSimulation::FoamIfTouching(std::string& error)
   }
   FoamSurfaceSolver foam;
   foam.SetParameters(p);
-  foam.SetDrive(this->Field3D ? &this->Drive3D : nullptr);
+  foam.SetDrive(this->SurfaceDrivePointer());
   if (!foam.ContinueSurfaces(*surfaces, error))
   {
     error = "two 3D bubbles touched but could not become a foam: " + error;
@@ -129,6 +130,7 @@ void FlowSimulation::SetStaticField(std::shared_ptr<const FieldArrays> field)
 bool FlowSimulation::SetStaticField3D(std::shared_ptr<const FieldArrays3D> field, std::string& error)
 {
   this->Field3D.reset();
+  this->Moving3D.reset();
   this->Drive3D = SurfaceRegionDrive();
   if (field)
   {
@@ -148,6 +150,25 @@ bool FlowSimulation::SetStaticField3D(std::shared_ptr<const FieldArrays3D> field
   }
   this->Attach(this->Solver_);
   return true;
+}
+
+void FlowSimulation::SetFieldMotion3D(const RigidMotionTrack3D& track, double referenceTime)
+{
+  this->Moving3D = std::make_unique<MovingSurfaceDrive>(&this->Drive3D, track, referenceTime);
+  this->Attach(this->Solver_);
+  for (auto& s : this->Snapshots)
+  {
+    this->Attach(s.second);
+  }
+}
+
+const SurfaceDrive* FlowSimulation::SurfaceDrivePointer() const
+{
+  if (!this->Field3D)
+  {
+    return nullptr;
+  }
+  return this->Moving3D ? static_cast<const SurfaceDrive*>(this->Moving3D.get()) : &this->Drive3D;
 }
 
 void FlowSimulation::SetTarget(std::unique_ptr<TargetFieldProvider> target)
@@ -176,11 +197,11 @@ void FlowSimulation::Attach(AnySolver& solver) const
   else if (auto* surface = std::get_if<SurfaceSolver>(&solver))
   {
     // Surfaces take only a 3D field (the filter refuses a 2D one).
-    surface->SetDrive(this->Field3D ? &this->Drive3D : nullptr);
+    surface->SetDrive(this->SurfaceDrivePointer());
   }
   else if (auto* foam3d = std::get_if<FoamSurfaceSolver>(&solver))
   {
-    foam3d->SetDrive(this->Field3D ? &this->Drive3D : nullptr);
+    foam3d->SetDrive(this->SurfaceDrivePointer());
   }
 }
 

@@ -28,6 +28,7 @@
 #include "FieldArrays3D.h"
 #include "FoamSolver.h"
 #include "FoamSurfaceSolver.h"
+#include "RigidMotion3D.h"
 #include "SurfaceRegionDrive.h"
 #include "SurfaceSolver.h"
 #include "TargetField.h"
@@ -58,6 +59,11 @@ public:
   /// when the drive cannot use it (an array the model needs is missing).
   bool SetStaticField3D(std::shared_ptr<const FieldArrays3D> field, std::string& error);
   const FieldArrays3D* StaticField3D() const { return this->Field3D.get(); }
+  /// Moves the 3D field (set first with SetStaticField3D, the field at
+  /// referenceTime) by a rigid track: the surfaces follow a moving 3D target
+  /// (MovingSurfaceDrive, with feed-forward). Reset or SetStaticField3D stop it.
+  void SetFieldMotion3D(const RigidMotionTrack3D& track, double referenceTime);
+  const MovingSurfaceDrive* FieldMotion3D() const { return this->Moving3D.get(); }
   /// A target that changes in time (replaces the static field); owned.
   void SetTarget(std::unique_ptr<TargetFieldProvider> target);
   TargetFieldProvider* Target() const { return this->TargetField.get(); }
@@ -157,6 +163,9 @@ private:
   std::unique_ptr<TargetFieldProvider> TargetField;
   std::shared_ptr<const FieldArrays3D> Field3D;
   SurfaceRegionDrive Drive3D; ///< samples Field3D; every surface solver points here
+  std::unique_ptr<MovingSurfaceDrive> Moving3D; ///< Drive3D moved (a moving 3D target), or none
+  /// The drive surface solvers use: Moving3D, Drive3D, or none.
+  const SurfaceDrive* SurfaceDrivePointer() const;
   FilmParameters Film;
   int Steps{ 1 };
   int CurrentFrame{ 0 };

@@ -23,7 +23,8 @@
  * outside the volume (or on a face of a one-voxel-thick volume) gets no
  * drive, as in 2D. The 3D field has no coarse arrays, so BlurAnnealTime has
  * no effect here.
- * The field is static (a moving 3D target is a later issue) and not owned:
+ * The field is static (a moving 3D target wraps it: MovingSurfaceDrive,
+ * RigidMotion3D.h) and not owned:
  * the arrays must outlive the drive's use of them.
  */
 #ifndef bubbleflow_SurfaceRegionDrive_h

@@ -595,6 +595,13 @@ SurfaceSolver::Status SurfaceSolver::CorrectAndMove()
   const double damp = std::exp(-p.Attenuation * dt);
   const double limit = 1e6 * std::max(this->InitialScale, 1e-300);
   const Vec3 anchor = m.X[0];
+  // Feed-forward (a moving target, as BubbleSolver): the velocity is damped
+  // relative to the target's own, u_T at x_new and the end of the step.
+  const SurfaceDrive* moving = this->DriveSource && p.TargetVelocityFeedForward && p.Attenuation > 0.0 &&
+      this->DriveSource->HasTargetVelocity(this->CurrentTime + dt)
+    ? this->DriveSource
+    : nullptr;
+  const double tEnd = this->CurrentTime + dt;
   const std::array<double, 2> bad = ParallelSums<2>(nv, threads, [&](std::size_t v, std::array<double, 2>& acc) {
     const Vec3 xn = xs[v] + this->Corrections[static_cast<std::size_t>(this->VertexComponent[v])] * n[v];
     if (!Finite(xn))
@@ -608,6 +615,10 @@ SurfaceSolver::Status SurfaceSolver::CorrectAndMove()
       acc[1] += 1.0;
     }
     m.V[v] = (damp / dt) * (xn - m.X[v]);
+    if (moving)
+    {
+      m.V[v] += (1.0 - damp) * moving->TargetVelocity(tEnd, xn);
+    }
     m.X[v] = xn;
   });
   if (bad[0] > 0.0)

@@ -17,7 +17,9 @@
  *   2. exact volume correction per bubble: x = x* + d n (unit vertex normals
  *      of x*), d the root nearest zero of the cubic V(d) = target, toward the
  *      bubble's absolute target volume (so errors never accumulate);
- *   3. v = exp(-Attenuation dt) (x_new - x) / dt;
+ *   3. v = exp(-Attenuation dt) (x_new - x) / dt; with a moving target
+ *      (SurfaceDrive::HasTargetVelocity) and TargetVelocityFeedForward,
+ *      v = u_T + exp(-Attenuation dt) ((x_new - x) / dt - u_T);
  *   4. with a film (FilmParameters::Enabled): the thickness carried per
  *      vertex through the remeshing of step 0 is rescaled per bubble to
  *      its liquid at the step's geometry, drained and spread there, and
@@ -45,7 +47,8 @@ namespace bubbleflow
 {
 
 /**
- * A driving acceleration for surfaces (the 3D field of a later issue).
+ * A driving acceleration for surfaces (SurfaceRegionDrive; moved by
+ * MovingSurfaceDrive for a moving target, with its velocity).
  * Acceleration() fills `out[i]` for the `count` vertices at positions `x`
  * with unit outward normals `n` at time t. The solver scales it by
  * DrivingStrength and, with NormalForceOnly, keeps its normal part.
@@ -55,6 +58,12 @@ class SurfaceDrive
 public:
   virtual ~SurfaceDrive() = default;
   virtual void Acceleration(const Vec3* x, const Vec3* n, std::size_t count, double t, Vec3* out) const = 0;
+  /// True when the target moves and TargetVelocity knows its velocity at t
+  /// (RigidMotion3D.h): the solver then damps the velocity relative to the
+  /// target's (TargetVelocityFeedForward, as BubbleSolver does).
+  virtual bool HasTargetVelocity(double /*t*/) const { return false; }
+  /// The target's velocity at world point x and time t (zero if not known).
+  virtual Vec3 TargetVelocity(double /*t*/, Vec3 /*x*/) const { return {}; }
 };
 
 /// What one remeshing pass did (RemeshSurface).

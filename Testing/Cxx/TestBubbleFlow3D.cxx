@@ -372,7 +372,8 @@ TEST(BubbleFlow3D, AnyScalarVolumeIsATargetThroughThreshold)
 namespace
 {
 /// A ball target volume that publishes two time steps (a 3D target that
-/// changes in time, which Bubble Flow does not support yet).
+/// changes in time without Target Motion's pose: a series, which Bubble Flow
+/// does not follow yet).
 class TemporalBallSource : public vtkImageAlgorithm
 {
 public:
@@ -406,8 +407,9 @@ protected:
 vtkStandardNewMacro(TemporalBallSource);
 } // namespace
 
-// A 3D target that changes in time is refused with a message (moving 3D
-// targets are not supported yet) rather than read as if it were static.
+// A 3D target that changes in time other than by Target Motion (a series,
+// a morph) is refused with a message naming what works rather than read as
+// if it were static (a moving 3D target: TestMovingTarget3D.cxx).
 TEST(BubbleFlow3D, ATemporalThreeDFieldIsRefused)
 {
   vtkNew<TemporalBallSource> source;
@@ -421,5 +423,6 @@ TEST(BubbleFlow3D, ATemporalThreeDFieldIsRefused)
   MessageCatcher messages(flow);
   flow->UpdateTimeStep(1.0);
   EXPECT_TRUE(messages.ErrorContains("3D DriverField input changes in time")) << messages.All();
+  EXPECT_TRUE(messages.ErrorContains("What works in 3D")) << messages.All();
   EXPECT_EQ(flow->GetOutput()->GetNumberOfPoints(), 0);
 }
