@@ -2,7 +2,8 @@
 -> Image To Driver Field -> Bubble Flow on a shipped target translating and
 turning: the time keeper sees the motion, the flow's frames cover it, and the
 bubble follows (IoU >= 0.97 with the moving mask, area centroid within 0.5 px
-of the target's) while the field is computed once."""
+of the target's) while the field is computed once; offsets as x, y pairs are refused;
+a jack volume moves by its x, y, z offset and turns about RotationAxis."""
 import math
 import os
 import sys
@@ -112,6 +113,25 @@ pairs.GetClientSideObject().AddObserver(vtkCommand.ErrorEvent, on_pair_error)
 pairs.UpdatePipeline(10.0)
 check(any("(x, y, z) triples" in m for m in pair_errors),
       "offsets given as x, y pairs are refused naming the triples (%s)" % pair_errors)
+
+# A volume through the proxy: x, y, z offsets and a turn about RotationAxis.
+# A quarter turn about x through the jack's centroid maps it onto itself, so
+# only the offset shows: the mask is the still one shifted by 2 voxels in x.
+jack = simple.XMLImageDataReader(FileName=[os.path.join(bf.ROOT, "Data", "Targets3D", "jack.vti")])
+turning = simple.TargetMotion(Input=jack, KeyframeTimes=[0, 10], KeyframeOffsets=[0, 0, 0, 4, 0, 0],
+                              KeyframeAngles=[0, 180], RotationAxis=[2, 0, 0])
+turning.UpdatePipeline(5.0)
+moved3d = servermanager.Fetch(turning)
+pose3d = moved3d.GetFieldData().GetArray("TargetMotion3DPose")
+check(pose3d is not None and abs(pose3d.GetValue(0) - 2.0) < 1e-12 and abs(pose3d.GetValue(3) - math.pi / 2) < 1e-12,
+      "the volume's pose at t = 5: offset 2 voxels in x, a quarter turn")
+jack.UpdatePipeline()
+still3d = servermanager.Fetch(jack)
+m0, m1 = still3d.GetPointData().GetArray("TargetMask"), moved3d.GetPointData().GetArray("TargetMask")
+nx3, ny3, nz3 = still3d.GetDimensions()
+shifted = sum(1 for i in range(m0.GetNumberOfTuples())
+              if (m1.GetValue(i) != 0) != (i % nx3 >= 2 and m0.GetValue(i - 2) != 0))
+check(shifted == 0, "the moved jack is the still one shifted by 2 voxels (%d voxels differ)" % shifted)
 
 if failures:
     print("%d failure(s)" % len(failures))
