@@ -680,9 +680,9 @@
         blended (TargetInterpolation); a time range without steps is sampled
         every FieldSampleInterval; Target Motion's pose is recognised and its
         field computed once and moved rigidly (in 3D too: a volume moved by
-        Target Motion drives single or separate 3D bubbles; 3D series, morphs,
-        scaled volumes and 3D foams on a moving target are not followed yet
-        and are refused). The bubble's area follows the
+        Target Motion, or a series of volumes held or blended with ForceModel
+        Region, drives single or separate 3D bubbles; scaled volumes and 3D
+        foams on a moving target are not followed yet and are refused). The bubble's area follows the
         field's TargetArea, every change reached smoothly over AreaRampTime.
         TargetVelocityFeedForward keeps the bubble up with a moving target. By
         default the frames cover the field's time range (CoverFieldTimeRange).

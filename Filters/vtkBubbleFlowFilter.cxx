@@ -596,13 +596,16 @@ bool vtkBubbleFlowFilter::LoadFoamSurface(vtkPolyData* input, double totalTarget
 namespace
 {
 /// A temporal 3D field as single or separate 3D bubbles can follow it: Target
-/// Motion's rigid track (unscaled) read from the field; false with `error`.
-bool MovingTarget3D(vtkPolyData* input, vtkImageData* field, bool usePose, bubbleflow::RigidMotionTrack3D& track,
-  double& poseTime, std::string& error)
+/// Motion's rigid track (unscaled) read from the field, or (`keyframed`)
+/// fields in time with the Region model; false with `error`.
+bool MovingTarget3D(vtkPolyData* input, vtkImageData* field, bool usePose, bool region,
+  bubbleflow::RigidMotionTrack3D& track, double& poseTime, bool& keyframed, std::string& error)
 {
   const char* works = " What works in 3D: one or several separate bubbles (Bubble Seed with Dimension 3) on "
                       "a still volume moved by Target Motion (KeyframeOffsets, KeyframeAngles about "
-                      "RotationAxis, scales 1), or a static 3D field (one time step).";
+                      "RotationAxis, scales 1), on a series of volumes of one size (Hold or Linear, "
+                      "ForceModel Region), or on a static 3D field (one time step).";
+  keyframed = false;
   if (bubbleflow::IsFoamSurfaceInput(input))
   {
     error = std::string("The 3D DriverField input changes in time and the bubbles are a 3D foam (a film "
@@ -611,13 +614,19 @@ bool MovingTarget3D(vtkPolyData* input, vtkImageData* field, bool usePose, bubbl
   }
   if (!usePose || !bubbleflow::ReadMotionTrack3D(field->GetFieldData(), track, poseTime, error))
   {
-    if (error.empty())
+    if (!error.empty())
     {
-      error = std::string("The 3D DriverField input changes in time but is not Target Motion of a still "
-                          "volume") + (usePose ? "" : " (UseTargetMotionPose is off)") +
-        "; 3D fields in time (a .vti series, keyframe morphs) are not followed yet." + works;
+      return false;
     }
-    return false;
+    if (!region)
+    {
+      error = std::string("The 3D DriverField input changes in time (a series of volumes, a morph) and "
+                          "ForceModel is not Region; 3D fields in time are followed with the Region "
+                          "model only: set ForceModel to Region.") + works;
+      return false;
+    }
+    keyframed = true; // fields in time, held or blended
+    return true;
   }
   if (!track.Unscaled())
   {
@@ -651,7 +660,10 @@ bool vtkBubbleFlowFilter::ResetSurfaceSimulation(vtkPolyData* input, vtkImageDat
   }
   bubbleflow::RigidMotionTrack3D motion;
   double poseTime = 0.0;
-  if (temporal && !MovingTarget3D(input, field, this->UseTargetMotionPose != 0, motion, poseTime, error))
+  bool keyframed = false;
+  if (temporal &&
+    !MovingTarget3D(input, field, this->UseTargetMotionPose != 0, this->ForceModel == REGION, motion, poseTime,
+      keyframed, error))
   {
     vtkErrorMacro(<< error);
     return false;
@@ -699,6 +711,21 @@ bool vtkBubbleFlowFilter::ResetSurfaceSimulation(vtkPolyData* input, vtkImageDat
     // to their own volumes (as loops share a 2D target's area).
     volumes = seedVolumes.empty() ? bubbleflow::ComponentVolumes(mesh) : seedVolumes;
     ShareOut(volumes, field3D->TargetVolume);
+  }
+  if (ok && keyframed)
+  {
+    // Fields in time: the first one now, the others as the flow reaches them.
+    auto keyframes = std::make_unique<bubbleflow::KeyframedSurfaceDrive>(I.FieldGrid,
+      this->TargetInterpolation == LINEAR, this->RegionWidth, followField);
+    ok = this->LoadSurface(input, volumes, mesh, pointsKept, error) &&
+      keyframes->Insert(0, std::move(field3D), I.FieldGrid.At(0), error);
+    if (ok)
+    {
+      I.Simulation.SetKeyframes3D(std::move(keyframes));
+      I.Mode = Internals::TargetMode::Keyframed;
+      I.Simulation.Start(I.Frames);
+      return true;
+    }
   }
   ok = ok && this->LoadSurface(input, volumes, mesh, pointsKept, error) &&
     I.Simulation.SetStaticField3D(std::move(field3D), error);
@@ -859,6 +886,10 @@ bool vtkBubbleFlowFilter::LoadFieldTime(vtkImageData* field)
 {
   Internals& I = *this->Internal;
   using Mode = Internals::TargetMode;
+  if (I.Simulation.Keyframes3D())
+  {
+    return this->LoadFieldTime3D(field);
+  }
   std::size_t index = 0;
   if (I.Mode == Mode::Rigid || !I.FieldGrid.Find(I.FieldRequestTime, index))
   {
@@ -903,6 +934,33 @@ bool vtkBubbleFlowFilter::LoadFieldTime(vtkImageData* field)
   I.Keyframes = keyframes.get();
   I.Simulation.SetTarget(std::move(keyframes));
   I.Mode = Mode::Keyframed;
+  return true;
+}
+
+bool vtkBubbleFlowFilter::LoadFieldTime3D(vtkImageData* field)
+{
+  Internals& I = *this->Internal;
+  bubbleflow::KeyframedSurfaceDrive* keyframes = I.Simulation.Keyframes3D();
+  std::size_t index = 0;
+  if (!I.FieldGrid.Find(I.FieldRequestTime, index) || keyframes->HasField(index))
+  {
+    return true; // nothing to load
+  }
+  std::string error;
+  auto arrays = std::make_shared<bubbleflow::FieldArrays3D>();
+  if (!bubbleflow::IsVolumeImage(field))
+  {
+    vtkErrorMacro(<< "The DriverField input at time " << I.FieldRequestTime
+                  << " is a 2D image, its first time a 3D volume; every time of a 3D target series must "
+                     "be a volume of the same size.");
+    return false;
+  }
+  if (!bubbleflow::FieldArrays3DFromImage(field, this->ForceModel, this->AreaMode == AREA_TARGET, *arrays, error) ||
+    !keyframes->Insert(index, std::move(arrays), I.FieldRequestTime, error))
+  {
+    vtkErrorMacro(<< "The DriverField input at time " << I.FieldRequestTime << ": " << error << ".");
+    return false;
+  }
   return true;
 }
 

@@ -44,9 +44,12 @@
  *    (translations and turns about RotationAxis, scales 1) is computed once
  *    and moved rigidly (MovingSurfaceDrive, RigidMotion3D.h), single and
  *    separate surfaces damped relative to the target's velocity
- *    (TargetVelocityFeedForward) with their volumes exact; other 3D fields in
- *    time (a .vti series, morphs), scaled volumes and 3D foams on a moving
- *    target are refused with a message naming what works.
+ *    (TargetVelocityFeedForward) with their volumes exact. A 3D series in time
+ *    (TIME_STEPS: a .vti series, a morph's keyframe volumes) is held or
+ *    blended (TargetInterpolation, KeyframedSurfaceDrive.h; ForceModel
+ *    Region), each volume loaded once, the volumes following TargetVolume
+ *    ramped. Scaled volumes and 3D foams on a moving or changing target are
+ *    refused with a message naming what works.
  *
  * Port 1 (optional, "DriverField"): the output of vtkImageToDriverField
  * (point arrays DriverField, DriverGradient, SignedDistance, and with its
@@ -460,6 +463,8 @@ private:
   /// Takes the temporal field delivered on port 1 (at the time last asked
   /// for) into the simulation's target; false after an error.
   bool LoadFieldTime(vtkImageData* field);
+  /// LoadFieldTime for 3D fields in time (KeyframedSurfaceDrive).
+  bool LoadFieldTime3D(vtkImageData* field);
   /// Reads the DriverField input's TIME_STEPS / TIME_RANGE (RequestInformation).
   void ReadFieldTime(vtkInformation* fieldInfo);
 

@@ -35,6 +35,7 @@ add_library(BubbleFlowCore STATIC
   FoamLabels.cxx
   FoamSeed.cxx
   InsetSeed.cxx
+  KeyframedSurfaceDrive.cxx
   LoopChecks.cxx
   MaskTopology.cxx
   MovedImage.cxx

@@ -21,6 +21,7 @@ void FlowSimulation::Reset(const SolverParameters& p, int stepsPerFrame)
   this->TargetField.reset();
   this->Field3D.reset();
   this->Moving3D.reset();
+  this->Keyframed3D.reset();
   this->Drive3D = SurfaceRegionDrive();
   BubbleSolver solver;
   solver.SetParameters(p);
@@ -162,8 +163,22 @@ void FlowSimulation::SetFieldMotion3D(const RigidMotionTrack3D& track, double re
   }
 }
 
+void FlowSimulation::SetKeyframes3D(std::unique_ptr<KeyframedSurfaceDrive> keyframes)
+{
+  this->Keyframed3D = std::move(keyframes);
+  this->Attach(this->Solver_);
+  for (auto& s : this->Snapshots)
+  {
+    this->Attach(s.second);
+  }
+}
+
 const SurfaceDrive* FlowSimulation::SurfaceDrivePointer() const
 {
+  if (this->Keyframed3D)
+  {
+    return this->Keyframed3D.get();
+  }
   if (!this->Field3D)
   {
     return nullptr;
@@ -228,8 +243,9 @@ void FlowSimulation::Start(int numberOfFrames)
 bool FlowSimulation::NeedsField(double t0, double t1, Result& result) const
 {
   double time = 0.0;
-  if (!this->TargetField ||
-    !this->TargetField->NeedsField(t0, t1, this->Parameters().AreaRampTime, time))
+  const bool needs3D = this->Keyframed3D && this->Keyframed3D->NeedsField(t0, t1, this->Parameters().AreaRampTime, time);
+  if (!needs3D && (!this->TargetField ||
+    !this->TargetField->NeedsField(t0, t1, this->Parameters().AreaRampTime, time)))
   {
     return false;
   }

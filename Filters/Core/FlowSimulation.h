@@ -28,6 +28,7 @@
 #include "FieldArrays3D.h"
 #include "FoamSolver.h"
 #include "FoamSurfaceSolver.h"
+#include "KeyframedSurfaceDrive.h"
 #include "RigidMotion3D.h"
 #include "SurfaceRegionDrive.h"
 #include "SurfaceSolver.h"
@@ -64,6 +65,10 @@ public:
   /// (MovingSurfaceDrive, with feed-forward). Reset or SetStaticField3D stop it.
   void SetFieldMotion3D(const RigidMotionTrack3D& track, double referenceTime);
   const MovingSurfaceDrive* FieldMotion3D() const { return this->Moving3D.get(); }
+  /// 3D fields at a grid of times (a series, a morph) drive the surfaces
+  /// instead of the static 3D field; AdvanceTo asks for the keyframes it needs.
+  void SetKeyframes3D(std::unique_ptr<KeyframedSurfaceDrive> keyframes);
+  KeyframedSurfaceDrive* Keyframes3D() const { return this->Keyframed3D.get(); }
   /// A target that changes in time (replaces the static field); owned.
   void SetTarget(std::unique_ptr<TargetFieldProvider> target);
   TargetFieldProvider* Target() const { return this->TargetField.get(); }
@@ -164,6 +169,7 @@ private:
   std::shared_ptr<const FieldArrays3D> Field3D;
   SurfaceRegionDrive Drive3D; ///< samples Field3D; every surface solver points here
   std::unique_ptr<MovingSurfaceDrive> Moving3D; ///< Drive3D moved (a moving 3D target), or none
+  std::unique_ptr<KeyframedSurfaceDrive> Keyframed3D; ///< 3D fields in time, or none
   /// The drive surface solvers use: Moving3D, Drive3D, or none.
   const SurfaceDrive* SurfaceDrivePointer() const;
   FilmParameters Film;

@@ -155,6 +155,18 @@ double SurfaceSolver::TargetVolumeAt(int component, double t) const
   }
   const double target = this->TargetVolume[component], start = this->StartVolume[component];
   const double T = this->Params.AreaRampTime;
+  if (this->DriveSource && this->DriveSource->FollowsTargetVolume())
+  {
+    // A target whose volume changes: each bubble keeps its share of it.
+    double targets = 0.0, starts = 0.0;
+    for (std::size_t c = 0; c < this->TargetVolume.size(); ++c)
+    {
+      targets += this->TargetVolume[c];
+      starts += this->StartVolume[c];
+    }
+    const double share = targets > 0.0 ? target / targets : 0.0;
+    return share * this->DriveSource->RampedTargetVolume(t, starts, T);
+  }
   if (T <= 0.0 || t >= T)
   {
     return target;

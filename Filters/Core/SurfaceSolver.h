@@ -64,6 +64,14 @@ public:
   virtual bool HasTargetVelocity(double /*t*/) const { return false; }
   /// The target's velocity at world point x and time t (zero if not known).
   virtual Vec3 TargetVelocity(double /*t*/, Vec3 /*x*/) const { return {}; }
+  /// True when the target's volume changes in time (KeyframedSurfaceDrive.h):
+  /// the bubbles then share RampedTargetVolume instead of their fixed targets.
+  virtual bool FollowsTargetVolume() const { return false; }
+  /// The volume the bubbles share at time t, ramped from startVolume at t = 0.
+  virtual double RampedTargetVolume(double /*t*/, double startVolume, double /*rampTime*/) const
+  {
+    return startVolume;
+  }
 };
 
 /// What one remeshing pass did (RemeshSurface).

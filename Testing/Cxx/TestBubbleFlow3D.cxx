@@ -372,8 +372,7 @@ TEST(BubbleFlow3D, AnyScalarVolumeIsATargetThroughThreshold)
 namespace
 {
 /// A ball target volume that publishes two time steps (a 3D target that
-/// changes in time without Target Motion's pose: a series, which Bubble Flow
-/// does not follow yet).
+/// changes in time without Target Motion's pose: a series).
 class TemporalBallSource : public vtkImageAlgorithm
 {
 public:
@@ -407,9 +406,9 @@ protected:
 vtkStandardNewMacro(TemporalBallSource);
 } // namespace
 
-// A 3D target that changes in time other than by Target Motion (a series,
-// a morph) is refused with a message naming what works rather than read as
-// if it were static (a moving 3D target: TestMovingTarget3D.cxx).
+// A 3D target series is followed with the Region model only
+// (TestMorphTarget3D.cxx); with another ForceModel it is refused with a
+// message naming what works rather than read as if it were static.
 TEST(BubbleFlow3D, ATemporalThreeDFieldIsRefused)
 {
   vtkNew<TemporalBallSource> source;
@@ -420,9 +419,11 @@ TEST(BubbleFlow3D, ATemporalThreeDFieldIsRefused)
   vtkNew<vtkBubbleFlowFilter> flow;
   flow->SetInputConnection(0, seed->GetOutputPort());
   flow->SetInputConnection(1, field->GetOutputPort());
+  flow->SetForceModel(vtkBubbleFlowFilter::GRADIENT);
   MessageCatcher messages(flow);
   flow->UpdateTimeStep(1.0);
   EXPECT_TRUE(messages.ErrorContains("3D DriverField input changes in time")) << messages.All();
+  EXPECT_TRUE(messages.ErrorContains("set ForceModel to Region")) << messages.All();
   EXPECT_TRUE(messages.ErrorContains("What works in 3D")) << messages.All();
   EXPECT_EQ(flow->GetOutput()->GetNumberOfPoints(), 0);
 }
