@@ -8,6 +8,7 @@
 #include "vtkBubbleFlowPipelineHelpers.h"
 #include "vtkFoamNetworkConversion.h"
 #include "vtkFoamSurfaceConversion.h"
+#include "vtkMotion3DConversion.h"
 #include "vtkSurfaceConversion.h"
 
 #include "vtkDemandDrivenPipeline.h"
@@ -599,6 +600,51 @@ bool vtkBubbleFlowFilter::LoadFoamSurface(vtkPolyData* input, double totalTarget
   return this->Internal->Simulation.SetFoamSurface(foam, volumes, error);
 }
 
+namespace
+{
+/// A temporal 3D field as single or separate 3D bubbles can follow it: Target
+/// Motion's rigid track (unscaled) read from the field, or (`keyframed`)
+/// fields in time with the Region model; false with `error`.
+bool MovingTarget3D(vtkPolyData* input, vtkImageData* field, bool usePose, bool region,
+  bubbleflow::RigidMotionTrack3D& track, double& poseTime, bool& keyframed, std::string& error)
+{
+  const char* works = " What works in 3D: one or several separate bubbles (Bubble Seed with Dimension 3) on "
+                      "a still volume moved by Target Motion (KeyframeOffsets, KeyframeAngles about "
+                      "RotationAxis, scales 1), on a series of volumes of one size (Hold or Linear, "
+                      "ForceModel Region), or on a static 3D field (one time step).";
+  keyframed = false;
+  if (bubbleflow::IsFoamSurfaceInput(input))
+  {
+    error = std::string("The 3D DriverField input changes in time and the bubbles are a 3D foam (a film "
+                        "surface with Regions); 3D foams do not follow a moving 3D target yet.") + works;
+    return false;
+  }
+  if (!usePose || !bubbleflow::ReadMotionTrack3D(field->GetFieldData(), track, poseTime, error))
+  {
+    if (!error.empty())
+    {
+      return false;
+    }
+    if (!region)
+    {
+      error = std::string("The 3D DriverField input changes in time (a series of volumes, a morph) and "
+                          "ForceModel is not Region; 3D fields in time are followed with the Region "
+                          "model only: set ForceModel to Region.") + works;
+      return false;
+    }
+    keyframed = true; // fields in time, held or blended
+    return true;
+  }
+  if (!track.Unscaled())
+  {
+    error = std::string("The 3D target is scaled by Target Motion (KeyframeScales other than 1); a "
+                        "scaled 3D target is not followed yet.") + works;
+    return false;
+  }
+  return true;
+}
+} // namespace
+
 bool vtkBubbleFlowFilter::ResetSurfaceSimulation(vtkPolyData* input, vtkImageData* field, bool temporal)
 {
   Internals& I = *this->Internal;
@@ -619,10 +665,14 @@ bool vtkBubbleFlowFilter::ResetSurfaceSimulation(vtkPolyData* input, vtkImageDat
     vtkErrorMacro(<< error);
     return false;
   }
-  if (temporal)
+  bubbleflow::RigidMotionTrack3D motion;
+  double poseTime = 0.0;
+  bool keyframed = false;
+  if (temporal &&
+    !MovingTarget3D(input, field, this->UseTargetMotionPose != 0, this->ForceModel == REGION, motion, poseTime,
+      keyframed, error))
   {
-    vtkErrorMacro(<< "The 3D DriverField input changes in time; 3D targets that move or change are "
-                     "not supported yet. Give a static 3D field (one time step).");
+    vtkErrorMacro(<< error);
     return false;
   }
   const bool followField = this->AreaMode == AREA_TARGET;
@@ -669,12 +719,32 @@ bool vtkBubbleFlowFilter::ResetSurfaceSimulation(vtkPolyData* input, vtkImageDat
     volumes = seedVolumes.empty() ? bubbleflow::ComponentVolumes(mesh) : seedVolumes;
     ShareOut(volumes, field3D->TargetVolume);
   }
+  if (ok && keyframed)
+  {
+    // Fields in time: the first one now, the others as the flow reaches them.
+    auto keyframes = std::make_unique<bubbleflow::KeyframedSurfaceDrive>(I.FieldGrid,
+      this->TargetInterpolation == LINEAR, this->RegionWidth, followField);
+    ok = this->LoadSurface(input, volumes, mesh, pointsKept, error) &&
+      keyframes->Insert(0, std::move(field3D), I.FieldGrid.At(0), error);
+    if (ok)
+    {
+      I.Simulation.SetKeyframes3D(std::move(keyframes));
+      I.Mode = Internals::TargetMode::Keyframed;
+      I.Simulation.Start(I.Frames);
+      return true;
+    }
+  }
   ok = ok && this->LoadSurface(input, volumes, mesh, pointsKept, error) &&
     I.Simulation.SetStaticField3D(std::move(field3D), error);
   if (!ok)
   {
     vtkErrorMacro(<< error);
     return false;
+  }
+  if (temporal)
+  {
+    I.Simulation.SetFieldMotion3D(motion, poseTime); // the still field, moved rigidly
+    I.Mode = Internals::TargetMode::Rigid;
   }
   I.Simulation.Start(I.Frames);
   return true;
@@ -835,6 +905,10 @@ bool vtkBubbleFlowFilter::LoadFieldTime(vtkImageData* field)
 {
   Internals& I = *this->Internal;
   using Mode = Internals::TargetMode;
+  if (I.Simulation.Keyframes3D())
+  {
+    return this->LoadFieldTime3D(field);
+  }
   std::size_t index = 0;
   if (I.Mode == Mode::Rigid || !I.FieldGrid.Find(I.FieldRequestTime, index))
   {
@@ -879,6 +953,33 @@ bool vtkBubbleFlowFilter::LoadFieldTime(vtkImageData* field)
   I.Keyframes = keyframes.get();
   I.Simulation.SetTarget(std::move(keyframes));
   I.Mode = Mode::Keyframed;
+  return true;
+}
+
+bool vtkBubbleFlowFilter::LoadFieldTime3D(vtkImageData* field)
+{
+  Internals& I = *this->Internal;
+  bubbleflow::KeyframedSurfaceDrive* keyframes = I.Simulation.Keyframes3D();
+  std::size_t index = 0;
+  if (!I.FieldGrid.Find(I.FieldRequestTime, index) || keyframes->HasField(index))
+  {
+    return true; // nothing to load
+  }
+  std::string error;
+  auto arrays = std::make_shared<bubbleflow::FieldArrays3D>();
+  if (!bubbleflow::IsVolumeImage(field))
+  {
+    vtkErrorMacro(<< "The DriverField input at time " << I.FieldRequestTime
+                  << " is a 2D image, its first time a 3D volume; every time of a 3D target series must "
+                     "be a volume of the same size.");
+    return false;
+  }
+  if (!bubbleflow::FieldArrays3DFromImage(field, this->ForceModel, this->AreaMode == AREA_TARGET, *arrays, error) ||
+    !keyframes->Insert(index, std::move(arrays), I.FieldRequestTime, error))
+  {
+    vtkErrorMacro(<< "The DriverField input at time " << I.FieldRequestTime << ": " << error << ".");
+    return false;
+  }
   return true;
 }
 

@@ -43,8 +43,16 @@
  *    along its vertex normals by the chosen ForceModel, sampled trilinearly
  *    (SurfaceRegionDrive), and with AreaMode Target the surfaces share the
  *    field's TargetVolume in proportion to their own volumes, ramped over
- *    AreaRampTime. Cubic voxels only; a 3D field that changes in time is
- *    refused (not supported yet).
+ *    AreaRampTime. Cubic voxels only. A 3D field moved by Target Motion
+ *    (translations and turns about RotationAxis, scales 1) is computed once
+ *    and moved rigidly (MovingSurfaceDrive, RigidMotion3D.h), single and
+ *    separate surfaces damped relative to the target's velocity
+ *    (TargetVelocityFeedForward) with their volumes exact. A 3D series in time
+ *    (TIME_STEPS: a .vti series, a morph's keyframe volumes) is held or
+ *    blended (TargetInterpolation, KeyframedSurfaceDrive.h; ForceModel
+ *    Region), each volume loaded once, the volumes following TargetVolume
+ *    ramped. Scaled volumes and 3D foams on a moving or changing target are
+ *    refused with a message naming what works.
  *
  * Port 1 (optional, "DriverField"): the output of vtkImageToDriverField
  * (point arrays DriverField, DriverGradient, SignedDistance, and with its
@@ -458,6 +466,8 @@ private:
   /// Takes the temporal field delivered on port 1 (at the time last asked
   /// for) into the simulation's target; false after an error.
   bool LoadFieldTime(vtkImageData* field);
+  /// LoadFieldTime for 3D fields in time (KeyframedSurfaceDrive).
+  bool LoadFieldTime3D(vtkImageData* field);
   /// Reads the DriverField input's TIME_STEPS / TIME_RANGE (RequestInformation).
   void ReadFieldTime(vtkInformation* fieldInfo);
 

@@ -35,10 +35,12 @@ add_library(BubbleFlowCore STATIC
   FoamLabels.cxx
   FoamSeed.cxx
   InsetSeed.cxx
+  KeyframedSurfaceDrive.cxx
   LoopChecks.cxx
   MaskTopology.cxx
   MovedImage.cxx
   RigidMotion.cxx
+  RigidMotion3D.cxx
   SeedPlacement.cxx
   SeedPlacement3D.cxx
   SurfaceChecks.cxx

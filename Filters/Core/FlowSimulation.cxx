@@ -20,6 +20,8 @@ void FlowSimulation::Reset(const SolverParameters& p, int stepsPerFrame)
   this->StaticView = DriverFieldView();
   this->TargetField.reset();
   this->Field3D.reset();
+  this->Moving3D.reset();
+  this->Keyframed3D.reset();
   this->Drive3D = SurfaceRegionDrive();
   BubbleSolver solver;
   solver.SetParameters(p);
@@ -88,7 +90,7 @@ bool FlowSimulation::FoamIfTouching(std::string& error)
   }
   FoamSurfaceSolver foam;
   foam.SetParameters(p);
-  foam.SetDrive(this->Field3D ? &this->Drive3D : nullptr);
+  foam.SetDrive(this->SurfaceDrivePointer());
   if (!foam.ContinueSurfaces(*surfaces, error))
   {
     error = "two 3D bubbles touched but could not become a foam: " + error;
@@ -129,6 +131,7 @@ void FlowSimulation::SetStaticField(std::shared_ptr<const FieldArrays> field)
 bool FlowSimulation::SetStaticField3D(std::shared_ptr<const FieldArrays3D> field, std::string& error)
 {
   this->Field3D.reset();
+  this->Moving3D.reset();
   this->Drive3D = SurfaceRegionDrive();
   if (field)
   {
@@ -148,6 +151,39 @@ bool FlowSimulation::SetStaticField3D(std::shared_ptr<const FieldArrays3D> field
   }
   this->Attach(this->Solver_);
   return true;
+}
+
+void FlowSimulation::SetFieldMotion3D(const RigidMotionTrack3D& track, double referenceTime)
+{
+  this->Moving3D = std::make_unique<MovingSurfaceDrive>(&this->Drive3D, track, referenceTime);
+  this->Attach(this->Solver_);
+  for (auto& s : this->Snapshots)
+  {
+    this->Attach(s.second);
+  }
+}
+
+void FlowSimulation::SetKeyframes3D(std::unique_ptr<KeyframedSurfaceDrive> keyframes)
+{
+  this->Keyframed3D = std::move(keyframes);
+  this->Attach(this->Solver_);
+  for (auto& s : this->Snapshots)
+  {
+    this->Attach(s.second);
+  }
+}
+
+const SurfaceDrive* FlowSimulation::SurfaceDrivePointer() const
+{
+  if (this->Keyframed3D)
+  {
+    return this->Keyframed3D.get();
+  }
+  if (!this->Field3D)
+  {
+    return nullptr;
+  }
+  return this->Moving3D ? static_cast<const SurfaceDrive*>(this->Moving3D.get()) : &this->Drive3D;
 }
 
 void FlowSimulation::SetTarget(std::unique_ptr<TargetFieldProvider> target)
@@ -176,11 +212,11 @@ void FlowSimulation::Attach(AnySolver& solver) const
   else if (auto* surface = std::get_if<SurfaceSolver>(&solver))
   {
     // Surfaces take only a 3D field (the filter refuses a 2D one).
-    surface->SetDrive(this->Field3D ? &this->Drive3D : nullptr);
+    surface->SetDrive(this->SurfaceDrivePointer());
   }
   else if (auto* foam3d = std::get_if<FoamSurfaceSolver>(&solver))
   {
-    foam3d->SetDrive(this->Field3D ? &this->Drive3D : nullptr);
+    foam3d->SetDrive(this->SurfaceDrivePointer());
   }
 }
 
@@ -207,8 +243,9 @@ void FlowSimulation::Start(int numberOfFrames)
 bool FlowSimulation::NeedsField(double t0, double t1, Result& result) const
 {
   double time = 0.0;
-  if (!this->TargetField ||
-    !this->TargetField->NeedsField(t0, t1, this->Parameters().AreaRampTime, time))
+  const bool needs3D = this->Keyframed3D && this->Keyframed3D->NeedsField(t0, t1, this->Parameters().AreaRampTime, time);
+  if (!needs3D && (!this->TargetField ||
+    !this->TargetField->NeedsField(t0, t1, this->Parameters().AreaRampTime, time)))
   {
     return false;
   }

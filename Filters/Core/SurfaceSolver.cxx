@@ -155,6 +155,18 @@ double SurfaceSolver::TargetVolumeAt(int component, double t) const
   }
   const double target = this->TargetVolume[component], start = this->StartVolume[component];
   const double T = this->Params.AreaRampTime;
+  if (this->DriveSource && this->DriveSource->FollowsTargetVolume())
+  {
+    // A target whose volume changes: each bubble keeps its share of it.
+    double targets = 0.0, starts = 0.0;
+    for (std::size_t c = 0; c < this->TargetVolume.size(); ++c)
+    {
+      targets += this->TargetVolume[c];
+      starts += this->StartVolume[c];
+    }
+    const double share = targets > 0.0 ? target / targets : 0.0;
+    return share * this->DriveSource->RampedTargetVolume(t, starts, T);
+  }
   if (T <= 0.0 || t >= T)
   {
     return target;
@@ -595,6 +607,13 @@ SurfaceSolver::Status SurfaceSolver::CorrectAndMove()
   const double damp = std::exp(-p.Attenuation * dt);
   const double limit = 1e6 * std::max(this->InitialScale, 1e-300);
   const Vec3 anchor = m.X[0];
+  // Feed-forward (a moving target, as BubbleSolver): the velocity is damped
+  // relative to the target's own, u_T at x_new and the end of the step.
+  const SurfaceDrive* moving = this->DriveSource && p.TargetVelocityFeedForward && p.Attenuation > 0.0 &&
+      this->DriveSource->HasTargetVelocity(this->CurrentTime + dt)
+    ? this->DriveSource
+    : nullptr;
+  const double tEnd = this->CurrentTime + dt;
   const std::array<double, 2> bad = ParallelSums<2>(nv, threads, [&](std::size_t v, std::array<double, 2>& acc) {
     const Vec3 xn = xs[v] + this->Corrections[static_cast<std::size_t>(this->VertexComponent[v])] * n[v];
     if (!Finite(xn))
@@ -608,6 +627,10 @@ SurfaceSolver::Status SurfaceSolver::CorrectAndMove()
       acc[1] += 1.0;
     }
     m.V[v] = (damp / dt) * (xn - m.X[v]);
+    if (moving)
+    {
+      m.V[v] += (1.0 - damp) * moving->TargetVelocity(tEnd, xn);
+    }
     m.X[v] = xn;
   });
   if (bad[0] > 0.0)

@@ -372,7 +372,7 @@ TEST(BubbleFlow3D, AnyScalarVolumeIsATargetThroughThreshold)
 namespace
 {
 /// A ball target volume that publishes two time steps (a 3D target that
-/// changes in time, which Bubble Flow does not support yet).
+/// changes in time without Target Motion's pose: a series).
 class TemporalBallSource : public vtkImageAlgorithm
 {
 public:
@@ -406,8 +406,9 @@ protected:
 vtkStandardNewMacro(TemporalBallSource);
 } // namespace
 
-// A 3D target that changes in time is refused with a message (moving 3D
-// targets are not supported yet) rather than read as if it were static.
+// A 3D target series is followed with the Region model only
+// (TestMorphTarget3D.cxx); with another ForceModel it is refused with a
+// message naming what works rather than read as if it were static.
 TEST(BubbleFlow3D, ATemporalThreeDFieldIsRefused)
 {
   vtkNew<TemporalBallSource> source;
@@ -418,8 +419,11 @@ TEST(BubbleFlow3D, ATemporalThreeDFieldIsRefused)
   vtkNew<vtkBubbleFlowFilter> flow;
   flow->SetInputConnection(0, seed->GetOutputPort());
   flow->SetInputConnection(1, field->GetOutputPort());
+  flow->SetForceModel(vtkBubbleFlowFilter::GRADIENT);
   MessageCatcher messages(flow);
   flow->UpdateTimeStep(1.0);
   EXPECT_TRUE(messages.ErrorContains("3D DriverField input changes in time")) << messages.All();
+  EXPECT_TRUE(messages.ErrorContains("set ForceModel to Region")) << messages.All();
+  EXPECT_TRUE(messages.ErrorContains("What works in 3D")) << messages.All();
   EXPECT_EQ(flow->GetOutput()->GetNumberOfPoints(), 0);
 }
