@@ -42,3 +42,7 @@ target_link_libraries(BenchDriverFieldFilter PRIVATE
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
   opencv_core
   benchmark::benchmark)
+
+# A foam of about 10^4 vertices stepped on a still target and on a moving one.
+add_executable(BenchFoamMoving BenchFoamMoving.cxx)
+target_link_libraries(BenchFoamMoving PRIVATE BubbleFlow::FiltersCore benchmark::benchmark)
