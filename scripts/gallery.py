@@ -7,6 +7,7 @@ pvpython and Xvfb). Usage:
   gallery.py [--out DIR] [--targets NAME ...] [--flow NAME]
              [--strip-frames N] [--gif-frames N] [--gif-size PX]
              [--no-motion] [--no-morph] [--no-film3d] [--no-foam3d] [--no-word3d]
+             [--no-word] [--no-foam-motion]
 
 Writes into DIR (default Data/Gallery/, the pictures README shows):
   gallery.png  every target of Data/Targets (sorted by name) in a grid: the
@@ -51,6 +52,10 @@ Writes into DIR (default Data/Gallery/, the pictures README shows):
                reader's image at each frame's time; labelled with t and the
                keyframe (skip with --no-morph)
 
+  word.png, foam_motion.png  the 2D word with open counters and a foam on
+               the moving star (scripts/gallery_foam.py says how; skip with
+               --no-word, --no-foam-motion)
+
 NAME is a target of Data/Targets (with or without .png) or an image path.
 The layout is fixed (Testing/Pictures/check_gallery.py asserts it): cells of
 CELL px in rows of up to COLUMNS, MARGIN around, GAP between, LABEL below
@@ -72,6 +77,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bubbleflow_pipeline as bf  # noqa: E402
 import demo  # noqa: E402  (make_view: the demo's look, shared on purpose)
 import demo3d  # noqa: E402  (the 3D demo's soap film and view, shared on purpose)
+import gallery_foam  # noqa: E402  (word.png, foam_motion.png)
 
 from paraview import servermanager, simple  # noqa: E402
 
@@ -770,6 +776,8 @@ def main(argv):
     ap.add_argument("--no-film3d", action="store_true", help="do not write film3d.png")
     ap.add_argument("--no-foam3d", action="store_true", help="do not write foam3d.png")
     ap.add_argument("--no-word3d", action="store_true", help="do not write word3d.png")
+    ap.add_argument("--no-word", action="store_true", help="do not write word.png")
+    ap.add_argument("--no-foam-motion", action="store_true", help="do not write foam_motion.png")
     args = ap.parse_args(argv)
     if args.strip_frames < 2:
         return fail("--strip-frames must be at least 2 (got %d)" % args.strip_frames)
@@ -798,7 +806,7 @@ def main(argv):
         bf.load_plugin()
         for path in sorted(set(paths + [flow])):
             check_readable(path)
-        if not args.no_motion:
+        if not (args.no_motion and args.no_foam_motion):
             check_readable(MOTION_TARGET)
         if not args.no_morph:
             check_readable(MORPH_SERIES)
@@ -828,6 +836,11 @@ def main(argv):
             report(make_foam3d(out, tmp))
         if not args.no_word3d:
             report(make_word3d(out, tmp))
+        this = sys.modules[__name__]
+        if not args.no_word:
+            report(gallery_foam.make_word2d(this, out, tmp))
+        if not args.no_foam_motion:
+            report(gallery_foam.make_foam_motion(this, out, tmp))
     except (ValueError, RuntimeError) as e:
         return fail(str(e))
     finally:

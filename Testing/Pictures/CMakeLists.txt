@@ -3,7 +3,8 @@
 # environment, then check_gallery.py looks at what it drew (sizes, the blue
 # bubble on the gray outline in every cell, the DriverField inset, the
 # strip's circle-to-star frames, the GIF's frames, the motion and morph
-# strips, the 3D film's colours, the 3D foam's gold borders and relaxation)
+# strips, the 3D film's colours, the 3D foam's gold borders and relaxation,
+# the 2D word's open counters and the moving foam, check_gallery_foam.py)
 # and at a bad-input run.
 # scripts/gallery starts its own Xvfb (xvfb-run -a -n 181), so the checker
 # needs no display; it needs numpy and matplotlib, hence pvpython.
@@ -16,7 +17,8 @@ endif ()
 set(pictures_temp "${BUBBLEFLOW_TEST_TEMP_DIR}/pictures")
 file(MAKE_DIRECTORY "${pictures_temp}/cwd")
 # Three targets (a round one, one with corners, the star) and a 6-frame GIF
-# keep the test near 20 s (plus about 15 s for the 3D foam of foam3d.png and 30-60 s for the 3D word of word3d.png);
+# keep the test near 20 s (plus about 15 s for the 3D foam of foam3d.png and 30-60 s for the 3D word of word3d.png and
+# about 10 s for word.png and foam_motion.png);
 # the full gallery is the same code per target.
 add_test(NAME Pictures.Gallery
   COMMAND ${PVPYTHON_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/check_gallery.py"

@@ -3,8 +3,10 @@ current working directory, with the environment ctest gives), then checks
 what a reader of README sees in the pictures it wrote (the gallery, the
 strip, the GIF, the moving-target strip motion.png, the morph strip
 morph.png, the 3D film strip film3d.png, the 3D foam pair foam3d.png and
-the 3D word pair word3d.png); then checks that --no-motion, --no-morph,
---no-film3d, --no-foam3d and --no-word3d skip those five, and that a missing target fails with a message naming it and
+the 3D word pair word3d.png, the 2D word with open counters word.png and
+the moving foam strip foam_motion.png, check_gallery_foam.py); then checks
+that --no-motion, --no-morph, --no-film3d, --no-foam3d, --no-word3d,
+--no-word and --no-foam-motion skip those seven, and that a missing target fails with a message naming it and
 writes nothing.
 
     pvpython check_gallery.py --gallery SOURCE/scripts/gallery --out DIR
@@ -25,6 +27,8 @@ import subprocess
 import sys
 
 import numpy as np
+
+import check_gallery_foam  # word.png and foam_motion.png
 
 # scripts/gallery.py's layout.
 CELL, COLUMNS, MARGIN, GAP, LABEL, TITLE = 300, 3, 12, 12, 28, 36
@@ -470,11 +474,12 @@ def main(argv):
     check(rc == 0, "scripts/gallery succeeded (exit status %s)" % rc)
     files = {f: os.path.join(out, f)
              for f in ("gallery.png", "strip.png", "flow.gif", "motion.png", "morph.png",
-                       "film3d.png", "foam3d.png", "word3d.png")}
+                       "film3d.png", "foam3d.png", "word3d.png", "word.png", "foam_motion.png")}
     for f, path in files.items():
         there = os.path.isfile(path) and os.path.getsize(path) > 0
         check(there and ("wrote " + path) in text, "%s written and reported" % f)
-    for f in ("gallery.png", "strip.png", "motion.png", "morph.png", "film3d.png", "foam3d.png", "word3d.png"):
+    for f in ("gallery.png", "strip.png", "motion.png", "morph.png", "film3d.png", "foam3d.png",
+              "word3d.png", "word.png", "foam_motion.png"):
         if os.path.isfile(files[f]):
             check(os.path.getsize(files[f]) < 1024 * 1024, "%s is %d KB (< 1 MB)"
                   % (f, os.path.getsize(files[f]) // 1024))
@@ -494,6 +499,11 @@ def main(argv):
         check_foam3d(files["foam3d.png"], text)
     if os.path.isfile(files["word3d.png"]):
         check_word3d(files["word3d.png"], text)
+    this = sys.modules[__name__]
+    if os.path.isfile(files["word.png"]):
+        check_gallery_foam.check_word(this, files["word.png"])
+    if os.path.isfile(files["foam_motion.png"]):
+        check_gallery_foam.check_foam_motion(this, files["foam_motion.png"])
 
     # --no-motion --no-morph --no-film3d --no-foam3d --no-word3d: the other pictures only
     # (one small target).
@@ -501,10 +511,11 @@ def main(argv):
     shutil.rmtree(skip_out, ignore_errors=True)
     rc, text = run([args.gallery, "--out", skip_out, "--targets", "circle", "--flow", "circle",
                     "--gif-frames", "2", "--no-motion", "--no-morph", "--no-film3d",
-                    "--no-foam3d", "--no-word3d"], 120)
+                    "--no-foam3d", "--no-word3d", "--no-word", "--no-foam-motion"], 120)
     written = sorted(os.listdir(skip_out)) if os.path.isdir(skip_out) else []
     check(rc == 0 and written == ["flow.gif", "gallery.png", "strip.png"],
-          "--no-motion --no-morph --no-film3d --no-foam3d --no-word3d write gallery.png, strip.png and "
+          "--no-motion --no-morph --no-film3d --no-foam3d --no-word3d --no-word --no-foam-motion "
+          "write gallery.png, strip.png and "
           "flow.gif only (exit status %s, wrote %s)" % (rc, written))
 
     # Bad input: a clear message, a failing exit status, nothing written.
