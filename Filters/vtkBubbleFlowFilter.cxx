@@ -575,7 +575,7 @@ bool vtkBubbleFlowFilter::LoadFoamSurface(vtkPolyData* input, double totalTarget
 {
   bubbleflow::FoamSurface foam;
   std::vector<double> volumes;
-  if (!bubbleflow::FoamSurfaceFromPolyData(input, foam, error, &volumes))
+  if (!bubbleflow::FoamSurfaceFromPolyData(input, foam, error, &volumes, this->SimulateFilm != 0))
   {
     return false;
   }
@@ -704,13 +704,13 @@ bool vtkBubbleFlowFilter::LoadBubbles(
                 ".vti mask, an image stack, or Surface To Target Volume of a mesh), or give 2D loops.";
         return report(false);
       }
-      if (bubbleflow::IsFoamSurfaceInput(input))
-      {
-        return report(this->LoadFoamSurface(input, 0.0, error));
-      }
       if (!this->ApplyFilmParameters())
       {
         return false;
+      }
+      if (bubbleflow::IsFoamSurfaceInput(input))
+      {
+        return report(this->LoadFoamSurface(input, 0.0, error));
       }
       bubbleflow::SurfaceMesh mesh;
       bool pointsKept = false;

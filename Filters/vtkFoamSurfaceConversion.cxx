@@ -2,6 +2,7 @@
 #include "vtkFoamSurfaceConversion.h"
 
 #include "FoamSurfaceSolver.h"
+#include "vtkSurfaceConversion.h" // AddFilmArrays
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -60,7 +61,8 @@ bool IsFoamSurfaceInput(vtkPolyData* input)
   return input && input->GetCellData()->GetArray("Regions") != nullptr && input->GetNumberOfPolys() > 0;
 }
 
-bool FoamSurfaceFromPolyData(vtkPolyData* input, FoamSurface& foam, std::string& error, std::vector<double>* targetVolumes)
+bool FoamSurfaceFromPolyData(
+  vtkPolyData* input, FoamSurface& foam, std::string& error, std::vector<double>* targetVolumes, bool readFilm)
 {
   foam = FoamSurface{};
   vtkDataArray* regions = RegionsArray(input);
@@ -97,6 +99,33 @@ bool FoamSurfaceFromPolyData(vtkPolyData* input, FoamSurface& foam, std::string&
   vtkDataArray* velocity = input->GetPointData()->GetArray("Velocity");
   const bool withVelocity = velocity && velocity->GetNumberOfComponents() == 3 &&
     velocity->GetNumberOfTuples() == input->GetNumberOfPoints();
+  vtkDataArray* film = readFilm ? input->GetPointData()->GetArray("FilmThickness") : nullptr;
+  if (film)
+  {
+    const vtkIdType np = input->GetNumberOfPoints();
+    if (film->GetNumberOfComponents() != 1 || film->GetNumberOfTuples() != np)
+    {
+      std::ostringstream os;
+      os << "The input's point array FilmThickness has " << film->GetNumberOfTuples() << " tuples of "
+         << film->GetNumberOfComponents() << " components for " << np
+         << " points; a film thickness is one value (nm) per point. Remove the array to start a new "
+            "film at InitialThickness.";
+      error = os.str();
+      return false;
+    }
+    for (vtkIdType i = 0; i < np; ++i)
+    {
+      const double h = film->GetComponent(i, 0);
+      if (!(h >= 0.0) || !std::isfinite(h))
+      {
+        std::ostringstream os;
+        os << "The input's FilmThickness at point " << i << " is " << h
+           << "; a film thickness is a finite number of nanometres, 0 or more.";
+        error = os.str();
+        return false;
+      }
+    }
+  }
   for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
   {
     double x[3];
@@ -112,6 +141,12 @@ bool FoamSurfaceFromPolyData(vtkPolyData* input, FoamSurface& foam, std::string&
         double v[3];
         velocity->GetTuple(i, v);
         foam.V.push_back({ v[0], v[1], v[2] });
+      }
+      if (film)
+      {
+        // Coincident points (a Bubbles output's repeated walls) carry the
+        // same thickness: the first one's is kept.
+        foam.H.push_back(film->GetComponent(i, 0));
       }
     }
     remap[static_cast<std::size_t>(i)] = hit->second;
@@ -158,6 +193,10 @@ bool FoamSurfaceFromPolyData(vtkPolyData* input, FoamSurface& foam, std::string&
       {
         foam.V[n] = foam.V[v];
       }
+      if (!foam.H.empty())
+      {
+        foam.H[n] = foam.H[v];
+      }
       ++n;
     }
   }
@@ -165,6 +204,10 @@ bool FoamSurfaceFromPolyData(vtkPolyData* input, FoamSurface& foam, std::string&
   if (!foam.V.empty())
   {
     foam.V.resize(n);
+  }
+  if (!foam.H.empty())
+  {
+    foam.H.resize(n);
   }
   for (Triangle& t : foam.Triangles)
   {
@@ -271,6 +314,15 @@ void PolyDataFromFoamSurface(const FoamSurface& foam, const FoamSurfaceArrays& a
   output->GetPointData()->SetScalars(curvature);
   output->GetPointData()->AddArray(drive);
   output->GetPointData()->AddArray(junction);
+  if (!arrays.Thickness.empty() && arrays.Thickness.size() == foam.X.size())
+  {
+    std::vector<double> h(static_cast<std::size_t>(n));
+    for (std::size_t i = 0; i < h.size(); ++i)
+    {
+      h[i] = arrays.Thickness[films ? i : sourceVertex[i]];
+    }
+    AddFilmArrays(h, arrays.LiquidVolume, output);
+  }
   AddFieldValues(output, "Volume", arrays.Volume.empty() ? FoamVolumes(foam) : arrays.Volume);
   AddFieldValues(output, "TargetVolume", arrays.TargetVolume.empty() ? FoamVolumes(foam) : arrays.TargetVolume);
   if (!arrays.Pressure.empty())
@@ -299,6 +351,8 @@ void PolyDataFromFoamSolver(FoamSurfaceSolver& solver, bool films, vtkPolyData* 
   arrays.Pressure = solver.Pressures();
   arrays.Curvature = solver.MeanCurvature();
   arrays.Drive = solver.Drive();
+  arrays.Thickness = solver.FilmThickness();
+  arrays.LiquidVolume = arrays.Thickness.empty() ? 0.0 : solver.LiquidVolume();
   arrays.Time = solver.Time();
   arrays.Steps = solver.StepCount();
   arrays.HasClock = true;

@@ -28,12 +28,15 @@ bool IsFoamSurfaceInput(vtkPolyData* input);
  * The input's triangles with their Regions as a foam: exactly coincident
  * points are merged, the point array Velocity is kept when present (one
  * 3-component tuple per point), the field array TargetVolume (one value per
- * bubble) goes to `targetVolumes` when present. False with `error` when
- * the input is not a foam Bubble Flow can run (ValidateFoam's reasons, a
- * Regions array that is not integral, a polygon that is not a triangle).
+ * bubble) goes to `targetVolumes` when present. With `readFilm`, the
+ * point array FilmThickness (nm, one value per input point; a Films or
+ * Bubbles output read back) becomes foam.H. False with `error` when the
+ * input is not a foam Bubble Flow can run (ValidateFoam's reasons, a
+ * Regions array that is not integral, a polygon that is not a triangle, a
+ * FilmThickness that is not one finite value >= 0 per point).
  */
-bool FoamSurfaceFromPolyData(
-  vtkPolyData* input, FoamSurface& foam, std::string& error, std::vector<double>* targetVolumes = nullptr);
+bool FoamSurfaceFromPolyData(vtkPolyData* input, FoamSurface& foam, std::string& error,
+  std::vector<double>* targetVolumes = nullptr, bool readFilm = false);
 
 /// What goes with a foam into a polydata beyond its geometry.
 struct FoamSurfaceArrays
@@ -41,6 +44,8 @@ struct FoamSurfaceArrays
   std::vector<double> Volume, TargetVolume, Pressure; ///< per bubble (field data)
   std::vector<double> Curvature;                      ///< per foam vertex (optional)
   std::vector<Vec3> Drive;                            ///< per foam vertex (optional)
+  std::vector<double> Thickness;                      ///< film, nm per foam vertex (optional)
+  double LiquidVolume{ 0.0 };                         ///< with Thickness: the total liquid
   double Time{ 0.0 };
   long long Steps{ 0 };
   bool HasClock{ false }; ///< write SimulationTime and StepCount
@@ -52,14 +57,16 @@ struct FoamSurfaceArrays
  * second), point arrays JunctionDegree (films meeting at the point),
  * Velocity, Curvature, DrivingForce. films false (Bubbles): one closed
  * surface per bubble (shared films repeated, facing out of each), cell
- * array BubbleId, the same point arrays. Both: field data Volume and
+ * array BubbleId, the same point arrays. With a film (arrays.Thickness)
+ * also FilmThickness, FilmColor and LiquidVolume (AddFilmArrays). Both:
+ * field data Volume and
  * TargetVolume (one tuple per bubble), Pressure, and with a clock
  * SimulationTime and StepCount.
  */
 void PolyDataFromFoamSurface(const FoamSurface& foam, const FoamSurfaceArrays& arrays, bool films, vtkPolyData* output);
 
 /// The solver's state (PolyDataFromFoamSurface with its volumes, targets,
-/// pressures, curvature, drive and clock).
+/// pressures, curvature, drive, clock and film).
 void PolyDataFromFoamSolver(FoamSurfaceSolver& solver, bool films, vtkPolyData* output);
 
 } // namespace bubbleflow

@@ -296,7 +296,11 @@ bool FilmThicknessFromPolyData(
 
 void AddFilmArrays(const SurfaceSolver& solver, vtkPolyData* output)
 {
-  const std::vector<double> h = solver.FilmThickness();
+  AddFilmArrays(solver.FilmThickness(), solver.LiquidVolume(), output);
+}
+
+void AddFilmArrays(const std::vector<double>& h, double liquidVolume, vtkPolyData* output)
+{
   if (h.empty() || h.size() != static_cast<std::size_t>(output->GetNumberOfPoints()))
   {
     return;
@@ -325,7 +329,7 @@ void AddFilmArrays(const SurfaceSolver& solver, vtkPolyData* output)
   output->GetPointData()->AddArray(rgb);
   vtkNew<vtkDoubleArray> liquid;
   liquid->SetName("LiquidVolume");
-  liquid->InsertNextValue(solver.LiquidVolume());
+  liquid->InsertNextValue(liquidVolume);
   output->GetFieldData()->AddArray(liquid);
 }
 //------------------------------------------------------------------------------

@@ -62,6 +62,10 @@ bool FilmThicknessFromPolyData(vtkPolyData* input, bool pointsKept, std::vector<
 /// draw it with MapScalars off) and field data LiquidVolume (the total
 /// liquid, nm x world area). Nothing when the solver has no film.
 void AddFilmArrays(const SurfaceSolver& solver, vtkPolyData* output);
+/// The same arrays from a thickness per output point (nm) and the total
+/// liquid (3D foams: vtkFoamSurfaceConversion). Nothing when `thicknessNm`
+/// is empty or not one value per point of `output`.
+void AddFilmArrays(const std::vector<double>& thicknessNm, double liquidVolume, vtkPolyData* output);
 
 /// True for an image with more than one point along z (a 3D driver field or
 /// target volume); a 2D image has one.

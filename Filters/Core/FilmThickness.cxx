@@ -176,7 +176,7 @@ void FilmDrainage::Step(const SurfaceMesh& mesh, const HalfedgeTopology& topolog
   double* share = this->Share.data();
   double* V = liquid.data();
   const Vec3 g = p.Gravity;
-  const double rate = p.DrainageRate, ref2 = 1.0 / (DrainageReferenceThickness * DrainageReferenceThickness);
+  const double rate = p.DrainageRate;
   const long long faces = static_cast<long long>(nf), verts = static_cast<long long>(nv);
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (long long jv = 0; jv < verts; ++jv)
@@ -189,30 +189,8 @@ void FilmDrainage::Step(const SurfaceMesh& mesh, const HalfedgeTopology& topolog
   for (long long jf = 0; jf < faces; ++jf)
   {
     const Triangle& t = tri[jf];
-    const Vec3 &p0 = x[t[0]], &p1 = x[t[1]], &p2 = x[t[2]];
-    const Vec3 cross = Cross(p1 - p0, p2 - p0);
-    const double len = Norm(cross);
-    if (!(len > 0.0))
-    {
-      flux[3 * jf] = flux[3 * jf + 1] = flux[3 * jf + 2] = 0.0;
-      continue;
-    }
-    const Vec3 n = (1.0 / len) * cross;
-    const Vec3 gt = g - Dot(g, n) * n;
-    const Vec3 centroid = (1.0 / 3.0) * (p0 + p1 + p2);
-    const Vec3* corner[3] = { &p0, &p1, &p2 };
-    for (int k = 0; k < 3; ++k)
-    {
-      const Vec3& xi = *corner[k];
-      const Vec3& xj = *corner[k == 2 ? 0 : k + 1];
-      // The dual segment from the edge's midpoint to the centroid, turned
-      // in the triangle's plane: its normal nu points from i's side to j's
-      // ((c - m) x n for a counter-clockwise triangle), |nu| its length.
-      const Vec3 nu = Cross(centroid - 0.5 * (xi + xj), n);
-      const double q = rate * Dot(gt, nu);
-      const double hu = q > 0.0 ? h[t[k]] : h[t[k == 2 ? 0 : k + 1]];
-      flux[3 * jf + k] = q * hu * (hu * hu * ref2);
-    }
+    const double corner[3] = { h[t[0]], h[t[1]], h[t[2]] };
+    DrainageTriangleFluxes(x[t[0]], x[t[1]], x[t[2]], corner, g, rate, flux + 3 * jf);
   }
   // Each donor's share of its outgoing fluxes that it can afford above the floor.
 #pragma omp parallel for num_threads(threads) schedule(static)
@@ -252,6 +230,23 @@ void FilmDrainage::Step(const SurfaceMesh& mesh, const HalfedgeTopology& topolog
     } while (e != h0);
     V[jv] += change;
   }
+}
+
+Vec3 FitFilmTranslation(const std::array<double, 9>& S)
+{
+  // Cramer's rule on the symmetric 3 x 3 system (well conditioned for a
+  // closed surface: about a third of its area on the diagonal).
+  const double a = S[0], b = S[3], d = S[4], e = S[1], f = S[5], g = S[2];
+  const double det = a * (e * g - f * f) - b * (b * g - f * d) + d * (b * f - e * d);
+  const double scale = a + e + g;
+  if (!(std::abs(det) > 1e-12 * scale * scale * scale))
+  {
+    return Vec3{};
+  }
+  const double r0 = S[6], r1 = S[7], r2 = S[8];
+  return { (r0 * (e * g - f * f) - b * (r1 * g - f * r2) + d * (r1 * f - e * r2)) / det,
+    (a * (r1 * g - f * r2) - r0 * (b * g - f * d) + d * (b * r2 - r1 * d)) / det,
+    (a * (e * r2 - r1 * f) - b * (b * r2 - r1 * d) + r0 * (b * f - e * d)) / det };
 }
 
 void DiffuseFilm(const SurfaceMesh& mesh, const HalfedgeTopology& topology, const double* halfWeight,

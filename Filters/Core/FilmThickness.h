@@ -38,6 +38,9 @@
 
 #include "SurfaceMesh.h"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -120,6 +123,83 @@ void LumpedAreas(const SurfaceMesh& mesh, const HalfedgeTopology& topology, std:
 void DiffuseFilm(const SurfaceMesh& mesh, const HalfedgeTopology& topology, const double* halfWeight,
   const std::vector<double>& area, double D, double dt, std::vector<double>& liquid,
   std::vector<double>& scratch);
+
+// Pieces shared by the film of single bubbles (SurfaceSolverFilm.cxx) and
+// of foams (FoamSurfaceFilm.cxx).
+
+/// Adds vertex weight a, direction n and normal displacement dn to the
+/// sums S = (sum a n n^T as xx, yy, zz, xy, xz, yz; sum a dn n) of
+/// FitFilmTranslation.
+inline void AddTranslationSample(std::array<double, 9>& S, const Vec3& n, double a, double dn)
+{
+  S[0] += a * n.x * n.x;
+  S[1] += a * n.y * n.y;
+  S[2] += a * n.z * n.z;
+  S[3] += a * n.x * n.y;
+  S[4] += a * n.x * n.z;
+  S[5] += a * n.y * n.z;
+  S[6] += a * dn * n.x;
+  S[7] += a * dn * n.y;
+  S[8] += a * dn * n.z;
+}
+
+/// The translation U fitting U . n_i ~ dn_i in the least-squares sense
+/// from AddTranslationSample's sums (0 when the system is singular).
+Vec3 FitFilmTranslation(const std::array<double, 9>& S);
+
+/// A vertex's thickness h after its film grew in area by exp(-x) (x the
+/// step's -dA/A, clamped to [-1, 1]): h exp(x), never thinned below
+/// FilmFloorThickness by it (one at or below the floor is not thinned).
+inline double StretchedThickness(double h, double x)
+{
+  x = x < -1.0 ? -1.0 : (x > 1.0 ? 1.0 : x);
+  // exp(x); a step stretches by a small fraction: the series to x^3 is
+  // exact to 1e-10 below |x| = 0.01 and far cheaper.
+  double stretch = (x < 0.01 && x > -0.01) ? 1.0 + x * (1.0 + x * (0.5 + x / 6.0)) : std::exp(x);
+  if (stretch < 1.0)
+  {
+    // Stretching thins a film to the black film's floor, no further (as
+    // drainage); the bubble's total is kept by the next rescale.
+    stretch = h > FilmFloorThickness ? std::max(stretch, FilmFloorThickness / h) : 1.0;
+  }
+  return h * stretch;
+}
+
+/**
+ * The drainage fluxes of one triangle (corners p[0..2], thicknesses
+ * h[0..2]; see the file comment): flux[k] from corner k to corner k + 1
+ * (mod 3) per unit time, before the donors' floor shares. Zero for a
+ * degenerate triangle. Does not depend on the corners' order.
+ */
+inline void DrainageTriangleFluxes(
+  const Vec3& p0, const Vec3& p1, const Vec3& p2, const double h[3], const Vec3& g, double rate, double flux[3])
+{
+  const Vec3 cross = Cross(p1 - p0, p2 - p0);
+  const double len = Norm(cross);
+  if (!(len > 0.0))
+  {
+    flux[0] = flux[1] = flux[2] = 0.0;
+    return;
+  }
+  const double ref2 = 1.0 / (DrainageReferenceThickness * DrainageReferenceThickness);
+  const Vec3 n = (1.0 / len) * cross;
+  const Vec3 gt = g - Dot(g, n) * n;
+  const Vec3 centroid = (1.0 / 3.0) * (p0 + p1 + p2);
+  const Vec3* corner[3] = { &p0, &p1, &p2 };
+  for (int k = 0; k < 3; ++k)
+  {
+    const int l = k == 2 ? 0 : k + 1;
+    const Vec3& xi = *corner[k];
+    const Vec3& xj = *corner[l];
+    // The dual segment from the edge's midpoint to the centroid, turned
+    // in the triangle's plane: its normal nu points from i's side to j's
+    // ((c - m) x n for a counter-clockwise triangle), |nu| its length.
+    const Vec3 nu = Cross(centroid - 0.5 * (xi + xj), n);
+    const double q = rate * Dot(gt, nu);
+    const double hu = q > 0.0 ? h[k] : h[l];
+    flux[k] = q * hu * (hu * hu * ref2);
+  }
+}
 
 /**
  * One explicit drainage step of length dt (see the file comment) on the

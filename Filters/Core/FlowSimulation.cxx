@@ -64,6 +64,7 @@ bool FlowSimulation::SetFoamSurface(
 {
   FoamSurfaceSolver solver;
   solver.SetParameters(this->Parameters());
+  solver.SetFilmParameters(this->Film);
   if (!solver.SetFoam(foam, targetVolumes, error))
   {
     return false;

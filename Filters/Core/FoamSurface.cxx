@@ -349,6 +349,23 @@ bool ValidateFoam(const FoamSurface& foam, std::string& error, bool checkCrossin
     error = msg.str();
     return false;
   }
+  if (!foam.H.empty() && foam.H.size() != nv)
+  {
+    msg << "the foam has " << nv << " points but " << foam.H.size()
+        << " film thicknesses: give one per point or none";
+    error = msg.str();
+    return false;
+  }
+  for (std::size_t v = 0; v < foam.H.size(); ++v)
+  {
+    if (!(foam.H[v] >= 0.0) || !std::isfinite(foam.H[v]))
+    {
+      msg << "the film thickness of point " << v << " is " << foam.H[v]
+          << "; thicknesses must be finite numbers of nanometres, 0 or more";
+      error = msg.str();
+      return false;
+    }
+  }
   for (std::size_t v = 0; v < nv; ++v)
   {
     if (!Finite(foam.X[v]) || (!foam.V.empty() && !Finite(foam.V[v])))

@@ -41,6 +41,11 @@ struct FoamSurface
   std::vector<Vec3> V;               ///< velocities (same size as X, or empty: at rest)
   std::vector<Triangle> Triangles;   ///< vertex indices
   std::vector<RegionPair> Regions;   ///< per triangle: normal points from [0] into [1]; -1 outside
+  /// Soap-film thickness per vertex, nm (same size as X, or empty: no
+  /// film; FoamSurfaceFilm.h). One value per vertex also on a Plateau
+  /// border, where three films share it. The remesher and contact merging
+  /// carry it as they carry V.
+  std::vector<double> H;
 };
 
 /// Number of bubbles: 1 + the largest region id (0 for an empty foam).
@@ -99,7 +104,8 @@ void BuildFoamConnectivity(const FoamSurface& foam, FoamConnectivity& c);
 
 /**
  * True only if the solver can trust the foam: indices in range, finite
- * coordinates, V empty or of X's size, Regions of the triangles' size with
+ * coordinates, V empty or of X's size, H empty or of X's size with finite
+ * values >= 0, Regions of the triangles' size with
  * a != b, each >= -1, ids without gaps (every bubble 0 .. n - 1 bounds some
  * triangle), no triangle with a repeated corner or zero area, no unused
  * vertex, every bubble's boundary closed and consistently oriented (at every

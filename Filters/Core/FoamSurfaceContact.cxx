@@ -492,9 +492,11 @@ std::size_t FillTrappedOutside(const Grid3D& g, std::vector<int>& labels)
   return count;
 }
 
-/// For each new vertex, the mean over the bubbles around it of the velocity
-/// of the nearest old vertex of that bubble.
-std::vector<Vec3> CarryVelocities(const FoamSurface& before, const FoamSurface& after, double cell)
+/// For each new vertex, the mean over the bubbles around it of the value
+/// (velocity, film thickness) of the nearest old vertex of that bubble.
+template <class T>
+std::vector<T> CarryVelocities(
+  const FoamSurface& before, const std::vector<T>& values, const FoamSurface& after, double cell)
 {
   const VertexLists oldBubbles = VertexBubbles(before, false), newBubbles = VertexBubbles(after, false);
   std::vector<std::size_t> all(before.X.size());
@@ -506,12 +508,12 @@ std::vector<Vec3> CarryVelocities(const FoamSurface& before, const FoamSurface& 
     const auto [b, e] = oldBubbles.Of(v);
     return std::binary_search(b, e, bubble);
   };
-  std::vector<Vec3> V(after.X.size());
+  std::vector<T> V(after.X.size());
   for (std::size_t v = 0; v < after.X.size(); ++v)
   {
     const Vec3 p = after.X[v];
     const auto [b, e] = newBubbles.Of(v);
-    Vec3 sum{};
+    T sum{};
     int count = 0;
     for (const int* bubble = b; bubble != e; ++bubble)
     {
@@ -544,11 +546,11 @@ std::vector<Vec3> CarryVelocities(const FoamSurface& before, const FoamSurface& 
           consider(w);
       if (best < before.X.size())
       {
-        sum += before.V[best];
+        sum += values[best];
         ++count;
       }
     }
-    V[v] = count > 0 ? (1.0 / count) * sum : Vec3{};
+    V[v] = count > 0 ? (1.0 / count) * sum : T{};
   }
   return V;
 }
@@ -763,7 +765,9 @@ bool MergeFoamContacts(FoamSurface& foam, double edgeLength, double gap, std::st
     return false;
   }
   if (!foam.V.empty())
-    merged.V = CarryVelocities(foam, merged, edgeLength);
+    merged.V = CarryVelocities(foam, foam.V, merged, edgeLength);
+  if (!foam.H.empty())
+    merged.H = CarryVelocities(foam, foam.H, merged, edgeLength);
   foam = std::move(merged);
   if (stats)
     *stats = done;

@@ -125,7 +125,9 @@ struct FoamMergeStats
  * Bubble ids are unchanged. Velocities (if the foam has them): a new vertex
  * takes, for each bubble around it, the velocity of the nearest old vertex
  * of that bubble (a uniform grid lookup), averaged over those bubbles (a
- * wall vertex gets the mean of the two films that met). The whole foam is
+ * wall vertex gets the mean of the two films that met); the film
+ * thickness H (if not empty) alike (the solver then rescales it so that the
+ * liquid is conserved: FoamSurfaceFilm.h). The whole foam is
  * re-voxelised, so every bubble's volume changes by the voxelisation
  * (0.1 to 0.9 % for unit spheres at h = 0.067, a closed layer going wholly
  * to the smaller id; the solver's volume correction restores it), the films

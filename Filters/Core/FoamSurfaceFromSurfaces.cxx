@@ -67,7 +67,12 @@ bool FoamSurfaceSolver::ContinueSurfaces(const SurfaceSolver& surfaces, std::str
   FoamSurfaceSolver next;
   next.SetParameters(this->Params);
   next.SetDrive(this->DriveSource);
-  if (!next.SetFoam(FoamFromSurface(mesh), targets, error))
+  // The surfaces' film goes on: their thickness at the current positions
+  // (each bubble's liquid exactly), each bubble a cluster until it merges.
+  next.SetFilmParameters(surfaces.GetFilmParameters());
+  FoamSurface foam = FoamFromSurface(mesh);
+  foam.H = surfaces.FilmThickness();
+  if (!next.SetFoam(foam, targets, error))
   {
     return false;
   }

@@ -626,6 +626,16 @@ FoamRemeshStats RemeshPass(
   {
     return stats;
   }
+  // The film thickness (FoamSurface::H) is the carried scalar unless the
+  // caller gives its own (then H, which would no longer match, is dropped).
+  if (!carried && !foam.H.empty())
+  {
+    carried = &foam.H;
+  }
+  else if (carried && carried != &foam.H)
+  {
+    foam.H.clear();
+  }
   foam_remesh_detail::FoamRemesher r(foam, L, carried);
   if (current)
   {

@@ -64,7 +64,8 @@
  * a corner that zipped (it moves to the merged vertex). The enclosed
  * volumes of curved films change slightly (the solver's volume correction
  * restores them). Velocities (V, if not empty) and `carried` (one scalar
- * per vertex, same size as X, else ignored) are carried alike: a split
+ * per vertex, same size as X, else ignored; without it the film thickness
+ * H, if not empty; with it H is cleared) are carried alike: a split
  * vertex takes its edge's mean, a midpoint collapse the mean of the two, a
  * collapse onto a vertex that vertex's value, a zip the mean of the merged
  * vertices; flips and relaxation keep them. Vertices and triangles are

@@ -154,6 +154,7 @@ bool FoamSurfaceSolver::SetFoam(const FoamSurface& foam, const std::vector<doubl
   this->VolumeIterations = 0;
   this->Remeshed = FoamRemeshStats{};
   this->Error.clear();
+  this->StartFilm();
   this->UpdateDiagnostics();
   return true;
 }
@@ -485,6 +486,7 @@ bool FoamSurfaceSolver::MergeContacts(double L)
   }
   this->Contacts = contacts.size();
   BuildFoamConnectivity(this->State, this->Links);
+  this->MergeFilmClusters();
   // The re-extracted films enclose their voxels' volumes: restore every
   // bubble's volume now, so that each step still ends on the targets
   // (the pressures are not changed by this geometric repair).
@@ -544,6 +546,14 @@ FoamSurfaceSolver::Status FoamSurfaceSolver::Step()
   const auto t1 = Clock::now();
   this->StageTimes.Remesh = seconds(t0, t1);
   this->ComputeMassesAndNormals();
+  const bool film = this->Film.Enabled && this->State.H.size() == nv;
+  if (film)
+  {
+    const auto f0 = Clock::now();
+    this->ConserveAndSpreadFilm();
+    this->FilmGradient = FoamAreaGradient(this->State);
+    this->StageTimes.Film += seconds(f0, Clock::now());
+  }
   this->ComputeDriveAcceleration();
   if (!this->SolveTension())
   {
@@ -562,6 +572,12 @@ FoamSurfaceSolver::Status FoamSurfaceSolver::Step()
   if (st != Status::Ok)
   {
     return st;
+  }
+  if (film)
+  {
+    const auto f0 = Clock::now();
+    this->StretchFilm();
+    this->StageTimes.Film += seconds(f0, Clock::now());
   }
   const auto t4 = Clock::now();
   this->StageTimes.Move = seconds(t3, t4);

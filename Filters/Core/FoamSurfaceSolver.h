@@ -27,6 +27,10 @@
  *      border tilts the films by an angle that grows with dt: 1.5 degrees at
  *      dt 0.1, measured);
  *   3. v = exp(-Attenuation dt) (x_new - x) / dt;
+ *   with a film (FilmParameters::Enabled, FoamSurfaceFilm.h): before step
+ *   1, at the step's geometry, each cluster's thickness rescaled to its
+ *   liquid, then drained and spread; after step 3 thinned by the move's
+ *   own stretching;
  *   4. contact (FoamSurfaceContact.h): where the outer films of two bubbles
  *      come within half an edge length of each other away from any border
  *      they share, the foam is relabelled on voxels and re-extracted with
@@ -49,6 +53,7 @@
 
 #include "BubbleSolver.h"
 #include "FoamSurface.h"
+#include "FoamSurfaceFilm.h"
 #include "FoamSurfaceRemesh.h"
 #include "FoamSurfaceTension.h"
 #include "SurfaceSolver.h" // SurfaceDrive
@@ -86,6 +91,27 @@ public:
    * unchanged) if the surfaces cannot make a foam.
    */
   bool ContinueSurfaces(const SurfaceSolver& surfaces, std::string& error);
+
+  /**
+   * The film (FoamSurfaceFilm.h; on by default). Enabling it on a foam
+   * without a thickness starts one at InitialThickness (as SetFoam does
+   * with a foam whose H is empty); disabling drops it. SetFoam keeps a
+   * foam's own H (a film read back) when the film is on.
+   */
+  void SetFilmParameters(const FilmParameters& p);
+  const FilmParameters& GetFilmParameters() const { return this->Film; }
+  /// Replaces the thickness (nm, one finite value >= 0 per foam vertex; the
+  /// film is switched on); false with `error` otherwise.
+  bool SetFilmThickness(const std::vector<double>& thicknessNm, std::string& error);
+  /// Liquid per vertex at the current positions (nm x world area), each
+  /// cluster's scaled to its total; empty without a film.
+  std::vector<double> FilmLiquid() const;
+  /// Thickness per vertex at the current positions, nm (empty without a film).
+  std::vector<double> FilmThickness() const;
+  /// The total liquid, sum of FilmLiquid (compensated; 0 without a film).
+  double LiquidVolume() const;
+  /// Each cluster's liquid total (FoamSurfaceFilm.h: the unit conserved).
+  const std::vector<double>& ClusterLiquid() const { return this->LiquidTotal; }
 
   /// Not owned; it must outlive the solver's use of it. nullptr: tension only.
   void SetDrive(const SurfaceDrive* drive) { this->DriveSource = drive; }
@@ -126,6 +152,7 @@ public:
     double Volumes{ 0.0 }; ///< the volume correction
     double Move{ 0.0 };
     double Contact{ 0.0 }; ///< contact search (and merging, when there is one)
+    double Film{ 0.0 };    ///< the soap film's share of Tension and Move (FoamSurfaceFilm.h)
   };
   const StageSeconds& LastStepSeconds() const { return this->StageTimes; }
   const std::string& LastError() const { return this->Error; }
@@ -160,6 +187,15 @@ private:
   Status Move();
   /// Step 4 (see the file comment); false with Error if a merge failed.
   bool MergeContacts(double L);
+  /// The film (FoamSurfaceFilm.cxx): a new one at InitialThickness (or the
+  /// foam's own H), the clusters and their totals from H at the current
+  /// positions, the step's rescale, drainage and spreading, the move's
+  /// stretch, and the totals carried through a contact merge.
+  void StartFilm();
+  void CountLiquid();
+  void ConserveAndSpreadFilm();
+  void StretchFilm();
+  void MergeFilmClusters();
 
   SolverParameters Params;
   const SurfaceDrive* DriveSource{ nullptr };
@@ -171,6 +207,12 @@ private:
   std::vector<char> Outer;
   VolumeGradient Gradient;
   std::vector<Vec3> TriangleNormal; ///< scratch of VolumeGradients
+  FilmParameters Film;
+  std::vector<double> LiquidTotal; ///< per cluster
+  std::vector<int> BubbleCluster, VertexCluster;
+  std::vector<Vec3> FilmGradient; ///< dArea/dx / m before the move
+  FoamFilmDrainage Drainage;
+  std::vector<double> FilmLiquidScratch, FilmScratch;
   double CurrentTime{ 0.0 };
   long long Steps{ 0 };
   double EdgeLength{ 0.0 };

@@ -145,18 +145,7 @@ void SurfaceSolver::StretchFilm()
   // Per bubble: sum A n n^T (xx, yy, zz, xy, xz, yz) and sum A d_n n.
   std::vector<std::array<double, 9>> sums(components, std::array<double, 9>{});
   auto add = [&](std::size_t v, std::array<double, 9>& S) {
-    const Vec3& n = this->Normal[v];
-    const double a = this->Mass[v];
-    const double dn = back * Dot(m.V[v], n);
-    S[0] += a * n.x * n.x;
-    S[1] += a * n.y * n.y;
-    S[2] += a * n.z * n.z;
-    S[3] += a * n.x * n.y;
-    S[4] += a * n.x * n.z;
-    S[5] += a * n.y * n.z;
-    S[6] += a * dn * n.x;
-    S[7] += a * dn * n.y;
-    S[8] += a * dn * n.z;
+    AddTranslationSample(S, this->Normal[v], this->Mass[v], back * Dot(m.V[v], this->Normal[v]));
   };
   if (components == 1)
   {
@@ -173,37 +162,14 @@ void SurfaceSolver::StretchFilm()
   std::vector<Vec3> translation(components, Vec3{});
   for (std::size_t c = 0; c < components; ++c)
   {
-    const std::array<double, 9>& S = sums[c];
-    // Cramer's rule on the symmetric 3 x 3 system (well conditioned for a
-    // closed surface: about a third of its area on the diagonal).
-    const double a = S[0], b = S[3], d = S[4], e = S[1], f = S[5], g = S[2];
-    const double det = a * (e * g - f * f) - b * (b * g - f * d) + d * (b * f - e * d);
-    const double scale = a + e + g;
-    if (!(std::abs(det) > 1e-12 * scale * scale * scale))
-    {
-      continue;
-    }
-    const double r0 = S[6], r1 = S[7], r2 = S[8];
-    translation[c] = { (r0 * (e * g - f * f) - b * (r1 * g - f * r2) + d * (r1 * f - e * r2)) / det,
-      (a * (r1 * g - f * r2) - r0 * (b * g - f * d) + d * (b * r2 - r1 * d)) / det,
-      (a * (e * r2 - r1 * f) - b * (b * r2 - r1 * d) + r0 * (b * f - e * d)) / det };
+    translation[c] = FitFilmTranslation(sums[c]);
   }
   double* h = this->Thickness.data();
   const Vec3* fit = translation.data();
   ParallelFor(nv, this->ThreadCount(), [&, h, fit, back](std::size_t v) {
     const Vec3& n = this->Normal[v];
     const double own = back * Dot(m.V[v], n) - Dot(fit[static_cast<std::size_t>(this->VertexComponent[v])], n);
-    const double x = std::clamp(-this->Curvature[v] * own, -1.0, 1.0);
-    // exp(x); a step stretches by a small fraction: the series to x^3 is
-    // exact to 1e-10 below |x| = 0.01 and far cheaper.
-    double stretch = std::abs(x) < 0.01 ? 1.0 + x * (1.0 + x * (0.5 + x / 6.0)) : std::exp(x);
-    if (stretch < 1.0)
-    {
-      // Stretching thins a film to the black film's floor, no further (as
-      // drainage); the bubble's total is kept by the next rescale.
-      stretch = h[v] > FilmFloorThickness ? std::max(stretch, FilmFloorThickness / h[v]) : 1.0;
-    }
-    h[v] *= stretch;
+    h[v] = StretchedThickness(h[v], -this->Curvature[v] * own);
   });
 }
 

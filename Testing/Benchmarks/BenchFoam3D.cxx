@@ -8,7 +8,9 @@
 // BM_Foam3DPacking: 10, 100 and 1000 bubbles of a ball-packing foam (a
 // jittered cubic lattice of unequal overlapping balls, MakeBallFoam), the
 // first 30 steps of its relaxation timed again and again; counters also
-// give the share of a step per stage (LastStepSeconds).
+// give the share of a step per stage (LastStepSeconds). The soap film is on
+// (the default, carried without gravity); BM_Foam3DPackingFilm runs 100
+// bubbles with it off, carried and draining, for its cost.
 // Run: bin/BenchFoam3D --benchmark_min_time=0.2
 #include "FoamSurfaceBuild.h"
 #include "FoamSurfaceSolver.h"
@@ -187,7 +189,20 @@ const PackingStart& PackingFoam(int bubbles, double L)
   return *slot;
 }
 
-void BM_Foam3DPacking(benchmark::State& state)
+/// The soap film of a packing run: 0 off, 1 carried (the default: no
+/// gravity), 2 draining (Gravity 0 0 -1 on unit-sized bubbles).
+FilmParameters PackingFilm(int film)
+{
+  FilmParameters p;
+  p.Enabled = film > 0;
+  if (film == 2)
+  {
+    p.Gravity = { 0.0, 0.0, -1.0 };
+  }
+  return p;
+}
+
+void RunPacking(benchmark::State& state, int film)
 {
   const int bubbles = static_cast<int>(state.range(0));
   const double L = static_cast<double>(state.range(1)) / 1000.0;
@@ -198,6 +213,7 @@ void BM_Foam3DPacking(benchmark::State& state)
     return;
   }
   FoamSurfaceSolver solver = start.Solver;
+  solver.SetFilmParameters(PackingFilm(film));
   double vertexSteps = 0.0, steps = 0.0, cg = 0.0, contacts = 0.0;
   FoamSurfaceSolver::StageSeconds sum;
   for (auto _ : state)
@@ -206,6 +222,7 @@ void BM_Foam3DPacking(benchmark::State& state)
     {
       state.PauseTiming();
       solver = start.Solver;
+      solver.SetFilmParameters(PackingFilm(film));
       state.ResumeTiming();
     }
     if (solver.Step() != FoamSurfaceSolver::Status::Ok)
@@ -223,6 +240,7 @@ void BM_Foam3DPacking(benchmark::State& state)
     sum.Volumes += s.Volumes;
     sum.Move += s.Move;
     sum.Contact += s.Contact;
+    sum.Film += s.Film;
   }
   const double total = sum.Remesh + sum.Tension + sum.Volumes + sum.Move + sum.Contact;
   const double share = total > 0.0 ? 100.0 / total : 0.0;
@@ -235,10 +253,17 @@ void BM_Foam3DPacking(benchmark::State& state)
   state.counters["%tension"] = share * sum.Tension;
   state.counters["%volumes"] = share * sum.Volumes;
   state.counters["%contact"] = share * sum.Contact;
+  state.counters["%film"] = share * sum.Film;
   state.counters["seed s"] = start.SeedSeconds;
   state.counters["offgeom"] = static_cast<double>(start.Report.OffGeometryVertices);
   state.counters["seed"] = static_cast<double>(start.Seed);
 }
+
+void BM_Foam3DPacking(benchmark::State& state) { RunPacking(state, 1); }
+
+/// The film's cost (issue 22): the same runs with the film off (0),
+/// carried (1) and draining (2), the third argument.
+void BM_Foam3DPackingFilm(benchmark::State& state) { RunPacking(state, static_cast<int>(state.range(2))); }
 } // namespace
 
 // (bubbles, 1 / EdgeLength): L = 0.2, 0.1, 0.05.
@@ -255,6 +280,14 @@ BENCHMARK(BM_Foam3DPacking)
   ->Args({ 100, 200 })
   ->Args({ 1000, 200 })
   ->Iterations(30) // one whole relaxation from the seed: its merges are amortised as in use
+  ->Unit(benchmark::kMillisecond);
+
+// (bubbles, 1000 EdgeLength, film 0 / 1 / 2).
+BENCHMARK(BM_Foam3DPackingFilm)
+  ->Args({ 100, 200, 0 })
+  ->Args({ 100, 200, 1 })
+  ->Args({ 100, 200, 2 })
+  ->Iterations(30)
   ->Unit(benchmark::kMillisecond);
 
 // One core: the library's OpenMP loops (and Eigen's, compiled with OpenMP)
