@@ -23,10 +23,12 @@ with its colours), see film_export.py and docs/export.md.
 
 With --foam N the seed is Foam Seed On Target (N bubbles filling the
 target, started at bf.FOAM_SEED_SCALE_3D of its size) and Bubble Flow runs
-it as a 3D foam in Bubbles mode: the frames show the bubbles translucent,
-each in its own colour (BubbleId), the exports carry the geometry only (the
-soap film is not simulated on foams), and metrics.json judges the union of
-the bubbles and lists every bubble's volume against its target.
+it as a 3D foam in Bubbles mode with the same soap film (the film carried
+on every film of the foam, shared along the Plateau borders): the frames
+show the bubbles in the film's interference colour, translucent so the
+inner walls show, the exports (mesh/bubble_NNNN.ply, final.gltf) carry the
+colours and thickness as for one bubble, and metrics.json judges the union
+of the bubbles and lists every bubble's volume against its target.
 """
 import math
 import os
@@ -125,7 +127,15 @@ def make_view_3d(p, size, target_volume, foam_bubbles=0, fit=0.82):
 
     bubble = simple.Show(p.flow, view)
     bubble.Representation = "Surface"
-    if foam_bubbles:
+    if foam_bubbles and p.flow.SimulateFilm:
+        # Connected bubbles with their soap film: the preset's colour,
+        # translucent so the inner walls show.
+        simple.ColorBy(bubble, ("POINTS", "FilmColor"))
+        bubble.MapScalars = 0
+        bubble.Opacity = FOAM_OPACITY
+        bubble.Specular = FILM_SPECULAR
+        bubble.SpecularPower = FILM_SPECULAR_POWER
+    elif foam_bubbles:
         # Connected bubbles: one colour each, translucent so the inner walls show.
         bf.colour_by_bubble(bubble, foam_bubbles)
         bubble.Opacity = FOAM_OPACITY
@@ -374,8 +384,7 @@ def run_3d(args):
     elif foam:
         bf.log("%d connected bubbles (Foam Seed On Target, asked for %d), started at %g of the size"
                % (bubbles, foam, bf.FOAM_SEED_SCALE_3D))
-    else:
-        soap_film(p, target_volume)
+    soap_film(p, target_volume)
     view = make_view_3d(p, [args.size, args.size], target_volume, bubbles,
                         WORD_FIT if word is not None else 0.82)
     track = {"time": [], "vertices": [], "volume_error": []}
@@ -446,8 +455,8 @@ def run_3d(args):
             "worst_bubble_volume_error": worst_volume_error(pairs),
             "bubbles": [{"id": b, "volume": v, "target_volume": t, "volume_error": abs(v - t) / abs(t)}
                         for b, (v, t) in enumerate(pairs)],
-            "exports": {"ply_frames": len(times), "gltf": "final.gltf", "film": False}})
-    else:
+            "exports": {"ply_frames": len(times), "gltf": "final.gltf", "film": thickness is not None}})
+    if thickness is not None:
         metrics["film"] = {"initial_thickness_nm": p.flow.InitialThickness, "diffusion": p.flow.FilmDiffusion,
                            "thickness_nm_min": thickness[0],
                            "thickness_nm_max": thickness[1],
@@ -458,7 +467,7 @@ def run_3d(args):
     if foam:
         bf.log("%d bubbles, worst bubble volume error %.1e; wrote final.gltf and mesh/bubble_NNNN.ply"
                % (len(pairs), metrics["worst_bubble_volume_error"]))
-    else:
+    if thickness is not None:
         bf.log("film %.0f to %.0f nm, liquid kept to %.1e; wrote final.gltf and mesh/bubble_NNNN.ply"
                % (thickness[0], thickness[1], metrics["film"]["liquid_relative_change_max"]))
     bf.log("done in %.1f s: IoU %.4f, Hausdorff %.2f vox, mean distance %.2f vox, volume error "

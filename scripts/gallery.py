@@ -34,8 +34,8 @@ Writes into DIR (default Data/Gallery/, the pictures README shows):
                FOAM3D_RADII) split by Foam Seed (Dimension 3) into bubbles
                with flat walls, then relaxed by Bubble Flow (a free foam) for
                FOAM3D_TIME time units; the look of
-               Data/Examples/bubbleflow_foam3d.py (translucent films tinted by
-               Regions' first component, the Plateau borders as gold tubes, a
+               Data/Examples/bubbleflow_foam3d.py (the soap-film preset:
+               FilmColor, translucent, the Plateau borders as gold tubes, a
                dark background): the seed and the relaxed foam side by side in
                FOAM3D_CELL px cells, labelled with t and the films' angles at
                the borders (skip with --no-foam3d)
@@ -647,6 +647,12 @@ def make_foam3d(out, tmp):
                            "above)" % n)
     flow = simple.BubbleFlow(Input=seed, OutputMode="Films", StepsPerFrame=10)
     flow.NumberOfFrames = int(round(FOAM3D_TIME / (flow.TimeStep * flow.StepsPerFrame)))
+    # The soap film of Data/Examples/bubbleflow_foam3d.py: 700 nm at
+    # mid-height, thicker below, draining under a weak gravity.
+    flow.SimulateFilm = 1
+    flow.InitialThickness = 700.0
+    flow.InitialThicknessGradient = -300.0
+    flow.Gravity = [0.0, 0.0, -0.02]
     flow.UpdatePipelineInformation()
     times = list(flow.TimestepValues)
     borders = simple.FeatureEdges(Input=flow, BoundaryEdges=0, FeatureEdges=0, NonManifoldEdges=1,
@@ -656,15 +662,14 @@ def make_foam3d(out, tmp):
     view = demo.bare_view([FOAM3D_CELL, FOAM3D_CELL], demo3d.BACKGROUND)
     films = simple.Show(flow, view)
     films.Representation = "Surface"
-    simple.ColorBy(films, ("CELLS", "Regions", "0"))
-    lut = simple.GetColorTransferFunction("Regions")
-    lut.ApplyPreset("Cool to Warm", True)
-    lut.AutomaticRescaleRangeMode = "Never"
-    lut.RescaleTransferFunction(0.0, float(n - 1))
+    # The soap-film preset (demo3d.py): FilmColor as it is, translucent.
+    simple.ColorBy(films, ("POINTS", "FilmColor"))
+    films.MapScalars = 0
     films.SetScalarBarVisibility(view, False)
-    films.Opacity = 0.35
-    films.Specular = 0.8
-    films.SpecularPower = 60.0
+    films.Opacity = demo3d.FILM_OPACITY
+    films.Specular = demo3d.FILM_SPECULAR
+    films.SpecularPower = demo3d.FILM_SPECULAR_POWER
+    films.Interpolation = "Gouraud"
     gold = simple.Show(tubes, view)
     simple.ColorBy(gold, None)
     gold.AmbientColor = list(GOLD)

@@ -10,10 +10,13 @@
 # every film, each bubble's volume kept exactly, the Plateau borders free.
 # The films turn until they meet in threes at 120 degrees along every
 # border and the inner border's two ends hold four borders at the
-# tetrahedral angle (METHOD.md section 8). The films are drawn translucent,
-# tinted by the bubble on their first side, so the inner walls show; the
-# Plateau borders (the edges shared by three films: Feature Edges with only
-# non-manifold edges) are drawn as gold tubes.
+# tetrahedral angle (METHOD.md section 8). The films carry a soap film
+# (SimulateFilm, issue 22): 700 nm at mid-height, thicker below, draining
+# under a weak gravity through the Plateau borders, drawn with the
+# soap-film preset of bubbleflow_3d.py (the interference colour FilmColor,
+# Map Scalars off, translucent, a strong tight highlight) so the inner
+# walls show; the Plateau borders (the edges shared by three films: Feature
+# Edges with only non-manifold edges) are drawn as gold tubes.
 #
 # Laid out as the states ParaView itself writes (File > Save State, .py).
 # Open it with
@@ -135,6 +138,12 @@ flow = simple.BubbleFlow(registrationName="BubbleFlow1", Input=seed)
 flow.OutputMode = "Films"
 flow.StepsPerFrame = 2
 flow.NumberOfFrames = 60
+# The soap film: 700 nm at mid-height, 300 nm thinner per unit of height
+# (400 nm at the top, 1000 at the bottom), draining under 0.02 per time^2.
+flow.SimulateFilm = 1
+flow.InitialThickness = 700.0
+flow.InitialThicknessGradient = -300.0
+flow.Gravity = [0.0, 0.0, -0.02]
 # The Plateau borders: the edges three films share.
 borders = simple.FeatureEdges(registrationName="PlateauBorders", Input=flow)
 borders.BoundaryEdges = 0
@@ -148,19 +157,18 @@ tubes.NumberofSides = 12
 # ----------------------------------------------------------------
 # setup the visualization in view 'renderView1'
 # ----------------------------------------------------------------
-# Films: translucent, tinted by Regions' first component (the bubble on
-# the side the normal leaves), strong tight highlights.
+# The soap-film preset: the film's interference colour as it is (FilmColor,
+# unsigned char RGB, Map Scalars off: no colour map), translucent, a strong
+# tight highlight.
 flowDisplay = simple.Show(flow, renderView1, "GeometryRepresentation")
 flowDisplay.Representation = "Surface"
-simple.ColorBy(flowDisplay, ("CELLS", "Regions", "0"))
-regionsLUT = simple.GetColorTransferFunction("Regions")
-regionsLUT.ApplyPreset("Cool to Warm", True)
-regionsLUT.RescaleTransferFunction(0.0, 2.0)
-regionsLUT.AutomaticRescaleRangeMode = "Never"
+simple.ColorBy(flowDisplay, ("POINTS", "FilmColor"))
+flowDisplay.MapScalars = 0
 flowDisplay.SetScalarBarVisibility(renderView1, False)
-flowDisplay.Opacity = 0.35
-flowDisplay.Specular = 0.8
-flowDisplay.SpecularPower = 60.0
+flowDisplay.Opacity = 0.45
+flowDisplay.Specular = 1.0
+flowDisplay.SpecularPower = 100.0
+flowDisplay.Interpolation = "Gouraud"
 
 tubeDisplay = simple.Show(tubes, renderView1, "GeometryRepresentation")
 simple.ColorBy(tubeDisplay, None)

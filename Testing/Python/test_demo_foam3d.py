@@ -11,8 +11,10 @@ bubble.avi, metrics.json, final.gltf, one PLY per frame), metrics.json's
 verdict (mode 3d-foam, 12 bubbles, the union's IoU >= 0.95 and Hausdorff
 <= 2 voxels, every bubble's volume within 1e-9 of its target in every
 frame: issue 19's goals), the last frame read back (12 bubbles by BubbleId,
-the torus's hole open: no bubble crosses the ring's axis), the pictures (the
-bubbles in several saturated colours, growing), and the argument errors of
+the torus's hole open: no bubble crosses the ring's axis), the soap film
+(metrics.json: the liquid kept to 1e-9 frame to frame, no film below the
+10 nm floor, the exports with colours), the pictures (the bubbles in
+several saturated interference colours, growing), and the argument errors of
 --3d --foam 0 and --3d --text with a target. The 3D word: mode 3d-text, the
 union's goals, 15 bubbles (one per letter, three around each of the five
 counters of B, O, B), and every counter open: no vertex of the last frame
@@ -83,6 +85,11 @@ track = m.get("track", {}).get("volume_error", [])
 check(len(track) == n and n > 1 and max(track) <= 1e-9,
       "the worst bubble volume error of every frame <= 1e-9 (%d frames, worst %s)"
       % (len(track), max(track) if track else None))
+film = m.get("film", {})
+check(m.get("exports", {}).get("film") is True and film.get("liquid_relative_change_max", 1.0) <= 1e-9
+      and film.get("thickness_nm_min", 0.0) >= 10.0,
+      "the soap film on the foam: liquid kept to %s (<= 1e-9) frame to frame, thickness %s to %s nm (>= 10)"
+      % (film.get("liquid_relative_change_max"), film.get("thickness_nm_min"), film.get("thickness_nm_max")))
 for name in ("bubble.pvd", "field.vti", "final.png", "bubble.avi", "final.gltf"):
     check(os.path.isfile(os.path.join(out, name)) and os.path.getsize(os.path.join(out, name)) > 0,
           "%s written" % name)
