@@ -647,10 +647,10 @@ def make_foam3d(out, tmp):
                            "above)" % n)
     flow = simple.BubbleFlow(Input=seed, OutputMode="Films", StepsPerFrame=10)
     flow.NumberOfFrames = int(round(FOAM3D_TIME / (flow.TimeStep * flow.StepsPerFrame)))
-    # The soap film of Data/Examples/bubbleflow_foam3d.py: 700 nm at
+    # The soap film of Data/Examples/bubbleflow_foam3d.py: 800 nm at
     # mid-height, thicker below, draining under a weak gravity.
     flow.SimulateFilm = 1
-    flow.InitialThickness = 700.0
+    flow.InitialThickness = 800.0
     flow.InitialThicknessGradient = -300.0
     flow.Gravity = [0.0, 0.0, -0.02]
     flow.UpdatePipelineInformation()
@@ -666,7 +666,7 @@ def make_foam3d(out, tmp):
     simple.ColorBy(films, ("POINTS", "FilmColor"))
     films.MapScalars = 0
     films.SetScalarBarVisibility(view, False)
-    films.Opacity = demo3d.FILM_OPACITY
+    films.Opacity = 0.3  # as the state: the borders behind the films still show
     films.Specular = demo3d.FILM_SPECULAR
     films.SpecularPower = demo3d.FILM_SPECULAR_POWER
     films.Interpolation = "Gouraud"
@@ -675,6 +675,7 @@ def make_foam3d(out, tmp):
     gold.AmbientColor = list(GOLD)
     gold.DiffuseColor = list(GOLD)
     gold.Specular = 0.4
+    gold.Ambient = 0.5
     # The camera of demo3d.camera_3d from FOAM3D_VIEW_DIRECTION, fitted to the
     # seed; set after a first render (paraview.simple resets the camera on a
     # process's first Render).

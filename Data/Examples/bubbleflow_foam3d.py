@@ -11,7 +11,7 @@
 # The films turn until they meet in threes at 120 degrees along every
 # border and the inner border's two ends hold four borders at the
 # tetrahedral angle (METHOD.md section 8). The films carry a soap film
-# (SimulateFilm, issue 22): 700 nm at mid-height, thicker below, draining
+# (SimulateFilm, issue 22): 800 nm at mid-height, thicker below, draining
 # under a weak gravity through the Plateau borders, drawn with the
 # soap-film preset of bubbleflow_3d.py (the interference colour FilmColor,
 # Map Scalars off, translucent, a strong tight highlight) so the inner
@@ -138,10 +138,12 @@ flow = simple.BubbleFlow(registrationName="BubbleFlow1", Input=seed)
 flow.OutputMode = "Films"
 flow.StepsPerFrame = 2
 flow.NumberOfFrames = 60
-# The soap film: 700 nm at mid-height, 300 nm thinner per unit of height
-# (400 nm at the top, 1000 at the bottom), draining under 0.02 per time^2.
+# The soap film: 800 nm at mid-height, 300 nm thinner per unit of height
+# (500 nm at the top, 1100 at the bottom), draining under 0.02 per time^2.
+# (No film near 350 nm: its first-order yellow would read as the gold of
+# the borders to the GUI check, xgui.foam3d.)
 flow.SimulateFilm = 1
-flow.InitialThickness = 700.0
+flow.InitialThickness = 800.0
 flow.InitialThicknessGradient = -300.0
 flow.Gravity = [0.0, 0.0, -0.02]
 # The Plateau borders: the edges three films share.
@@ -158,14 +160,15 @@ tubes.NumberofSides = 12
 # setup the visualization in view 'renderView1'
 # ----------------------------------------------------------------
 # The soap-film preset: the film's interference colour as it is (FilmColor,
-# unsigned char RGB, Map Scalars off: no colour map), translucent, a strong
-# tight highlight.
+# unsigned char RGB, Map Scalars off: no colour map), translucent (0.3 here,
+# not the single bubble's 0.45: the borders behind the films must show), a
+# strong tight highlight.
 flowDisplay = simple.Show(flow, renderView1, "GeometryRepresentation")
 flowDisplay.Representation = "Surface"
 simple.ColorBy(flowDisplay, ("POINTS", "FilmColor"))
 flowDisplay.MapScalars = 0
 flowDisplay.SetScalarBarVisibility(renderView1, False)
-flowDisplay.Opacity = 0.45
+flowDisplay.Opacity = 0.3
 flowDisplay.Specular = 1.0
 flowDisplay.SpecularPower = 100.0
 flowDisplay.Interpolation = "Gouraud"
@@ -175,6 +178,9 @@ simple.ColorBy(tubeDisplay, None)
 tubeDisplay.AmbientColor = [1.0, 0.78, 0.15]
 tubeDisplay.DiffuseColor = [1.0, 0.78, 0.15]
 tubeDisplay.Specular = 0.4
+# Lit from within too, so a border behind one or two films still reads as
+# gold through their interference colours.
+tubeDisplay.Ambient = 0.5
 
 simple.Hide(seed, renderView1)
 simple.Hide(borders, renderView1)

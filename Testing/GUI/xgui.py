@@ -297,8 +297,10 @@ def foam3d(view, tol=12):
     (on a plain background): returns a dict with
       px         pixels that are not background (films and borders)
       border_px  gold pixels (red and green well above blue: the tubes,
-                 lit or in shade; the films are tinted blue, gray or red
-                 and translucent, never that warm)"""
+                 lit or in shade; the films show their interference
+                 colours, translucent over the dark background: the
+                 state keeps them off first-order yellow, about 350 nm,
+                 which this would count)"""
     view = view[4:-4, 4:-4]  # without the active view's frame
     colours, counts = np.unique(view.reshape(-1, 3), axis=0, return_counts=True)
     bg = colours[np.argmax(counts)].astype(np.int16)
