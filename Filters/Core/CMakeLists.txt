@@ -28,6 +28,7 @@ add_library(BubbleFlowCore STATIC
   FoamSurfaceFromSurfaces.cxx
   FoamSurfaceRemesh.cxx
   FoamSurfaceRelax.cxx
+  FoamSurfaceCoarsen.cxx
   FoamSurfaceSolver.cxx
   FoamSurfaceTension.cxx
   FoamTopology.cxx

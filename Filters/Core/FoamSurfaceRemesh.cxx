@@ -203,7 +203,7 @@ void FoamRemesher::CollapseCandidates(std::vector<std::size_t>& edges) const
   edges.clear();
   for (std::size_t e = 0; e < this->C.Edges.size(); ++e)
   {
-    if (this->Length2(e) < this->Collapse2)
+    if (this->Length2(e) < (this->Feature[e] ? this->Collapse2 : std::max(this->Collapse2, this->FilmCollapse2)))
     {
       edges.push_back(e);
     }

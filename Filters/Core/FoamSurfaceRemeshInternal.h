@@ -148,6 +148,10 @@ public:
     std::swap(this->C, current);
     this->Adopted = true;
   }
+  /// Collapses film edges below `length` instead of CollapseRatio L (the
+  /// coarsening after a contact merge, FoamSurfaceCoarsen.h); feature edges
+  /// keep CollapseRatio L.
+  void SetFilmCollapseLength(double length) { this->FilmCollapse2 = length * length; }
   void SplitPhase(FoamRemeshStats& stats);
   /// The start of phase 2 (FoamSurfaceRelax.cxx): corners whose borders
   /// have zipped move to where the zip ends.
@@ -237,6 +241,7 @@ private:
   std::vector<double>* H;
   bool HasV;
   double Split2, Collapse2;
+  double FilmCollapse2{ 0.0 }; ///< 0: film edges as feature edges (Collapse2)
   bool Current{ false }; ///< C and the features describe the mesh as it is
   bool Adopted{ false }; ///< C came from the caller and is the mesh's connectivity
   std::vector<unsigned char> Feature; ///< per edge: BorderBit, CreaseBit or 0

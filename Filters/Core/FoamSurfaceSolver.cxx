@@ -4,6 +4,7 @@
  */
 #include "FoamSurfaceSolver.h"
 
+#include "FoamSurfaceCoarsen.h"
 #include "FoamSurfaceContact.h"
 
 #ifdef _OPENMP
@@ -33,6 +34,12 @@ namespace
 /// Relative residual of the tension solve: below the O(dt^2) error of the
 /// step itself, and the volumes are restored exactly afterwards anyway.
 constexpr double TensionTolerance = 1e-10;
+/// The tension CG's iteration cap: with the clamped weights and the group
+/// preconditioner (FoamSurfaceTension.h) the worst step measured took 45
+/// (the 1000-bubble packing) and a merge's re-extracted foam under 20; a
+/// solve that reaches this many has a mesh it cannot handle, and the step
+/// says so instead of running thousands of silent iterations.
+constexpr int TensionIterationLimit = 2000;
 /// Volume correction: Newton steps until every bubble is this close to its
 /// target (relative), at most VolumeIterationLimit steps.
 constexpr double VolumeTolerance = 1e-13;
@@ -316,16 +323,25 @@ bool FoamSurfaceSolver::SolveTension()
   // on a shared 2-core machine (a test of 4000 vertices ran 15x slower
   // under load with two threads spinning).
   const int threads = nv < ParallelMinimumVertices ? 1 : omp_get_max_threads();
-  this->Iterations = this->Tension.Solve(
-    this->Rhs, this->Xstar, TensionTolerance, static_cast<int>(std::max<std::size_t>(200, nv)), threads);
+  this->Iterations = this->Tension.Solve(this->Rhs, this->Xstar, TensionTolerance, TensionIterationLimit, threads);
+  if (this->Iterations == -2)
+  {
+    this->Iterations = TensionIterationLimit;
+    this->Error = "the tension solve did not converge in " + std::to_string(TensionIterationLimit) +
+      " iterations (the mesh has degenerate triangles the remesher could not repair); lower TimeStep, or raise "
+      "EdgeLength or Attenuation";
+    return false;
+  }
   if (this->Iterations < 0)
   {
+    this->Error = "the tension solve produced a NaN or infinite value; lower TimeStep or SurfaceTension";
     return false;
   }
   for (std::size_t v = 0; v < nv; ++v)
   {
     if (!Finite(this->Xstar[v]))
     {
+      this->Error = "the tension solve produced a NaN or infinite value; lower TimeStep or SurfaceTension";
       return false;
     }
   }
@@ -484,6 +500,9 @@ bool FoamSurfaceSolver::MergeContacts(double L)
     return false;
   }
   this->Contacts = contacts.size();
+  // The re-extraction comes back at edges of L / 1.5, inside the
+  // remesher's band: coarsen it to L now (FoamSurfaceCoarsen.h says why).
+  CoarsenFoamSurface(this->State, L);
   BuildFoamConnectivity(this->State, this->Links);
   // The re-extracted films enclose their voxels' volumes: restore every
   // bubble's volume now, so that each step still ends on the targets
@@ -547,8 +566,7 @@ FoamSurfaceSolver::Status FoamSurfaceSolver::Step()
   this->ComputeDriveAcceleration();
   if (!this->SolveTension())
   {
-    this->Error = "the tension solve produced a NaN or infinite value; lower TimeStep or SurfaceTension";
-    return Status::NonFinite;
+    return this->Iterations == TensionIterationLimit ? Status::Runaway : Status::NonFinite;
   }
   const auto t2 = Clock::now();
   this->StageTimes.Tension = seconds(t1, t2);

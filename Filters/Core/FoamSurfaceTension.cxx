@@ -29,6 +29,22 @@ namespace
 /// iterations, 0.2 gave 45, 0.1 gave 34 but with 40 times the groups, whose
 /// dense products then cost more than the iterations saved.
 constexpr double StrongCoupling = 0.2;
+/// A triangle's cotangent enters the stiffness at least at this value: an
+/// angle above MaxStiffAngle (a cap) counts as that angle. Why: the exact
+/// stiffness is positive semi-definite, but a cap's cotangent (-1e8 at
+/// 179.9999 degrees) cancels against its two needle angles' and leaves the
+/// system all but singular. On the ellipsoid of 12 bubbles after its
+/// contact merge (docs/foams.md) the smallest LDLT pivot of M + s K fell to
+/// 4e-7 against a largest of 2e7, the CG's answer was off the direct one by
+/// 4e-4 (relative), the caps and needles grew from 37 to 636 in ten steps
+/// and the CG then ran 21782 iterations a step without converging. Raising
+/// a negative cotangent keeps every triangle's block positive semi-definite
+/// (cot a cot b + cot b cot c + cot c cot a only grows from its exact 1) and
+/// stiffer; with the caps so bounded the CG stayed under 40 iterations on
+/// the same run. Below MaxStiffAngle (every triangle of a foam near rest,
+/// whose remesher keeps the films Delaunay) nothing changes.
+constexpr double MaxStiffAngleDegrees = 150.0;
+const double MinCotangent = 1.0 / std::tan(MaxStiffAngleDegrees * 3.14159265358979323846 / 180.0);
 /// The largest group inverted exactly (a few corners and their needles).
 constexpr std::size_t MaxGroupSize = 8;
 
@@ -71,7 +87,7 @@ void FoamTensionSystem::Assemble(
     for (int k = 0; k < 3; ++k)
     {
       const Vec3 o = foam.X[tri[k]];
-      const double cot = Dot(foam.X[tri[(k + 1) % 3]] - o, foam.X[tri[(k + 2) % 3]] - o) / area2;
+      const double cot = std::max(Dot(foam.X[tri[(k + 1) % 3]] - o, foam.X[tri[(k + 2) % 3]] - o) / area2, MinCotangent);
       weight[c.TriangleEdges[t][(k + 1) % 3]] += 0.5 * s * cot;
     }
   }
@@ -319,7 +335,7 @@ int FoamTensionSystem::Solve(const std::vector<Vec3>& b, std::vector<Vec3>& x, d
     }
     if (converged())
     {
-      break;
+      return it;
     }
     this->Precondition(rp, zp, threads);
     const std::array<double, 3> next = ParallelSums<3>(nv, threads, [=](std::size_t v, std::array<double, 3>& acc) {
@@ -329,7 +345,7 @@ int FoamTensionSystem::Solve(const std::vector<Vec3>& b, std::vector<Vec3>& x, d
     ParallelFor(nv, threads, [=](std::size_t v) { pp[v] = zp[v] + Hadamard(beta, pp[v]); });
     rz = next;
   }
-  return it;
+  return -2;
 }
 
 } // namespace bubbleflow

@@ -34,7 +34,8 @@ class FoamTensionSystem
 {
 public:
   /// M + s K for the foam (c its connectivity, mass its lumped vertex
-  /// areas); triangles of zero area add no stiffness.
+  /// areas); triangles of zero area add no stiffness, and an angle above
+  /// 150 degrees (a cap) counts as 150 degrees (the .cxx says why).
   void Assemble(const FoamSurface& foam, const FoamConnectivity& c, const std::vector<double>& mass, double s);
 
   /**
@@ -42,7 +43,8 @@ public:
    * Each coordinate stops when its residual is within `tolerance` of its
    * right-hand side's norm (Eigen's ConjugateGradient criterion), after at
    * most maxIterations products. Returns the products made (the slowest
-   * coordinate's), or -1 if a value is not finite.
+   * coordinate's), -1 if a value is not finite, -2 if it has not converged
+   * after maxIterations (x holds the last iterate).
    */
   int Solve(const std::vector<Vec3>& b, std::vector<Vec3>& x, double tolerance, int maxIterations, int threads);
 
