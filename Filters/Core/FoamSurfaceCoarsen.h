@@ -31,8 +31,12 @@ namespace bubbleflow
 /// (the new edges stay below the split bound 1.5 L, so nothing oscillates).
 /// Measured on two unit balls merged at L = 0.15 (1656 vertices, mean edge
 /// 0.88 L before; 3672 and 0.62 L after the merge): 0.65 left 1854
-/// vertices (0.85 L), 0.7 left 1585 (0.91 L), 0.8 left 1185 (1.06 L).
-constexpr double kCoarsenCollapseRatio = 0.7;
+/// vertices (0.85 L), 0.7 left 1585 (0.91 L), 0.8 left 1185 (1.06 L), 0.6
+/// left 2110 (0.80 L). 0.6 it is: at 0.7 the 50-bubble chain link of
+/// BenchFoamOnTarget3D stopped at a later merge whose re-extraction crossed
+/// films; at 0.6 it takes the link (IoU 1, 25.0k vertices against 31.3k
+/// without any coarsening, 5.2 s of flow to IoU 0.95).
+constexpr double kCoarsenCollapseRatio = 0.6;
 /// Passes CoarsenFoamSurface runs at most.
 constexpr int kCoarsenMaxPasses = 8;
 
