@@ -9,12 +9,15 @@ pvpython and Xvfb). Usage:
     demo.py --3d [TARGET.vti|.stl|.obj|.ply]
     demo.py --3d --foam N [TARGET.vti|.stl|.obj|.ply]
     demo.py --3d --text WORD
+    demo.py --3d --motion [TARGET.vti]
 
 --3d: a 3D bubble taking a 3D target (default Data/Targets3D/jack.vti), drawn
 over the target's translucent surface; with --foam N, N connected 3D bubbles
 (a 3D foam filling the target) taking it; --3d --text WORD: the word
 extruded by Text Target (Depth) and taken by connected 3D bubbles, one per
-letter and three around each counter; see scripts/demo3d.py.
+letter and three around each counter; see scripts/demo3d.py. --3d --motion:
+a 3D bubble following the target volume (default the jack) moved and turned
+by Target Motion, judged per keyframe and every frame; scripts/demo3d_motion.py.
 
 --morph: the bubble morphs through keyframed targets (each held for --hold
 time units, blended into the next over --blend; a NAME.png.series file in the
@@ -140,7 +143,9 @@ def parse_args(argv):
     # --foam N --motion: a foam of N bubbles on the moving target.
     foam_2d = args.foam if args.three_d is None and args.motion is None else None
     text_2d = args.text if args.three_d is None else None
-    modes = [name for name, value in (("--morph", args.morph), ("--motion", args.motion),
+    # --3d --motion: a 3D bubble on a moving target volume (demo3d_motion.py).
+    motion_2d = args.motion if args.three_d is None else None
+    modes = [name for name, value in (("--morph", args.morph), ("--motion", motion_2d),
                                       ("--foam", foam_2d), ("--text", text_2d),
                                       ("--3d", args.three_d))
              if value is not None]
@@ -186,6 +191,14 @@ def parse_args(argv):
             if not args.text.strip() or "|" in args.text:
                 ap.error("--3d --text needs one word to draw (--3d --text Hi), got '%s'" % args.text)
             args.text = args.text.strip()
+        if args.motion is not None:
+            if args.foam is not None or args.text is not None:
+                ap.error("--3d --motion moves one 3D bubble's target: 3D foams and words on a moving "
+                         "target are not followed yet (give --foam/--text or --motion, not both)")
+            given = [x for x in (args.three_d, args.motion, args.target) if x]
+            if len(set(given)) > 1:
+                ap.error("give the --3d --motion target once, got %s" % ", ".join("'%s'" % x for x in given))
+            args.three_d = given[0] if given else ""
         args.target = None if args.text is not None else (args.three_d or args.target or bf.DEFAULT_TARGET_3D)
         if args.foam is not None and args.foam < 1:
             ap.error("--3d --foam needs a number of bubbles of at least 1 (--foam 12), got %d" % args.foam)
@@ -621,6 +634,9 @@ def main(argv):
         return e.code if isinstance(e.code, int) else 2
     if args.morph is not None:
         return run_morph(args)
+    if args.three_d is not None and args.motion is not None:
+        import demo3d_motion
+        return demo3d_motion.run(args)
     if args.motion is not None:
         return run_motion(args)
     if args.three_d is not None:  # with --foam N: connected 3D bubbles

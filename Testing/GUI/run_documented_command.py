@@ -25,6 +25,8 @@ it declares in a line "# GUI check: KIND" (default outline):
   surface  a 3D bubble seen against a plain background, relaxing to a sphere;
   surface-target  a coloured 3D bubble growing inside a translucent gray 3D
            target until it fills the target's projection;
+  surface-motion  as surface-target, the target volume moved and turned by
+           Target Motion: the bubble fills the moved target's projection;
   foam3d   a translucent 3D foam with its Plateau borders as gold tubes,
            its walls growing as the films turn to 120 degrees;
   foam3d-target  connected 3D bubbles, each in its own colour, growing
@@ -172,6 +174,18 @@ def last_surface_target(view):
           "(IoU %.4f with the first frame's: the bubble does not spill over)" % overlap)
 
 
+def last_surface_motion(view):
+    m = xgui.bubble_in_target(view)
+    shape, first = m.pop("shape"), _first_projection.get("shape")
+    same = first is not None and first.shape == shape.shape
+    overlap = float((first & shape).sum()) / max(1, int((first | shape).sum())) if same else 1.0
+    print("last frame:", m, "projection IoU with the first frame %.4f" % overlap)
+    check(m["fill"] > 0.93, "last frame: the bubble fills the moved target's projection (%.1f %%)"
+          % (100 * m["fill"]))
+    check(overlap < 0.95, "last frame: the target has moved and the bubble with it (projection IoU "
+          "%.4f with the first frame's, < 0.95)" % overlap)
+
+
 # The 3D foam: its borders' length on screen at the first frame (the walls
 # are small); at the last frame the walls have grown toward Plateau's
 # angles and their borders with them.
@@ -241,6 +255,7 @@ JUDGES = {
     "foam": (seen_foam, first_foam, last_foam),
     "surface": (seen_surface, first_surface, last_surface),
     "surface-target": (seen_surface_target, first_surface_target, last_surface_target),
+    "surface-motion": (seen_surface_target, first_surface_target, last_surface_motion),
     "foam3d": (seen_foam3d, first_foam3d, last_foam3d),
     "foam3d-target": (seen_surface_target, first_foam3d_target, last_foam3d_target),
 }

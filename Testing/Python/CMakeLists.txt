@@ -26,6 +26,7 @@ bubbleflow_add_python_test(Bubble3D test_bubble3d.py)
 bubbleflow_add_python_test(SeedScripts test_seed_scripts.py)
 bubbleflow_add_python_test(Foam3D test_foam3d.py)
 bubbleflow_add_python_test(DemoFoam3D test_demo_foam3d.py)
+bubbleflow_add_python_test(Demo3DMotion test_demo_motion3d.py)
 
 if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
   set(mpi_dir "${BUBBLEFLOW_TEST_TEMP_DIR}/mpi")
@@ -97,6 +98,8 @@ endif ()
 # pick the same display, so the demo test never runs beside another X test.
 # (its two --3d runs take about 3 minutes of it)
 set_tests_properties(Python.DemoModes PROPERTIES RESOURCE_LOCK bubbleflow_xvfb TIMEOUT 900)
+# ./scripts/demo --3d --motion: about 100 s (45 frames of the 96^3 jack).
+set_tests_properties(Python.Demo3DMotion PROPERTIES RESOURCE_LOCK bubbleflow_xvfb TIMEOUT 400)
 # Bad meshes through ./scripts/demo --3d (issue 21): each run ends at the
 # mesh check, before any pipeline, but inside the demo's xvfb-run.
 set_tests_properties(Python.BadMesh PROPERTIES RESOURCE_LOCK bubbleflow_xvfb TIMEOUT 600)
