@@ -12,8 +12,8 @@ moving mask the bubble is judged against, at each keyframe (GOALS_3D) and
 at every frame after the capture (IoU, centroid lag in voxels). Writes the
 outputs of --3d (bubble.pvd + bubble/*.vtp, field.vti, frames/, final.png,
 bubble.avi, mesh/bubble_NNNN.ply, final.gltf, metrics.json with mode
-"3d-motion", keyframes, tracking, track). No soap film (geometry only in the
-exports): the bubble is coloured by its curvature.
+"3d-motion", keyframes, tracking, track), the bubble drawn and exported as
+the soap film of --3d (demo3d.soap_film).
 """
 import math
 import os
@@ -121,6 +121,7 @@ def run(args):
               len(times)))
     simple.SaveData(os.path.join(out, "field.vti"), proxy=p.still_field, **bf.XML_WRITE_OPTIONS)
 
+    demo3d.soap_film(p, target_volume)
     view = demo3d.make_view_3d(p, [args.size, args.size], target_volume, 0, 0.9)
     probe = simple.BubbleShapeMetrics(Input=p.flow, Target=p.reader)
     keyframe_at = {}
@@ -128,7 +129,7 @@ def run(args):
         keyframe_at.setdefault(bf.frame_time_at_or_before(times, kt), []).append((k, kt))
     tr = {"time": [], "iou": [], "hausdorff_vox": [], "centroid_lag_vox": [], "volume_error": [],
           "vertices": []}
-    keyframes, pvd, centroids, last = [], [], [], None
+    keyframes, pvd, centroids, liquid, last = [], [], [], [], None
     every = max(1, len(times) // 10)
     for k, t in enumerate(times):
         view.ViewTime = t
@@ -143,6 +144,7 @@ def run(args):
         os.makedirs(os.path.join(out, "mesh"), exist_ok=True)
         film_export.write_ply(poly, os.path.join(out, "mesh", "bubble_%04d.ply" % k))
         last = poly
+        liquid.append(demo3d.film_value(poly, "LiquidVolume"))
         row = demo.metrics_row(probe, t)
         c = mask_centroid(p.reader, t)
         lag = math.sqrt(sum((centroid[i] - c[i]) ** 2 for i in range(3))) / voxel
@@ -177,6 +179,8 @@ def run(args):
     demo3d.write_pvd(os.path.join(out, "bubble.pvd"), pvd)
     film_export.write_gltf(last, os.path.join(out, "final.gltf"))
     movie = demo3d.write_outputs(view, out, args.size, len(times))
+    film = last.GetPointData().GetArray("FilmThickness")
+    film_range = film.GetRange() if film is not None else (float("nan"), float("nan"))
 
     after = [i for i, t in enumerate(times) if t >= capture - 1e-9]
     worst = min(after, key=lambda i: tr["iou"][i])
@@ -221,7 +225,11 @@ def run(args):
         "iou": final["iou"], "hausdorff_vox": final["hausdorff_vox"],
         "mean_distance_vox": final["mean_distance_vox"], "volume_error": final["volume_error"],
         "jitter_vox_per_time": bf.jitter(centroids, times) / voxel,
-        "exports": {"ply_frames": len(times), "gltf": "final.gltf", "film": False},
+        "film": {"initial_thickness_nm": p.flow.InitialThickness, "diffusion": p.flow.FilmDiffusion,
+                 "thickness_nm_min": film_range[0], "thickness_nm_max": film_range[1],
+                 "liquid_relative_change_max": max(abs(v / liquid[0] - 1.0) for v in liquid)
+                 if liquid and liquid[0] else None},
+        "exports": {"ply_frames": len(times), "gltf": "final.gltf"},
         "wall_time_s": time.time() - start,
         "animation": movie,
     }

@@ -6,7 +6,8 @@ environment (demo_run.py):
 
 then looks at what the user gets: the --3d outputs (bubble.pvd and one .vtp
 per frame, field.vti, a picture per frame, final.png, bubble.avi,
-final.gltf, one PLY per frame), metrics.json's verdict (mode 3d-motion,
+final.gltf, one PLY per frame), the soap film (its liquid kept, 10 nm to
+3 um thick), metrics.json's verdict (mode 3d-motion,
 three keyframes each with IoU >= 0.95, Hausdorff <= 2 voxels and volume
 error <= 1e-3 against the moving mask; through the motion from the capture
 on, IoU >= 0.95 every frame and the centroid within 1 voxel of the moving
@@ -96,6 +97,12 @@ vol = m.get("track", {}).get("volume_error", [])
 check(len(vol) == n and n > 1 and max(vol) <= 1e-9,
       "the bubble's volume within 1e-9 of its target every frame (%d frames, worst %s)"
       % (len(vol), max(vol) if vol else None))
+film = m.get("film", {})
+check(film.get("liquid_relative_change_max", 1) <= 1e-9,
+      "the soap film's liquid is kept to 1e-9 over the run (%s)" % film.get("liquid_relative_change_max"))
+check(10.0 <= film.get("thickness_nm_min", 0) < film.get("thickness_nm_max", 0) <= 3000.0,
+      "the last film is between 10 nm and 3 um and not uniform (%s to %s nm)"
+      % (film.get("thickness_nm_min"), film.get("thickness_nm_max")))
 check(m.get("all_goals_met") is True, "all goals met (%s)" % m.get("all_goals_met"))
 
 for name in ("bubble.pvd", "field.vti", "final.png", "bubble.avi", "final.gltf"):
