@@ -732,8 +732,11 @@ def make_word3d(out, tmp):
     checked before the picture is written."""
     start = time.time()
     frames = 3
+    # The picture tells the bubbles apart (one colour each by BubbleId); the
+    # soap film on a foam is foam3d.png's.
     p = bf.build_text_pipeline_3d(WORD3D, flow_overrides={
-        "NumberOfFrames": frames, "StepsPerFrame": int(round(WORD3D_TIME / frames / 0.1))})
+        "NumberOfFrames": frames, "StepsPerFrame": int(round(WORD3D_TIME / frames / 0.1)),
+        "SimulateFilm": 0})
     p.flow.UpdatePipelineInformation()
     times = p.times
     p.seed.UpdatePipeline()

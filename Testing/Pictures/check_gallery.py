@@ -319,7 +319,7 @@ def gold_of(cell):
 
 def check_foam3d(path, text):
     """foam3d.png: the seed and the relaxed foam, each a cluster of
-    translucent films tinted by several bubbles (bluish and reddish ones)
+    translucent soap films in interference colours (bluish and reddish ones)
     with gold borders, whole in its cell on the dark background; the
     relaxed one differs from the seed, and the run's log (the labels' numbers)
     has its films at 120 degrees within the mesh's resolution."""
@@ -346,9 +346,11 @@ def check_foam3d(path, text):
         r, b = cell[..., 0], cell[..., 2]
         bluish = ~bg & (b > r + 25)
         reddish = ~bg & (r > b + 25) & ~gold
-        check(bluish.sum() > 5000 and reddish.sum() > 5000, "foam3d frame %d (%s): films tinted "
-              "by several bubbles (%d bluish, %d reddish px)" % (k, what, bluish.sum(),
-                                                                  reddish.sum()))
+        # The soap-film preset: interference colours of more than one hue
+        # (a white or one-hue film fails).
+        check(bluish.sum() > 3000 and reddish.sum() > 3000, "foam3d frame %d (%s): films in "
+              "interference colours of several hues (%d bluish, %d reddish px)"
+              % (k, what, bluish.sum(), reddish.sum()))
     changed = (np.abs(cells[0] - cells[1]).max(axis=2) > 24).mean()
     check(changed > 0.03, "foam3d: the relaxed foam differs from the seed (%.1f %% of the pixels)"
           % (100 * changed))
