@@ -23,6 +23,7 @@ set(private_classes
 vtk_module_add_module(BubbleFlow::Filters
   CLASSES ${classes}
   PRIVATE_CLASSES ${private_classes}
-  PRIVATE_HEADERS vtkBubbleFlowPipelineHelpers.h)
+  SOURCES vtkBubbleFlowLoading.cxx
+  PRIVATE_HEADERS vtkBubbleFlowPipelineHelpers.h vtkBubbleFlowFilterInternals.h)
 vtk_module_link(BubbleFlow::Filters PRIVATE BubbleFlow::FiltersCore)
 vtk_module_link(BubbleFlow::Filters PRIVATE opencv_core)
